@@ -1,0 +1,53 @@
+"""The ``seta`` command line.
+
+Each package registers its own sub-commands (``reduced.cli``, ``fem.cli``,
+``calibration.commands``); this module only assembles the parser, so that
+``seta --help`` lists everything and no sub-command imports another's heavy
+dependencies.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+#: modules that define ``add_parsers(subparsers)``; missing ones are skipped
+_COMMAND_MODULES = ("calibration.commands", "fem.cli", "reduced.cli")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="seta",
+        description=(
+            "Finite-element and reduced models of the gecko seta's adhesion: "
+            "curved-beam stiffnesses (fem), the two-torsional-spring adhesion "
+            "regions (reduced) and the pipeline that joins them (calibration)."
+        ),
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name in _COMMAND_MODULES:
+        try:
+            module = importlib.import_module(name)
+        except ModuleNotFoundError as exc:
+            if exc.name != name:
+                raise
+            continue
+        module.add_parsers(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args) or 0)
+    except ValueError as exc:
+        print(f"seta {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
