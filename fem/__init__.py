@@ -1,0 +1,37 @@
+"""fem: the seta as a geometrically exact planar (Reissner) curved beam, discretised with scikit-fem.
+
+Public API::
+
+    from fem import Seta, Contact, seta_from_table, contact_from_table, load_scene_tables
+    from fem import stiffness, stiffness_path, solve, ConvergenceError
+
+The solver modules are imported on first use, so ``import fem`` stays light
+(``fem.continuum``, a separate 2-D model, is not imported here).
+"""
+from __future__ import annotations
+
+from .errors import ConvergenceError
+from .scene import contact_from_table, load_scene_tables, seta_from_table
+from .seta import Contact, Seta
+
+_LAZY = {
+    "stiffness": "fem.stiffness",
+    "Stiffness": "fem.stiffness",
+    "stiffness_path": "fem.stiffness",
+    "StiffnessPath": "fem.stiffness",
+    "solve": "fem.solve",
+    "Solution": "fem.solve",
+}
+
+__all__ = [
+    "Seta", "Contact", "seta_from_table", "contact_from_table", "load_scene_tables", "ConvergenceError",
+    *_LAZY,
+]
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        import importlib
+
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    raise AttributeError(f"module 'fem' has no attribute {name!r}")
