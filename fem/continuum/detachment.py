@@ -139,7 +139,7 @@ def detach_along(model: ContinuumModel, direction, t_guess: float | None = None,
             if g_hi >= 0:
                 break
             if hi >= t_max:
-                return RayResult(tuple(d), t_max, (t_max, np.inf), "open", solves=solves)
+                return RayResult(tuple(map(float, d)), t_max, (t_max, np.inf), "open", solves=solves)
             # aim the next step at the linear extrapolation of the crossing, within limits
             slope = (g_hi - g_lo) / (hi - lo)
             guess = hi - g_hi / slope if slope > 0 else hi + step
@@ -148,8 +148,8 @@ def detach_along(model: ContinuumModel, direction, t_guess: float | None = None,
         lo, hi = _illinois(g_lo, g_hi, lo, hi, lambda t: at(t, max(k for k in states if k < t)), rtol)
     except ConvergenceError as exc:
         reached = float(np.hypot(*exc.load_reached))
-        return RayResult(tuple(d), reached, (np.nan, np.nan), "failed", str(exc), solves)
-    return RayResult(tuple(d), 0.5 * (lo + hi), (lo, hi), "detached", solves=solves)
+        return RayResult(tuple(map(float, d)), reached, (np.nan, np.nan), "failed", str(exc), solves)
+    return RayResult(tuple(map(float, d)), 0.5 * (lo + hi), (float(lo), float(hi)), "detached", solves=solves)
 
 
 @dataclass(frozen=True, eq=False)

@@ -98,6 +98,10 @@ class ArcStrip:
         """In-plane thickness ``h(s)`` (uniform), shape of ``s``."""
         return np.full(np.shape(s), float(self.height))
 
+    def area(self, s) -> np.ndarray:
+        """Section area ``h b`` (uniform), shape of ``s``."""
+        return np.full(np.shape(s), float(self.height * self.depth))
+
     def modulus_at(self, s) -> np.ndarray:
         """Young's modulus along the strip (uniform), shape of ``s``."""
         return np.full(np.shape(s), float(self.modulus))

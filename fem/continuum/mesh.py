@@ -69,8 +69,10 @@ class SetaMesh:
         Young's modulus of each element (stress unit).
     poisson : float
         Poisson's ratio (one value for the whole body).
-    depth : float
-        Plane-stress depth ``b`` (length unit).
+    depth : ndarray, shape (n_elements,)
+        Plane-stress depth ``b`` of each element (length unit).
+    pad_depth : float
+        Depth of the pad (length unit), the ``b`` of ``f = F / (sigma_ad w b)``.
     root_centre : ndarray, shape (2,)
         Centreline point at the root, the reference point of the rigid root.
     pad_width, pad_thickness : float
@@ -82,7 +84,8 @@ class SetaMesh:
     mesh: object
     modulus: np.ndarray
     poisson: float
-    depth: float
+    depth: np.ndarray
+    pad_depth: float
     root_centre: np.ndarray
     pad_width: float
     pad_thickness: float
@@ -136,8 +139,17 @@ def _graded(a, b, n, grading, toward):
     return a + (b - a) * x
 
 
+def _depth_at(seta, s):
+    """Out-of-plane depth along the strip: ``area / thickness`` (a rectangle), else ``seta.depth``."""
+    s = np.asarray(s, dtype=float)
+    if hasattr(seta, "area"):
+        return np.asarray(seta.area(s), dtype=float).reshape(s.shape) / np.asarray(
+            seta.thickness(s), dtype=float).reshape(s.shape)
+    return np.full(s.shape, float(seta.depth))
+
+
 def seta_mesh(seta, pad_width: float, pad_thickness: float, spec: MeshSpec = MeshSpec(),
-              pad_modulus: float | None = None) -> SetaMesh:
+              pad_modulus: float | None = None, pad_depth: float | None = None) -> SetaMesh:
     """Mesh a seta strip and its pad.
 
     Parameters
@@ -154,6 +166,8 @@ def seta_mesh(seta, pad_width: float, pad_thickness: float, spec: MeshSpec = Mes
         Resolution.
     pad_modulus : float, optional
         Young's modulus of the pad; default the strip's modulus at the tip.
+    pad_depth : float, optional
+        Depth of the pad; default the strip's depth at the tip.
 
     Returns
     -------
@@ -238,7 +252,12 @@ def seta_mesh(seta, pad_width: float, pad_thickness: float, spec: MeshSpec = Mes
     if not (np.isfinite(e_pad) and e_pad > 0):
         raise ValueError(f"pad_modulus = {pad_modulus!r}, allowed > 0")
     modulus = np.concatenate([e_strip, np.full(len(pad_quads), e_pad)])
+    b_strip = _depth_at(seta, np.asarray(s_mid))
+    b_pad = float(_depth_at(seta, np.array([L]))[0] if pad_depth is None else pad_depth)
+    if not (np.isfinite(b_pad) and b_pad > 0):
+        raise ValueError(f"pad_depth = {pad_depth!r}, allowed > 0")
+    depth = np.concatenate([b_strip, np.full(len(pad_quads), b_pad)])
     in_pad = np.concatenate([np.zeros(len(quads), bool), np.ones(len(pad_quads), bool)])
-    return SetaMesh(mesh=mesh, modulus=modulus, poisson=float(seta.poisson),
-                    depth=float(seta.depth), root_centre=c0, pad_width=float(pad_width),
+    return SetaMesh(mesh=mesh, modulus=modulus, poisson=float(seta.poisson), depth=depth,
+                    pad_depth=b_pad, root_centre=c0, pad_width=float(pad_width),
                     pad_thickness=float(pad_thickness), in_pad=in_pad)

@@ -45,20 +45,25 @@ class PadContact:
         lever arm differs from the thesis's by ``t_p / L0`` = 1 %).
     pad_modulus : float or None
         Young's modulus of the pad; None takes the strip's at the tip.
+    pad_depth : float or None
+        Depth ``b`` of the pad; None takes the strip's at the tip.
     """
 
     sigma_ad: float = 2.0
     pad_width: float = 11.0
     pad_thickness: float = 1.1
     pad_modulus: float | None = None
+    pad_depth: float | None = None
 
     def __post_init__(self):
         for name in ("sigma_ad", "pad_width", "pad_thickness"):
             value = getattr(self, name)
             if not (np.isfinite(value) and value > 0):
                 raise ValueError(f"PadContact: {name} = {value!r}, allowed > 0 (finite)")
-        if self.pad_modulus is not None and not (np.isfinite(self.pad_modulus) and self.pad_modulus > 0):
-            raise ValueError(f"PadContact: pad_modulus = {self.pad_modulus!r}, allowed > 0 or None")
+        for name in ("pad_modulus", "pad_depth"):
+            value = getattr(self, name)
+            if value is not None and not (np.isfinite(value) and value > 0):
+                raise ValueError(f"PadContact: {name} = {value!r}, allowed > 0 or None")
 
 
 @dataclass(frozen=True)
@@ -163,13 +168,14 @@ class ContinuumModel:
 
         self.setup = setup
         c = setup.contact
-        self.geometry = seta_mesh(setup.seta, c.pad_width, c.pad_thickness, setup.mesh, c.pad_modulus)
+        self.geometry = seta_mesh(setup.seta, c.pad_width, c.pad_thickness, setup.mesh,
+                                  c.pad_modulus, c.pad_depth)
         mesh = self.geometry.mesh
         self.basis = Basis(mesh, ElementQuad2(), intorder=4)
-        b = self.geometry.depth
+        b = self.geometry.pad_depth
         nloc = self.basis.element_dofs.shape[0]
         self.grads = np.array([self.basis.basis[a][0].grad for a in range(nloc)])
-        self.weights = self.basis.dx * b
+        self.weights = self.basis.dx * self.geometry.depth[:, None]
         self.n_nodes = self.basis.N
         self.ndof = 2 * self.n_nodes
         edofs = self.basis.element_dofs
@@ -365,7 +371,7 @@ class ContinuumModel:
         (``M_c > 0`` when the tangential load dominates and the distal edge, ``+x``, is in tension).
         """
         force, moment = self.trace.resultants(state.sigma_n)
-        b = self.geometry.depth
+        b = self.geometry.pad_depth
         return force * b, moment * b
 
     def root_position(self, state: Equilibrium) -> np.ndarray:
