@@ -1,0 +1,374 @@
+"""The discretised planar Reissner beam: residual, consistent tangent, banded linear algebra.
+
+Total Lagrangian, unknowns along the arc length ``s``: displacements ``u, v`` and the section
+rotation ``phi`` (counter-clockwise positive).  With the reference tangent angle ``psi0(s)``,
+``psi = psi0 + phi``, ``t = (cos psi, sin psi)``, ``n = (-sin psi, cos psi)`` and ``r' = r0' + u'``:
+
+    eps   = r'.t - 1,   gam = r'.n,   kap = phi'           (Reissner 1972; Simo & Vu-Quoc 1986)
+    N = EA eps,   V = GA gam,   M = EI kap                 (MODEL.md: uncoupled law)
+    W = 1/2 (EA eps^2 + GA gam^2 + EI kap^2)
+
+The residual is the first variation of ``int W ds`` minus the dead loads, the tangent its exact
+second variation (symmetric).  scikit-fem provides the mesh in arc length, the Lagrange elements
+and their values/derivatives at the quadrature points; the element loops are numpy ``einsum`` over
+all elements and basis pairs at once, accumulated into LAPACK band storage whose index map is built
+once (SCIKIT-FEM-NOTES: a per-pair form costs ~30 ms per Newton iteration).
+
+Reduced integration (``order`` Gauss points for elements of ``order``; one point for P1) removes
+shear and membrane locking; the reference tangent ``r0'`` is the exact one at the quadrature points,
+so a curved reference is stress-free at zero load to round-off.
+
+Internal units: lengths in units of ``L`` (arc length), forces in ``EI(0)/L^2``, moments in ``EI(0)/L``.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import lapack
+
+#: number of fields per node: u, v, phi
+NF = 3
+
+
+def _element(order: int):
+    from skfem import ElementLineP1, ElementLineP2, ElementLinePp
+
+    if order == 1:
+        return ElementLineP1()
+    if order == 2:
+        return ElementLineP2()
+    return ElementLinePp(order)
+
+
+def gauss_rule(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """``n``-point Gauss-Legendre rule on the reference interval [0, 1] (points (1, n), weights (n,))."""
+    x, w = np.polynomial.legendre.leggauss(n)
+    return 0.5 * (x + 1.0)[None, :], 0.5 * w
+
+
+@dataclass(frozen=True)
+class Sections:
+    """Section stiffnesses at the quadrature points, internal units, each (n_elements, n_q)."""
+
+    EA: np.ndarray
+    GA: np.ndarray
+    EI: np.ndarray
+
+
+class BeamModel:
+    """A seta (or any :class:`~fem.seta.Seta`-like geometry) discretised on a scikit-fem ``MeshLine``.
+
+    Parameters
+    ----------
+    seta : Seta
+        Geometry, section and material (anything with ``length``, ``tangent_angle``, ``position``,
+        ``EA``, ``GA``, ``EI`` methods of s in metres).
+    order : int
+        Element order (1 = linear, 2 = quadratic, ...), 1 <= order <= 8.
+    n_elements : int
+        Number of elements, >= 1.
+    quadrature_points : int or None
+        Gauss points per element; ``None`` = ``order`` (reduced integration).
+    nodes : (n_elements + 1,) array or None
+        Mesh vertices in s (m), from 0 to ``length``; ``None`` = uniform.
+    """
+
+    def __init__(self, seta, order: int = 2, n_elements: int = 16, quadrature_points: int | None = None, nodes=None):
+        from skfem import Basis, MeshLine
+
+        if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or not 1 <= order <= 8:
+            raise ValueError(f"order = {order!r}: must be an integer in [1, 8]")
+        if isinstance(n_elements, bool) or not isinstance(n_elements, (int, np.integer)) or n_elements < 1:
+            raise ValueError(f"n_elements = {n_elements!r}: must be an integer >= 1")
+        nq = order if quadrature_points is None else int(quadrature_points)
+        if nq < 1:
+            raise ValueError(f"quadrature_points = {quadrature_points!r}: must be >= 1")
+        self.seta, self.order, self.nq = seta, int(order), nq
+        L = float(seta.length)
+        self.L = L
+        if nodes is None:
+            x = np.linspace(0.0, 1.0, int(n_elements) + 1)
+        else:
+            x = np.asarray(nodes, dtype=float) / L
+            if x.ndim != 1 or len(x) < 2 or not np.all(np.diff(x) > 0) or abs(x[0]) > 1e-12 or abs(x[-1] - 1) > 1e-12:
+                raise ValueError("nodes: must be strictly increasing from 0 to length")
+        self.mesh = MeshLine(x)
+        self.n_elements = self.mesh.t.shape[1]
+        self.element = _element(self.order)
+        self.basis = Basis(self.mesh, self.element, quadrature=gauss_rule(nq))
+        # scaling (module docstring): EI at the root
+        self.EI_ref = float(seta.EI(np.array([0.0]))[0])
+        self.F0 = self.EI_ref / L**2  # N
+        self.M0 = self.EI_ref / L  # N m
+        self._setup_dofs()
+        sq = self.basis.global_coordinates().value[0]  # (ne, nq), scaled s
+        self.s_q = sq
+        self.w_q = self.basis.dx  # (ne, nq) quadrature weights times Jacobian (scaled)
+        self.N_q, self.dN_q = self._shape(self.basis)
+        self.sections = Sections(
+            EA=seta.EA(sq.ravel() * L).reshape(sq.shape) / self.F0,
+            GA=seta.GA(sq.ravel() * L).reshape(sq.shape) / self.F0,
+            EI=seta.EI(sq.ravel() * L).reshape(sq.shape) / (self.F0 * L**2),
+        )
+        psi0 = seta.tangent_angle(sq.ravel() * L).reshape(sq.shape)
+        self.psi0_q = psi0
+        self.t0_q = np.stack([np.cos(psi0), np.sin(psi0)])  # exact r0' at the quadrature points
+        self._setup_band()
+        # sample points for output: per element, order+1 equally spaced local points (vertices shared)
+        self._setup_output()
+
+    # ---- numbering --------------------------------------------------------------------------
+    def _setup_dofs(self):
+        ed = self.basis.element_dofs  # (nloc, ne) scalar dofs
+        nd = self.basis.N
+        nv = self.mesh.p.shape[1]
+        key = np.empty(nd)
+        key[:nv] = self.mesh.p[0]
+        # interior dofs: sort inside their element (so the band stays narrow)
+        mid = self.mesh.p[0, self.mesh.t].mean(axis=0)
+        h = np.diff(self.mesh.p[0, self.mesh.t], axis=0)[0]
+        nloc = ed.shape[0]
+        for k in range(2, nloc):
+            key[ed[k]] = mid - 0.5 * h + h * (k - 1) / (nloc - 1)
+        order = np.argsort(key, kind="stable")
+        rank = np.empty(nd, dtype=int)
+        rank[order] = np.arange(nd)
+        self.n_scalar = nd
+        self.n = NF * nd
+        self._rank = rank
+        self.vertex_s = self.mesh.p[0].copy()  # scaled
+        # global dofs per element, (ne, NF, nloc), interleaved numbering 3 * rank + field
+        self.gdofs = NF * rank[ed].T[:, None, :] + np.arange(NF)[None, :, None]
+
+    def dof(self, field: str, s: float) -> int:
+        """Global index of ``field`` ("u", "v" or "phi") at the mesh vertex at arc length ``s`` (m)."""
+        f = {"u": 0, "v": 1, "phi": 2}[field]
+        x = s / self.L
+        k = int(np.argmin(np.abs(self.vertex_s - x)))
+        if abs(self.vertex_s[k] - x) > 1e-9:
+            raise ValueError(f"s = {s!r} m is not a mesh vertex (nearest {self.vertex_s[k] * self.L!r} m)")
+        return NF * int(self._rank[k]) + f
+
+    def vertex_dofs(self, s: float) -> np.ndarray:
+        """Global (u, v, phi) indices at the mesh vertex at ``s`` (m), (3,)."""
+        return np.array([self.dof(f, s) for f in ("u", "v", "phi")])
+
+    # ---- shape functions ------------------------------------------------------------------------
+    @staticmethod
+    def _shape(basis) -> tuple[np.ndarray, np.ndarray]:
+        N = np.stack([b[0].value for b in basis.basis], axis=1)  # (ne, nloc, nq)
+        dN = np.stack([b[0].grad[0] for b in basis.basis], axis=1)
+        return N, dN
+
+    def _setup_output(self):
+        from skfem import Basis
+
+        p = self.order
+        loc = np.linspace(0.0, 1.0, p + 1)
+        ob = Basis(self.mesh, self.element, quadrature=(loc[None, :], np.full(p + 1, 1.0 / (p + 1))))
+        self._out_N, self._out_dN = self._shape(ob)
+        so = ob.global_coordinates().value[0]  # (ne, p+1)
+        # unique output points: vertices shared between neighbouring elements
+        ne = self.n_elements
+        idx = (np.arange(ne)[:, None] * p + np.arange(p + 1)[None, :])
+        self._out_idx = idx
+        self.s_out = np.zeros(ne * p + 1)
+        self.s_out[idx] = so
+        self._out_count = np.bincount(idx.ravel(), minlength=len(self.s_out))
+        L = self.L
+        s_m = so.ravel() * L
+        psi0 = self.seta.tangent_angle(s_m).reshape(so.shape)
+        self._out_t0 = np.stack([np.cos(psi0), np.sin(psi0)])
+        self._out_psi0 = psi0
+        self._out_sec = Sections(
+            EA=self.seta.EA(s_m).reshape(so.shape) / self.F0,
+            GA=self.seta.GA(s_m).reshape(so.shape) / self.F0,
+            EI=self.seta.EI(s_m).reshape(so.shape) / (self.F0 * L**2),
+        )
+        self.r0_out = self.seta.position(self.s_out * L) / L  # (2, n_out) scaled
+
+    # ---- band storage -----------------------------------------------------------------------
+    def _setup_band(self):
+        g = self.gdofs.reshape(self.n_elements, -1)  # (ne, m)
+        I = np.repeat(g[:, :, None], g.shape[1], axis=2)
+        J = np.repeat(g[:, None, :], g.shape[1], axis=1)
+        bw = int(np.abs(I - J).max())
+        self.kl = self.ku = bw
+        self.band_rows = 2 * bw + bw + 1
+        self._I, self._J = I, J
+        self._band_flat = ((bw + bw + I - J) * self.n + J).ravel()
+        self._band_size = self.band_rows * self.n
+
+    def band_flat_index(self, i: np.ndarray, j: np.ndarray) -> np.ndarray:
+        """Flat positions of entries (i, j) in the band array (LAPACK gbtrf layout)."""
+        return (self.kl + self.ku + i - j) * self.n + j
+
+    # ---- kinematics and section forces ---------------------------------------------------------
+    def _strains(self, U: np.ndarray, N: np.ndarray, dN: np.ndarray, t0: np.ndarray, psi0: np.ndarray):
+        Ue = U[self.gdofs]  # (ne, 3, nloc)
+        d = np.einsum("eiq,efi->feq", dN, Ue)  # derivatives of (u, v, phi)
+        phi = np.einsum("eiq,ei->eq", N, Ue[:, 2])
+        rx, ry = t0[0] + d[0], t0[1] + d[1]
+        psi = psi0 + phi
+        c, s = np.cos(psi), np.sin(psi)
+        eps = rx * c + ry * s - 1.0
+        gam = -rx * s + ry * c
+        kap = d[2]
+        return eps, gam, kap, c, s, phi, rx, ry
+
+    def energy(self, U: np.ndarray) -> float:
+        """Strain energy ``int W ds`` (internal units)."""
+        eps, gam, kap, *_ = self._strains(U, self.N_q, self.dN_q, self.t0_q, self.psi0_q)
+        S = self.sections
+        return float(0.5 * np.sum(self.w_q * (S.EA * eps**2 + S.GA * gam**2 + S.EI * kap**2)))
+
+    def internal_force(self, U: np.ndarray) -> np.ndarray:
+        """Internal force vector ``dE/dU``, (n,) internal units."""
+        r, _ = self._assemble(U, tangent=False)
+        return r
+
+    def _assemble(self, U: np.ndarray, tangent: bool = True):
+        """Internal forces (n,) and, if asked, the tangent in band storage (band_rows, n)."""
+        N, dN, w, S = self.N_q, self.dN_q, self.w_q, self.sections
+        eps, gam, kap, c, s, _, _, _ = self._strains(U, N, dN, self.t0_q, self.psi0_q)
+        Nf, V, M = S.EA * eps, S.GA * gam, S.EI * kap
+        # first variation: delta eps = t.dr' + gam dphi ; delta gam = n.dr' - (1+eps) dphi ; delta kap = dphi'
+        fu = w * (Nf * c - V * s)
+        fv = w * (Nf * s + V * c)
+        fp0 = w * (Nf * gam - V * (1.0 + eps))
+        fp1 = w * M
+        re = np.stack(
+            [
+                np.einsum("eiq,eq->ei", dN, fu),
+                np.einsum("eiq,eq->ei", dN, fv),
+                np.einsum("eiq,eq->ei", N, fp0) + np.einsum("eiq,eq->ei", dN, fp1),
+            ],
+            axis=1,
+        )  # (ne, 3, nloc)
+        r = np.bincount(self.gdofs.ravel(), re.ravel(), minlength=self.n)
+        if not tangent:
+            return r, None
+        # B[a, f] for strain a (eps, gam, kap) and field f: coefficients of (N_i, dN_i)
+        # material part  sum_a D_a B_a B_a ; geometric part  N d2eps + V d2gam (exact second variation)
+        ne, nloc, nq = N.shape
+        z = np.zeros_like(c)
+        # coefficient arrays of dN and N for each (strain, field)
+        Bd = np.array([[c, s, z], [-s, c, z], [z, z, np.ones_like(c)]])  # multiplies dN_i
+        Bn = np.array([[z, z, gam], [z, z, -(1.0 + eps)], [z, z, z]])  # multiplies N_i
+        D = np.stack([S.EA, S.GA, S.EI]) * w  # (3, ne, nq)
+        # B_a,f,i(e,q) = Bd[a,f] dN_i + Bn[a,f] N_i  -> (a, f, e, i, q)
+        B = Bd[:, :, :, None, :] * dN[None, None] + Bn[:, :, :, None, :] * N[None, None]
+        Ke = np.einsum("aeq,afeiq,agejq->efigj", D, B, B)
+        # geometric stiffness
+        g_up = -w * (Nf * s + V * c)  # (u_i, phi_j): dN_i N_j
+        g_vp = w * (Nf * c - V * s)  # (v_i, phi_j)
+        g_pp = -w * (Nf * (1.0 + eps) + V * gam)  # (phi_i, phi_j): N_i N_j
+        dNN = np.einsum("eiq,ejq,eq->eij", dN, N, g_up)
+        Ke[:, 0, :, 2, :] += dNN
+        Ke[:, 2, :, 0, :] += dNN.transpose(0, 2, 1)
+        dNN = np.einsum("eiq,ejq,eq->eij", dN, N, g_vp)
+        Ke[:, 1, :, 2, :] += dNN
+        Ke[:, 2, :, 1, :] += dNN.transpose(0, 2, 1)
+        Ke[:, 2, :, 2, :] += np.einsum("eiq,ejq,eq->eij", N, N, g_pp)
+        ab = np.bincount(self._band_flat, Ke.ravel(), minlength=self._band_size).reshape(self.band_rows, self.n)
+        return r, ab
+
+    # ---- output fields ------------------------------------------------------------------------
+    def fields(self, U: np.ndarray) -> dict:
+        """Fields at the output points ``s_out`` (scaled s), internal units, each (n_out,) or (2, n_out)."""
+        N, dN = self._out_N, self._out_dN
+        eps, gam, kap, c, s, phi, _, _ = self._strains(U, N, dN, self._out_t0, self._out_psi0)
+        S = self._out_sec
+        vals = {
+            "rotation": phi, "axial_strain": eps, "shear_strain": gam, "curvature_change": kap,
+            "axial_force": S.EA * eps, "shear_force": S.GA * gam, "bending_moment": S.EI * kap,
+        }
+        out = {}
+        for k, v in vals.items():
+            out[k] = np.bincount(self._out_idx.ravel(), v.ravel(), minlength=len(self.s_out)) / self._out_count
+        Ue = U[self.gdofs]
+        for name, f in (("ux", 0), ("uy", 1)):
+            v = np.einsum("eiq,ei->eq", N, Ue[:, f])
+            out[name] = np.bincount(self._out_idx.ravel(), v.ravel(), minlength=len(self.s_out)) / self._out_count
+        out["position"] = self.r0_out + np.vstack([out.pop("ux"), out.pop("uy")])
+        return out
+
+
+@dataclass(frozen=True)
+class Factorised:
+    """A banded LU factorisation with the constrained rows/columns replaced by identity."""
+
+    lu: np.ndarray
+    piv: np.ndarray
+    kl: int
+    ku: int
+    det_sign: int
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        x, info = lapack.dgbtrs(self.lu, self.kl, self.ku, b, self.piv)
+        if info != 0:
+            raise ValueError(f"dgbtrs: illegal argument {-info}")
+        return x
+
+
+class Constraints:
+    """Dirichlet dofs of a model: masks that turn their rows and columns of the band into identity.
+
+    Parameters
+    ----------
+    model : BeamModel
+    fixed : array of int
+        Global dof indices held (their increments are zero in Newton).
+    """
+
+    def __init__(self, model: BeamModel, fixed):
+        self.model = model
+        self.fixed = np.unique(np.asarray(fixed, dtype=int))
+        n, kl, ku = model.n, model.kl, model.ku
+        free = np.ones(n, dtype=bool)
+        free[self.fixed] = False
+        self.free = free
+        # every band entry (i, j) with i or j fixed
+        offs = np.arange(-kl, ku + 1)
+        pos = []
+        for d in self.fixed:
+            j = d + offs  # row d, columns j
+            j = j[(j >= 0) & (j < n)]
+            pos.append(model.band_flat_index(np.full(j.shape, d), j))
+            i = d + offs  # column d, rows i
+            i = i[(i >= 0) & (i < n)]
+            pos.append(model.band_flat_index(i, np.full(i.shape, d)))
+        self._zero = np.unique(np.concatenate(pos)) if pos else np.zeros(0, dtype=int)
+        self._diag = model.band_flat_index(self.fixed, self.fixed)
+
+    def factorise(self, ab_full: np.ndarray) -> Factorised:
+        """LU of the constrained tangent; raises ``np.linalg.LinAlgError`` if exactly singular."""
+        ab = ab_full.copy()
+        flat = ab.reshape(-1)
+        flat[self._zero] = 0.0
+        flat[self._diag] = 1.0
+        m = self.model
+        lu, piv, info = lapack.dgbtrf(ab, m.kl, m.ku)
+        if info > 0:
+            raise np.linalg.LinAlgError(f"singular tangent (zero pivot at dof {info - 1})")
+        d = lu[m.kl + m.ku]
+        swaps = int(np.count_nonzero(piv != np.arange(m.n)))
+        sign = (-1) ** swaps * int(np.prod(np.sign(d)))
+        return Factorised(lu, piv, m.kl, m.ku, sign)
+
+
+def band_to_sparse(model: BeamModel, ab: np.ndarray):
+    """The band array as a scipy CSR matrix (for tests and reactions)."""
+    from scipy.sparse import dia_matrix
+
+    kl, ku = model.kl, model.ku
+    offsets = kl + ku - np.arange(kl, 2 * kl + ku + 1)
+    return dia_matrix((ab[kl:], offsets), shape=(model.n, model.n)).tocsr()
+
+
+def chord_angle_of(root: np.ndarray, tip: np.ndarray) -> float:
+    """Chord angle theta (rad) of the line tip -> root from the x axis, MODEL.md convention."""
+    d = root - tip
+    return math.atan2(d[1], -d[0])

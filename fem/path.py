@@ -1,0 +1,341 @@
+"""Newton's method and load-path following (adaptive load control, Riks arc-length) for a BeamModel.
+
+Loads are dead: ``F_ext = lam * F_ref``; prescribed displacements are ``U[fixed] = lam * g[fixed]``.
+Every converged state is checked for the sign of the tangent determinant (of the constrained
+system); a change of sign between two states is reported as an instability event (limit point when
+the load factor turns back, bifurcation otherwise).  A step that fails is halved; a step below the
+minimum raises :class:`~fem.errors.ConvergenceError` with the load factor reached.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .beam import BeamModel, Constraints, band_to_sparse
+from .errors import ConvergenceError
+
+
+@dataclass(frozen=True)
+class StepRecord:
+    """One converged load step."""
+
+    step: int
+    load_factor: float
+    iterations: int
+    residual: float  # final ||R_free||_inf / force scale
+    det_sign: int
+    increment: float  # load-factor increment (load control) or arc length (arc-length)
+    method: str  # "load" | "arc"
+
+
+@dataclass(frozen=True)
+class Event:
+    """A sign change of the tangent determinant between two converged states."""
+
+    kind: str  # "limit point" | "bifurcation"
+    load_factor: float  # estimate (linear interpolation of the load factor at the crossing; max for a limit point)
+    between: tuple  # (lam_before, lam_after)
+    step: int
+
+
+@dataclass
+class PathResult:
+    """States along the path (internal units); built by :func:`follow`, read by the public result classes."""
+
+    U: list = field(default_factory=list)
+    lam: list = field(default_factory=list)
+    dU_dlam: list = field(default_factory=list)  # tangent dU/dlam at each state
+    log: list = field(default_factory=list)
+    events: list = field(default_factory=list)
+    notes: list = field(default_factory=list)
+
+
+class _Failed(Exception):
+    """Newton did not converge (internal; turned into a smaller step or a ConvergenceError)."""
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Path-following controls.
+
+    Parameters
+    ----------
+    rtol : float
+        Residual tolerance relative to the force scale (applied loads or reactions).
+    utol : float
+        Converged also when the Newton correction is below ``utol`` times the state (max norms).
+    max_iter : int
+        Newton iterations per step before the step counts as failed.
+    min_step : float
+        Smallest load-factor increment (load control) or arc length relative to the first one.
+    grow : float
+        Step growth factor after a fast (<= 4 iterations) step.
+    """
+
+    rtol: float = 1e-10
+    atol: float = 1e-13
+    utol: float = 1e-11
+    max_iter: int = 30
+    min_step: float = 1e-5
+    grow: float = 1.5
+
+    def __post_init__(self):
+        for name in ("rtol", "min_step"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{name} = {getattr(self, name)!r}: must be > 0")
+        if self.max_iter < 1:
+            raise ValueError(f"max_iter = {self.max_iter!r}: must be >= 1")
+        if not self.grow >= 1.0:
+            raise ValueError(f"grow = {self.grow!r}: must be >= 1")
+
+
+class Problem:
+    """A model with its constraints, reference load and prescribed displacements."""
+
+    def __init__(self, model: BeamModel, fixed, F_ref: np.ndarray, g: np.ndarray | None = None,
+                 settings: Settings = Settings()):
+        self.model, self.cons = model, Constraints(model, fixed)
+        self.F = np.asarray(F_ref, dtype=float)
+        self.g = np.zeros(model.n) if g is None else np.asarray(g, dtype=float)
+        self.g_fixed = np.where(self.cons.free, 0.0, self.g)
+        self.settings = settings
+
+    def residual(self, U, lam):
+        fint = self.model.internal_force(U)
+        R = fint - lam * self.F
+        R[~self.cons.free] = 0.0
+        return R, fint
+
+    def scale(self, lam, fint) -> float:
+        return max(np.abs(lam * self.F).max(), np.abs(fint).max(), 1e-300)
+
+    def converged(self, R, lam, fint) -> tuple[bool, float]:
+        res = float(np.abs(R).max())
+        sc = self.scale(lam, fint)
+        return res <= self.settings.rtol * sc + self.settings.atol, res / sc
+
+    def tangent(self, U):
+        """Factorised constrained tangent at U and dU/dlam (the tangent predictor)."""
+        _, ab = self.model._assemble(U)
+        fac = self.cons.factorise(ab)
+        rhs = self.F.copy()
+        if np.any(self.g_fixed):
+            rhs -= band_to_sparse(self.model, ab) @ self.g_fixed
+        rhs[~self.cons.free] = self.g_fixed[~self.cons.free]
+        return fac, fac.solve(rhs), ab
+
+    def newton(self, U, lam):
+        """Newton at a fixed load factor from U (prescribed values already set). Returns (U, iterations, res)."""
+        s = self.settings
+        for it in range(s.max_iter + 1):
+            R, fint = self.residual(U, lam)
+            if not np.all(np.isfinite(R)):
+                raise _Failed("non-finite residual")
+            ok, res = self.converged(R, lam, fint)
+            if ok:
+                return U, it, res
+            if it == s.max_iter or res > 1e6:
+                raise _Failed(f"residual {res:.3g} after {it} iterations")
+            _, ab = self.model._assemble(U)
+            try:
+                fac = self.cons.factorise(ab)
+            except np.linalg.LinAlgError as exc:
+                raise _Failed(str(exc)) from exc
+            dU = fac.solve(R)
+            U = U - dU
+            if self.small(dU, U) and res < 1e-6:
+                # the residual sits at its round-off floor (~ eps EA, large for slender beams): the correction
+                # is what measures the error that is left
+                return U, it + 1, res
+        raise _Failed("unreachable")
+
+    def small(self, dU, U) -> bool:
+        """Newton correction below ``utol`` relative to the state (the state's error after applying it)."""
+        return float(np.abs(dU).max()) <= self.settings.utol * float(np.abs(U).max()) + 1e-300
+
+    def arc_corrector(self, U, lam, dU_p, dlam_p):
+        """Riks normal-plane corrector: iterate on (U, lam) keeping the correction normal to the predictor."""
+        s = self.settings
+        for it in range(s.max_iter + 1):
+            R, fint = self.residual(U, lam)
+            if not np.all(np.isfinite(R)):
+                raise _Failed("non-finite residual")
+            ok, res = self.converged(R, lam, fint)
+            if ok and it > 0:
+                return U, lam, it, res
+            if it == s.max_iter or res > 1e6:
+                raise _Failed(f"residual {res:.3g} after {it} iterations")
+            _, ab = self.model._assemble(U)
+            try:
+                fac = self.cons.factorise(ab)
+            except np.linalg.LinAlgError as exc:
+                raise _Failed(str(exc)) from exc
+            rhs = np.column_stack([-R, np.where(self.cons.free, self.F, 0.0)])
+            sol = fac.solve(rhs)
+            dR, dT = sol[:, 0], sol[:, 1]
+            den = dU_p @ dT
+            if den == 0.0:
+                raise _Failed("arc-length constraint degenerate")
+            dl = -(dU_p @ dR) / den
+            U = U + dR + dl * dT
+            lam = lam + dl
+            if it > 0 and self.small(dR + dl * dT, U) and abs(dl) <= self.settings.utol * abs(lam) and res < 1e-6:
+                return U, lam, it + 1, res
+        raise _Failed("unreachable")
+
+
+def _record(result: PathResult, U, lam, dv, fac, it, res, inc, method):
+    k = len(result.log)
+    result.U.append(U)
+    result.lam.append(lam)
+    result.dU_dlam.append(dv)
+    result.log.append(StepRecord(k, float(lam), int(it), float(res), int(fac.det_sign), float(inc), method))
+    if k >= 1 and result.log[k - 1].det_sign != fac.det_sign:
+        result.events.append(_classify(result, k))
+
+
+def _classify(result: PathResult, k: int) -> Event:
+    """Limit point if dU/dlam flipped its orientation along the path (dlam/ds = 0), else bifurcation."""
+    dU = result.U[k] - result.U[k - 1]
+    lam0, lam1 = result.lam[k - 1], result.lam[k]
+    if (result.dU_dlam[k - 1] @ dU) * (result.dU_dlam[k] @ dU) < 0:
+        # parabola through the last three states in path coordinate, its extremum is the limit load
+        est = max(lam0, lam1, key=abs)
+        if k >= 2:
+            sp = np.array([0.0, np.linalg.norm(result.U[k - 1] - result.U[k - 2]), 0.0])
+            sp[2] = sp[1] + np.linalg.norm(dU)
+            c = np.polyfit(sp, result.lam[k - 2:k + 1], 2)
+            if c[0] != 0.0:
+                x = -c[1] / (2 * c[0])
+                if sp[0] <= x <= sp[2]:
+                    est = float(np.polyval(c, x))
+        return Event("limit point", float(est), (float(lam0), float(lam1)), k)
+    return Event("bifurcation", float(0.5 * (lam0 + lam1)), (float(lam0), float(lam1)), k)
+
+
+def follow(problem: Problem, lam_end: float | None = 1.0, steps: int = 1, method: str = "auto",
+           max_steps: int = 2000, stop=None, arc_length: float | None = None, U0=None) -> PathResult:
+    """Follow the equilibrium path from the unloaded state.
+
+    Parameters
+    ----------
+    problem : Problem
+    lam_end : float or None
+        Load factor to reach (the last state is exactly there); ``None``: run until ``stop`` or ``max_steps``.
+    steps : int
+        Initial number of load steps to ``lam_end`` (the step adapts; it never grows past lam_end/steps).
+    method : {"auto", "load", "arc"}
+        "load": load control only; "arc": Riks arc-length; "auto": load control, switching to arc-length
+        from the last converged state when a load step cannot converge (a limit point).
+    stop : callable (lam, U) -> bool, optional
+        Ends the path (arc-length) after the state where it returns True.
+    arc_length : float or None
+        Initial arc length (internal units) for the arc-length method; default from the first load step.
+    """
+    if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 1:
+        raise ValueError(f"steps = {steps!r}: must be an integer >= 1")
+    if method not in ("auto", "load", "arc"):
+        raise ValueError(f"method = {method!r}: must be 'auto', 'load' or 'arc'")
+    if lam_end is None and method != "arc":
+        raise ValueError("lam_end = None needs method = 'arc'")
+    m = problem.model
+    result = PathResult()
+    U = np.zeros(m.n) if U0 is None else U0.copy()
+    fac, v, _ = problem.tangent(U)
+    _record(result, U, 0.0, v, fac, 0, 0.0, 0.0, "load")
+    if method in ("load", "auto"):
+        ok = _follow_load(problem, result, lam_end, steps)
+        if ok or method == "load":
+            return result
+        result.notes.append(
+            f"load control stopped at load factor {result.lam[-1]:.6g} (limit point?); continued by arc-length"
+        )
+    dl0 = arc_length
+    if dl0 is None:
+        target = 1.0 if lam_end is None else lam_end
+        dl0 = abs(target / steps) * float(np.linalg.norm(result.dU_dlam[-1]))
+    _follow_arc(problem, result, lam_end, dl0, max_steps, stop)
+    return result
+
+
+def _follow_load(problem: Problem, result: PathResult, lam_end: float, steps: int) -> bool:
+    s = problem.settings
+    dmax = (lam_end - result.lam[-1]) / steps
+    if dmax == 0.0:
+        return True
+    dlam = dmax
+    free = problem.cons.free
+    while True:
+        lam, U, v = result.lam[-1], result.U[-1], result.dU_dlam[-1]
+        if abs(lam - lam_end) <= 1e-14 * max(1.0, abs(lam_end)):
+            return True
+        if abs(dlam) > abs(lam_end - lam):
+            dlam = lam_end - lam
+        Up = U + dlam * v
+        Up[~free] = (lam + dlam) * problem.g_fixed[~free]
+        try:
+            Un, it, res = problem.newton(Up, lam + dlam)
+            fac, vn, _ = problem.tangent(Un)
+        except (_Failed, np.linalg.LinAlgError):
+            dlam *= 0.5
+            if abs(dlam) < s.min_step * abs(dmax):
+                return False
+            continue
+        lam_new = lam + dlam if abs(lam + dlam - lam_end) > 1e-14 * max(1, abs(lam_end)) else lam_end
+        _record(result, Un, lam_new, vn, fac, it, res, dlam, "load")
+        if it <= 4:
+            dlam = math.copysign(min(abs(dlam) * s.grow, abs(dmax)), dmax)
+        if len(result.log) > 100000:
+            raise ConvergenceError("too many load steps", lam)
+
+
+def _follow_arc(problem, result, lam_end, dl0, max_steps, stop):
+    s = problem.settings
+    dl, dl_max = dl0, 4.0 * dl0
+    free = problem.cons.free
+    direction = 1.0
+    prev_dU, prev_dlam = None, None
+    while len(result.log) < max_steps:
+        lam, U, v = result.lam[-1], result.U[-1], result.dU_dlam[-1]
+        # predictor along the tangent, oriented like the previous increment (Crisfield 1981)
+        nv = float(np.linalg.norm(v))
+        dlam_p = dl / nv
+        if prev_dU is not None:
+            direction = 1.0 if (v @ prev_dU) >= 0 else -1.0
+        dlam_p *= direction
+        dU_p = dlam_p * v
+        dU_p[~free] = 0.0
+        try:
+            Un, lamn, it, res = problem.arc_corrector(U + dU_p, lam + dlam_p, dU_p, dlam_p)
+            fac, vn, _ = problem.tangent(Un)
+        except (_Failed, np.linalg.LinAlgError):
+            dl *= 0.5
+            if dl < s.min_step * dl0:
+                raise ConvergenceError(
+                    f"arc-length step fell below {s.min_step:g} x the initial one at step {len(result.log)}", lam
+                ) from None
+            continue
+        if lam_end is not None and (lam - lam_end) * (lamn - lam_end) <= 0 and lamn != lam:
+            # crossed the target: finish with Newton at exactly lam_end from the interpolated state
+            a = (lam_end - lam) / (lamn - lam)
+            Ui = U + a * (Un - U)
+            try:
+                Uf, itf, resf = problem.newton(Ui, lam_end)
+                facf, vf, _ = problem.tangent(Uf)
+            except (_Failed, np.linalg.LinAlgError):
+                dl *= 0.5
+                continue
+            _record(result, Uf, lam_end, vf, facf, itf, resf, dl * a, "arc")
+            return
+        _record(result, Un, lamn, vn, fac, it, res, dl, "arc")
+        prev_dU, prev_dlam = Un - U, lamn - lam
+        if stop is not None and stop(lamn, Un):
+            return
+        if it <= 4:
+            dl = min(dl * s.grow, dl_max)
+        elif it > 8:
+            dl *= 0.7
+    if lam_end is not None or stop is not None:
+        raise ConvergenceError(f"path following used max_steps = {max_steps} steps", result.lam[-1])
