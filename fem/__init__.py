@@ -15,12 +15,12 @@ from .scene import contact_from_table, load_scene_tables, seta_from_table
 from .seta import Contact, Seta
 
 _LAZY = {
-    "stiffness": "fem.stiffness",
-    "Stiffness": "fem.stiffness",
-    "stiffness_path": "fem.stiffness",
-    "StiffnessPath": "fem.stiffness",
-    "solve": "fem.solve",
-    "Solution": "fem.solve",
+    "stiffness": "fem.stiffnesses",
+    "Stiffness": "fem.stiffnesses",
+    "stiffness_path": "fem.stiffnesses",
+    "StiffnessPath": "fem.stiffnesses",
+    "solve": "fem.solver",
+    "Solution": "fem.solver",
 }
 
 __all__ = [

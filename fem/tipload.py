@@ -1,0 +1,67 @@
+"""Chord-frame tip loads and tip kinematics of a root-clamped seta (MODEL.md sign conventions).
+
+Chord frame: ``e_c = (cos theta0, -sin theta0)`` points from root to tip (tension ``T > 0`` stretches the
+chord), ``e_p = (-sin theta0, -cos theta0)`` is the tip force ``P > 0`` that raises the seta (increases the
+chord angle theta), and the seta-positive moment ``M > 0`` is clockwise (it also raises a straight seta).
+The model's rotation ``phi`` is counter-clockwise, so the seta-sense tip rotation is ``-phi``.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .beam import BeamModel, chord_angle_of
+from .reference import chord_frame
+
+#: default elements per order: about 1e-8 relative on the tapered default seta's stiffnesses (P1: ~3e-7)
+DEFAULT_ELEMENTS = {1: 1000, 2: 128, 3: 24, 4: 12}
+
+
+def default_elements(order: int) -> int:
+    return DEFAULT_ELEMENTS.get(order, 8)
+
+
+def make_model(seta, order: int = 2, n_elements: int | None = None) -> BeamModel:
+    return BeamModel(seta, order=order, n_elements=default_elements(order) if n_elements is None else n_elements)
+
+
+def tip_load_vector(model: BeamModel, seta, tension: float, shear: float, moment: float) -> np.ndarray:
+    """Global load vector (internal units) of dead chord-frame tip loads ``T, P`` (N) and ``M`` (N m, clockwise)."""
+    e_c, e_p = chord_frame(seta)
+    F = (tension * e_c + shear * e_p) / model.F0
+    f = np.zeros(model.n)
+    d = model.vertex_dofs(seta.length)
+    f[d[0]], f[d[1]], f[d[2]] = F[0], F[1], -moment / model.M0
+    return f
+
+
+def root_dofs(model: BeamModel, seta) -> np.ndarray:
+    return model.vertex_dofs(0.0)
+
+
+def tip_kinematics(model: BeamModel, seta, U: np.ndarray) -> dict:
+    """Tip displacement (2,) m, seta-sense tip rotation (rad), chord angle (rad) and chord length (m)."""
+    d = model.vertex_dofs(seta.length)
+    L = model.L
+    u = np.array([U[d[0]], U[d[1]]]) * L
+    r0 = seta.position(np.array([0.0, seta.length]))
+    root, tip = r0[:, 0], r0[:, 1] + u
+    return {
+        "tip_displacement": u,
+        "tip_rotation": -float(U[d[2]]),
+        "chord_angle": chord_angle_of(root, tip),
+        "chord_length": float(np.linalg.norm(root - tip)),
+    }
+
+
+def band_row_dot(model: BeamModel, ab: np.ndarray, i: int, x: np.ndarray) -> float:
+    """Row ``i`` of the (unconstrained) banded matrix times ``x``."""
+    kl, ku, n = model.kl, model.ku, model.n
+    j = np.arange(max(0, i - kl), min(n, i + ku + 1))
+    return float(ab[kl + ku + i - j, j] @ x[j])
+
+
+def wrap_angle(a: float) -> float:
+    """Angle in (-pi, pi]."""
+    return math.atan2(math.sin(a), math.cos(a))
