@@ -1,0 +1,324 @@
+"""Equilibrium of a one-degree-of-freedom seta on the branch reached from zero load.
+
+The flexible models reduce to one scalar equation in the chord rotation ``x = dtheta``
+(MODEL.md, "Sign of the bending"):
+
+    R(x; s) = g(x) - (1 + eps) s h(theta),   theta = theta0 + x,   eps = s p(theta) / k_t,
+
+with ``h = f_n cos theta - f_t sin theta``, ``p = f_t cos theta + f_n sin theta`` and ``g`` the spring law,
+for proportional loading ``s (f_t, f_n)``, ``0 <= s <= 1``. Quasi-statically the rotation moves from
+``x = 0`` toward the side where the load pushes it and stops at the first root of ``R(.; s)``; the state at
+``s = 1`` is therefore the **first root of R(.; 1) in the direction of motion**, whatever folds the path had
+(a fold makes the first root jump, which is the snap). The solver
+
+1. certifies, where it can, that ``R`` is strictly increasing along the whole interval
+   (``g' + min(0, p) - |f|^2 / k_t > 0``, a bound valid for every ``s <= 1``): then the root is unique,
+   no fold is possible, and a bracketed Newton iteration finds it;
+2. elsewhere marches in ``x`` with step ``step`` (default 0.01 rad) to bracket the first root, and watches
+   the load factor ``q(x)`` at which ``x`` is an equilibrium: where ``q`` falls after rising, the path folds
+   (a snap at load factor ``s_f``, from the fold to the first later ``x`` with ``q(x) = s_f``).
+   Folds narrower than ``step`` can go unseen; the final state is exact regardless.
+
+A chord angle outside ``(0, pi)`` means the seta lies flat on the surface or folds over: such loads
+have no admissible equilibrium and are flagged, not solved.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import ReducedModelError
+from .mechanics import axial_load
+
+#: absolute tolerance of the chord rotation at a root, rad
+XTOL = 1e-13
+
+
+@dataclass(frozen=True)
+class BranchState:
+    """Chord rotation on the branch from zero (flat arrays, one entry per load).
+
+    Attributes
+    ----------
+    dtheta : chord rotation, rad (NaN where not admissible)
+    admissible : an equilibrium with ``0 < theta < pi`` exists on the branch
+    tangent : ``dR/dx`` at the state; positive means stable
+    snapped : the path from zero folded before reaching the load
+    snap_load : load factor ``s`` at the first fold (NaN if none)
+    snap_from, snap_to : chord rotation just before and just after the first snap (NaN if none)
+    """
+
+    dtheta: np.ndarray
+    admissible: np.ndarray
+    tangent: np.ndarray
+    snapped: np.ndarray
+    snap_load: np.ndarray
+    snap_from: np.ndarray
+    snap_to: np.ndarray
+
+
+def residual(x, f_t, f_n, theta0, k_t, spring, s=1.0):
+    """``R(x; s)`` and ``dR/dx`` (see the module docstring)."""
+    theta = theta0 + x
+    c, sn = np.cos(theta), np.sin(theta)
+    p = s * (f_t * c + f_n * sn)
+    h = s * (f_n * c - f_t * sn)
+    eps = p / k_t
+    r = spring.moment(x) - (1.0 + eps) * h
+    dr = spring.tangent(x) + (1.0 + eps) * p - h * h / k_t
+    return r, dr
+
+
+def load_factor(x, f_t, f_n, theta0, k_t, spring):
+    """Load factor ``s >= 0`` at which rotation ``x`` is an equilibrium of radial loading; NaN if none."""
+    theta = theta0 + x
+    h = f_n * np.cos(theta) - f_t * np.sin(theta)
+    p = axial_load(f_t, f_n, theta)
+    g = spring.moment(x)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        disc = h * h + 4.0 * h * p * g / k_t
+        s = 2.0 * g / (h + np.sign(h) * np.sqrt(disc))
+    return np.where((disc >= 0) & (s >= 0), s, np.nan)
+
+
+def _min_cos(a, b):
+    """Minimum of ``cos`` over ``[a, b]`` (arrays, ``a <= b``)."""
+    k = np.ceil((a - np.pi) / (2 * np.pi))
+    contains_pi = np.pi + 2 * np.pi * k <= b
+    return np.where(contains_pi, -1.0, np.minimum(np.cos(a), np.cos(b)))
+
+
+def certified(lo, hi, f_t, f_n, theta0, k_t, spring):
+    """True where ``R(.; s)`` is strictly increasing on ``[lo, hi]`` for every ``s`` in ``[0, 1]``.
+
+    With ``alpha = theta - atan2(f_n, f_t)``, ``dR/dx = g' + s |f| cos(alpha) + s^2 |f|^2 cos(2 alpha) / k_t``,
+    bounded below by ``min g' + min(0, |f| min cos alpha) + min(0, |f|^2 min cos 2 alpha / k_t)``.
+    """
+    f = np.hypot(f_t, f_n)
+    a0 = theta0 + lo - np.arctan2(f_n, f_t)
+    a1 = theta0 + hi - np.arctan2(f_n, f_t)
+    bound = (spring.tangent_min(lo, hi) + np.minimum(0.0, f * _min_cos(a0, a1))
+             + np.minimum(0.0, f * f / k_t * _min_cos(2 * a0, 2 * a1)))
+    return bound > 0
+
+
+def sampled_first_root(x, f_t, f_n, theta0, k_t, spring, n=64):
+    """True where, on ``n`` samples of ``(0, x)``, ``R(.; 1)`` keeps the sign it has at 0 and the load
+    factor ``q`` rises monotonically: ``x`` is then the first root and the path to it has no fold
+    (to the resolution ``|x| / n``)."""
+    t = np.linspace(0.0, 1.0, n + 1)[1:-1]
+    xs = x[:, None] * t[None, :]
+    ft, fn = f_t[:, None], f_n[:, None]
+    r, _ = residual(xs, ft, fn, theta0, k_t, spring)
+    r0, _ = residual(np.zeros_like(x), f_t, f_n, theta0, k_t, spring)
+    q = load_factor(xs, ft, fn, theta0, k_t, spring)
+    same = np.all(np.sign(r) == np.sign(r0)[:, None], axis=1)
+    rising = np.all(np.diff(q, axis=1) > 0, axis=1) & np.all(np.isfinite(q), axis=1)
+    return same & rising
+
+
+def bracketed_root(fun, a, b, ra, max_iter=200):
+    """Newton with bisection safeguard for roots of ``fun`` bracketed by ``[a, b]`` (any order).
+
+    ``fun(x, idx)`` returns ``(R, dR)`` for the entries ``idx``; ``ra`` is ``R(a)``. Raises
+    :class:`ReducedModelError` if the bracket does not close (it always does unless ``fun`` is not
+    continuous).
+    """
+    a = np.array(a, dtype=float)
+    b = np.array(b, dtype=float)
+    sa = np.sign(ra)
+    x = 0.5 * (a + b)
+    out = x.copy()
+    act = np.arange(x.size)
+    for _ in range(max_iter):
+        r, dr = fun(x[act], act)
+        same = np.sign(r) == sa[act]
+        a[act] = np.where(same, x[act], a[act])
+        b[act] = np.where(same, b[act], x[act])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xn = x[act] - r / dr
+        lo = np.minimum(a[act], b[act])
+        hi = np.maximum(a[act], b[act])
+        bad = ~((xn > lo) & (xn < hi))
+        xn = np.where(bad, 0.5 * (lo + hi), xn)
+        xn = np.where(r == 0, x[act], xn)  # an exact root stays put
+        step = np.abs(xn - x[act])
+        x[act] = xn
+        done = (step < XTOL) | (hi - lo < XTOL)
+        out[act[done]] = x[act[done]]
+        act = act[~done]
+        if act.size == 0:
+            return out
+    raise ReducedModelError(
+        f"root refinement did not reach |d dtheta| < {XTOL} in {max_iter} iterations for "
+        f"{act.size} load(s); first unconverged dtheta = {x[act[0]]!r}"
+    )
+
+
+def radial_branch(spring, theta0: float, f_t, f_n, k_t: float, step: float = 0.01) -> BranchState:
+    """Solve every load of the flat arrays ``f_t, f_n`` on its branch from zero (module docstring)."""
+    f_t = np.asarray(f_t, dtype=float).ravel()
+    f_n = np.asarray(f_n, dtype=float).ravel()
+    n = f_t.size
+    x_lo, x_hi = -theta0, math.pi - theta0
+    r0, _ = residual(np.zeros(n), f_t, f_n, theta0, k_t, spring)
+    d = np.where(r0 < 0, 1.0, -1.0)
+    dtheta = np.full(n, np.nan)
+    dtheta[r0 == 0] = 0.0
+    snapped = np.zeros(n, dtype=bool)
+    snap_load = np.full(n, np.nan)
+    snap_from = np.full(n, np.nan)
+    snap_to = np.full(n, np.nan)
+    # the end of the bracket [0, d B]: |g(x)| <= |M_F| <= (1 + |f|/k_t) |f|
+    fmag = np.hypot(f_t, f_n)
+    bound = spring.rotation_bound((1.0 + fmag / k_t) * fmag)
+    edge = np.where(d > 0, x_hi, x_lo) * (1.0 - 1e-12)
+    xb = np.where(np.abs(d * bound) < np.abs(edge), d * bound, edge)
+    rb, _ = residual(xb, f_t, f_n, theta0, k_t, spring)
+    # 1. any root in [0, xb] by bracketed Newton
+    a = np.zeros(n)
+    b = np.where((r0 != 0) & (np.sign(rb) != np.sign(r0)), xb, np.nan)
+    first = np.flatnonzero(np.isfinite(b))
+    _solve_brackets(first, a, b, dtheta, spring, theta0, f_t, f_n, k_t)
+    # 2. is it the first root, with no fold on the way? certificate, then samples
+    x = dtheta[first]
+    ok = certified(np.minimum(0, x), np.maximum(0, x), f_t[first], f_n[first], theta0, k_t, spring)
+    doubt = first[~ok]
+    if doubt.size:
+        ok2 = sampled_first_root(dtheta[doubt], f_t[doubt], f_n[doubt], theta0, k_t, spring)
+        doubt = doubt[~ok2]
+    # 3. march where the bracket failed or the root is in doubt
+    marched = np.union1d(np.flatnonzero((r0 != 0) & ~np.isfinite(b)), doubt)
+    if marched.size:
+        dtheta[marched] = np.nan
+        a[marched] = 0.0
+        b[marched] = np.nan
+        _march(marched, a, b, d, spring, theta0, f_t, f_n, k_t, step, (x_lo, x_hi),
+               snapped, snap_load, snap_from, snap_to)
+        _solve_brackets(marched[np.isfinite(b[marched])], a, b, dtheta, spring, theta0, f_t, f_n, k_t)
+    _, tangent = residual(np.nan_to_num(dtheta), f_t, f_n, theta0, k_t, spring)
+    admissible = np.isfinite(dtheta)
+    return BranchState(dtheta, admissible, np.where(admissible, tangent, np.nan), snapped,
+                       snap_load, snap_from, snap_to)
+
+
+def _solve_brackets(idx, a, b, out, spring, theta0, f_t, f_n, k_t):
+    """Refine the brackets ``[a, b]`` of the entries ``idx`` into ``out`` (in place)."""
+    if idx.size == 0:
+        return
+    ra, _ = residual(a[idx], f_t[idx], f_n[idx], theta0, k_t, spring)
+
+    def fun(x, sub):
+        j = idx[sub]
+        return residual(x, f_t[j], f_n[j], theta0, k_t, spring)
+
+    out[idx] = bracketed_root(fun, a[idx], b[idx], ra)
+
+
+def _march(idx, a, b, d, spring, theta0, f_t, f_n, k_t, step, x_range,
+           snapped, snap_load, snap_from, snap_to):
+    """Bracket the first root for the entries ``idx`` by marching; record the first fold (in place).
+
+    The step adapts: a stride over which ``R`` is certified increasing (no fold, at most one root) is
+    taken whole and doubled next time; a stride that fails the certificate is halved down to ``step``,
+    and strides of ``step`` are then taken with the fold watch on ``q``.
+    """
+    x_lo, x_hi = x_range
+    lo_edge, hi_edge = x_lo * (1 - 1e-12), x_hi * (1 - 1e-12)
+    ft, fn, dd = f_t[idx], f_n[idx], d[idx]
+    m = idx.size
+    r_prev, _ = residual(np.zeros(m), ft, fn, theta0, k_t, spring)
+    x_prev = np.zeros(m)
+    stride = np.full(m, 0.25)
+    qmax = np.zeros(m)
+    x_at_max = np.zeros(m)
+    folded = np.zeros(m, dtype=bool)
+    landed = np.zeros(m, dtype=bool)
+    act = np.arange(m)
+    max_iter = 64 * int(math.ceil((x_hi - x_lo) / step))
+    for _ in range(max_iter):
+        xp = x_prev[act]
+        x = np.clip(xp + dd[act] * stride[act], lo_edge, hi_edge)
+        ok = certified(np.minimum(xp, x), np.maximum(xp, x), ft[act], fn[act], theta0, k_t, spring)
+        retry = ~ok & (stride[act] > step)
+        stride[act[retry]] *= 0.5
+        go = ~retry
+        act_go = act[go]
+        xp, x = xp[go], x[go]
+        out = (x == lo_edge) | (x == hi_edge)
+        r, _ = residual(x, ft[act_go], fn[act_go], theta0, k_t, spring)
+        q = np.nan_to_num(load_factor(x, ft[act_go], fn[act_go], theta0, k_t, spring), nan=-np.inf)
+        # first fold: q falls below its running maximum while that maximum is < 1
+        crossed = np.sign(r) != np.sign(r_prev[act_go])
+        newfold = ~folded[act_go] & ~crossed & (q < qmax[act_go]) & (qmax[act_go] < 1.0)
+        if newfold.any():
+            k = act_go[newfold]
+            folded[k] = True
+            snap_load[idx[k]] = qmax[k]
+            snap_from[idx[k]] = x_at_max[k]
+        # the state after the first snap: q climbs back to the fold's load factor
+        back = folded[act_go] & ~landed[act_go] & (q >= snap_load[idx[act_go]])
+        if back.any():
+            k = act_go[back]
+            landed[k] = True
+            snap_to[idx[k]] = _refine_level(xp[back], x[back], snap_load[idx[k]], ft[k], fn[k],
+                                             theta0, k_t, spring)
+        rise = q > qmax[act_go]
+        qmax[act_go] = np.where(rise, q, qmax[act_go])
+        x_at_max[act_go] = np.where(rise, x, x_at_max[act_go])
+        k = act_go[crossed]
+        a[idx[k]] = xp[crossed]
+        b[idx[k]] = x[crossed]
+        r_prev[act_go] = r
+        x_prev[act_go] = x
+        grow = ok[go]
+        stride[act_go[grow]] = np.minimum(2.0 * stride[act_go[grow]], 1.0)
+        finished = np.zeros(m, dtype=bool)
+        finished[act_go[crossed | out]] = True
+        act = act[~finished[act]]
+        if act.size == 0:
+            break
+    else:
+        raise ReducedModelError(f"march did not bracket {act.size} load(s) in {max_iter} strides")
+    snapped[idx] = folded & np.isfinite(b[idx])
+    lost = ~np.isfinite(b[idx])
+    snap_load[idx[lost]] = np.nan
+
+
+def _refine_level(x0, x1, level, ft, fn, theta0, k_t, spring, n_iter=60):
+    """Bisection for ``q(x) = level`` in ``[x0, x1]`` with ``q(x0) < level <= q(x1)``."""
+    for _ in range(n_iter):
+        xm = 0.5 * (x0 + x1)
+        qm = np.nan_to_num(load_factor(xm, ft, fn, theta0, k_t, spring), nan=-np.inf)
+        below = qm < level
+        x0 = np.where(below, xm, x0)
+        x1 = np.where(below, x1, xm)
+    return 0.5 * (x0 + x1)
+
+
+def first_root_from(spring, theta0: float, f_t: float, f_n: float, k_t: float, x0: float,
+                    step: float = 0.01) -> float:
+    """First root of ``R(.; 1)`` met moving from ``x0`` in the direction the residual pushes (scalar):
+    the quasi-static state after a load increment from an equilibrium at ``x0``. NaN if the chord angle
+    leaves ``(0, pi)`` first."""
+    x_lo, x_hi = -theta0 * (1 - 1e-12), (math.pi - theta0) * (1 - 1e-12)
+    r0, _ = residual(x0, f_t, f_n, theta0, k_t, spring)
+    if r0 == 0:
+        return float(x0)
+    d = 1.0 if r0 < 0 else -1.0
+    x, r, stride = float(x0), float(r0), 0.05
+    while True:
+        x1 = min(max(x + d * stride, x_lo), x_hi)
+        if stride > step and not certified(min(x, x1), max(x, x1), f_t, f_n, theta0, k_t, spring):
+            stride *= 0.5
+            continue
+        r1, _ = residual(x1, f_t, f_n, theta0, k_t, spring)
+        if np.sign(r1) != np.sign(r):
+            def fun(xx, idx):
+                return residual(xx, f_t, f_n, theta0, k_t, spring)
+            return float(bracketed_root(fun, np.array([x]), np.array([x1]), np.array([r]))[0])
+        if x1 in (x_lo, x_hi):
+            return math.nan
+        x, r, stride = x1, float(r1), min(2.0 * stride, 0.5)

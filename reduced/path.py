@@ -1,0 +1,150 @@
+"""Quasi-static load paths: the state followed along a polyline in ``(f_t, f_n)`` from zero load, the
+work the loads do, the energy stored at the end and where the pad lets go (thesis Fig. 3.7, Cases 1-3)."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _validate
+from .branch import first_root_from, residual
+
+#: a rotation jump between path samples larger than this (rad), not explained by the tangent, is a snap
+_SNAP_JUMP = 0.02
+
+
+@dataclass(frozen=True)
+class LoadPath:
+    """The state along a sampled load path.
+
+    Attributes
+    ----------
+    f_t, f_n : (m,) loads at the samples; the path starts at zero load
+    t : (m,) path parameter: vertex ``i`` of the polyline is at ``t = i``
+    dtheta, eps, m_c, energy, u_t, u_n, stuck : (m,) the state at each sample (see ``Equilibrium``)
+    work : (m,) work ``int f_t du_t + f_n du_n`` done by the loads from zero up to each sample (trapezoidal)
+    detach_t : path parameter where the pad first lets go (``f_n + 6 lam |m_c| = 1``, located by bisection
+        to 1e-10 in ``t``); NaN if it stays stuck
+    detach_load : ``(f_t, f_n)`` at that point (NaN pair if none)
+    snaps : tuple of ``(t, dtheta_before, dtheta_after)`` for each snap between samples
+    """
+
+    f_t: np.ndarray
+    f_n: np.ndarray
+    t: np.ndarray
+    dtheta: np.ndarray
+    eps: np.ndarray
+    m_c: np.ndarray
+    energy: np.ndarray
+    u_t: np.ndarray
+    u_n: np.ndarray
+    stuck: np.ndarray
+    work: np.ndarray
+    detach_t: float
+    detach_load: tuple
+    snaps: tuple
+
+    @property
+    def final_energy(self) -> float:
+        """Energy stored at the end of the path."""
+        return float(self.energy[-1])
+
+    @property
+    def total_work(self) -> float:
+        """Work done by the loads over the whole path."""
+        return float(self.work[-1])
+
+
+def _vertices(points) -> np.ndarray:
+    p = np.asarray(points, dtype=float)
+    if p.ndim != 2 or p.shape[1] != 2 or p.shape[0] < 1:
+        raise ValueError(f"points has shape {p.shape}, but a load path is an (m, 2) array of (f_t, f_n) vertices")
+    if not np.all(np.isfinite(p)):
+        raise ValueError("points contains NaN or inf, but load path vertices must be finite")
+    if not np.allclose(p[0], 0.0):
+        p = np.vstack([[0.0, 0.0], p])
+    return p
+
+
+def follow(model, points, n: int = 200) -> LoadPath:
+    """Follow ``model`` along the polyline through ``points`` (``(m, 2)`` of ``(f_t, f_n)``), starting at
+    zero load (prepended if the first vertex is not the origin), with ``n`` samples per segment.
+
+    The state is continued from sample to sample (the first equilibrium met from the previous state),
+    so a nonlinear spring follows its branch through the path and a fold shows up as a snap in ``snaps``.
+    """
+    n = _validate.count("n", n, 1)
+    verts = _vertices(points)
+    t = np.concatenate([np.linspace(i, i + 1, n + 1)[:-1] for i in range(len(verts) - 1)] + [[len(verts) - 1.0]])
+    loads = _at(verts, t)
+    rigid = math.isinf(model.stiffness)
+    x = np.zeros(t.size)
+    snaps = []
+    for k in range(1, t.size):
+        if rigid:
+            break
+        x[k] = _step(model, x[k - 1], loads[k - 1], loads[k])
+        if not math.isfinite(x[k]):
+            raise ValueError(
+                f"the load path leaves the admissible chord angles (0, pi) near t = {t[k]:.6g}, "
+                f"(f_t, f_n) = ({loads[k, 0]:.6g}, {loads[k, 1]:.6g}): the seta would lie flat or fold over"
+            )
+        if _is_snap(model, x[k - 1], x[k], loads[k - 1], loads[k]):
+            snaps.append((float(t[k]), float(x[k - 1]), float(x[k])))
+    state = model._state(loads[:, 0], loads[:, 1], x, np.ones_like(x), np.zeros(x.size, bool),
+                         *(np.full(x.size, np.nan),) * 3) if not rigid else model.equilibrium(loads[:, 0], loads[:, 1])
+    du_t, du_n = np.diff(state.u_t), np.diff(state.u_n)
+    fm = 0.5 * (loads[1:] + loads[:-1])
+    work = np.concatenate([[0.0], np.cumsum(fm[:, 0] * du_t + fm[:, 1] * du_n)])
+    detach_t, detach_load = _detachment(model, verts, t, loads, x, state.stuck)
+    return LoadPath(loads[:, 0], loads[:, 1], t, state.dtheta, state.eps, state.m_c, state.energy, state.u_t,
+                    state.u_n, state.stuck, work, detach_t, detach_load, tuple(snaps))
+
+
+def _at(verts, t):
+    """Loads at path parameters ``t`` on the polyline."""
+    i = np.minimum(np.floor(t).astype(int), len(verts) - 2)
+    w = (t - i)[:, None]
+    return (1 - w) * verts[i] + w * verts[i + 1]
+
+
+def _step(model, x_prev, load_prev, load):
+    return first_root_from(model._spring, model.theta0, load[0], load[1], model._k_t, x_prev)
+
+
+def _is_snap(model, x0, x1, l0, l1):
+    """A jump the tangent does not predict: the previous branch ended between the two samples."""
+    if abs(x1 - x0) < _SNAP_JUMP:
+        return False
+    spring, th, kt = model._spring, model.theta0, model._k_t
+    r, dr = residual(x0, l1[0], l1[1], th, kt, spring)
+    predicted = -r / dr if dr > 0 else math.inf
+    return abs((x1 - x0) - predicted) > 0.5 * abs(x1 - x0)
+
+
+def _detachment(model, verts, t, loads, x, stuck):
+    """First loss of contact along the path, refined by bisection in ``t`` on the continued state."""
+    lost = np.flatnonzero(~stuck)
+    if lost.size == 0:
+        return math.nan, (math.nan, math.nan)
+    k = int(lost[0])
+    if k == 0:
+        return 0.0, (0.0, 0.0)
+    a, b = t[k - 1], t[k]
+    xa = x[k - 1]
+    rigid = math.isinf(model.stiffness)
+    for _ in range(60):
+        m = 0.5 * (a + b)
+        load = _at(verts, np.array([m]))[0]
+        xm = 0.0 if rigid else _step(model, xa, None, load)
+        e = model._state(np.array([load[0]]), np.array([load[1]]), np.array([xm]), np.ones(1), np.zeros(1, bool),
+                         *(np.full(1, np.nan),) * 3) if not rigid else model.equilibrium(load[0], load[1])
+        if bool(np.asarray(e.stuck).ravel()[0]):
+            a, xa = m, xm
+        else:
+            b = m
+        if b - a < 1e-10:
+            break
+    load = _at(verts, np.array([0.5 * (a + b)]))[0]
+    return float(0.5 * (a + b)), (float(load[0]), float(load[1]))

@@ -1,0 +1,227 @@
+"""Adhesion regions: the loads ``(f_t, f_n)`` that keep the pad stuck (thesis Fig. 3.2, 3.4, 3.6).
+
+How the boundary is obtained
+----------------------------
+At a normal load ``f_n < 1`` the pad carries at most ``|m_c| = m* = (1 - f_n) / (6 lam)`` (Eq. 3).
+
+* **Linear springs** (rigid, single linear spring, two springs): the boundary has ``m_c = +-m*``; the
+  rotation follows explicitly, ``dtheta = m_c / (share K)``, and the tangential load from the moment balance
+  ``(1 + eps)(f_n cos theta - f_t sin theta) = K dtheta`` — linear in ``f_t`` for ``k_t = inf``, a quadratic with
+  extension (Eq. 9-10). No root-finding. Each boundary point is then certified to be the state reached from
+  zero (:func:`reduced.branch.certified`; the rare uncertified ones are re-solved on the branch and dropped
+  if they differ). ``m_c`` falls monotonically with ``f_t`` on a stable branch, so the stuck loads at each
+  ``f_n`` are the interval between the two points.
+* **Nonlinear spring** (Eq. 5): the candidates are the real roots of the cubic ``g(dtheta) = +-m*`` (each a
+  closed-form load) together with the loads where radial loading ends exactly at a fold (the fold locus
+  ``f_t = -sin(theta) g - cos(theta) g'``, ``f_n = cos(theta) g - sin(theta) g'``, solved for ``dtheta`` at each
+  ``f_n`` by bracketing and bisection). Between consecutive candidates the stuck state is constant; it is
+  evaluated on the branch from zero, so a region that a snap cuts into several intervals is reported as such.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+from . import _validate
+from .branch import certified, radial_branch
+from .mechanics import moment_limit
+
+_LINEAR_METHOD = ("closed form: m_c = +-(1 - f_n)/(6 lam) gives dtheta explicitly, f_t from the {kind} "
+                  "moment balance; every point certified on the branch from zero load")
+_CUBIC_METHOD = ("cubic roots of g(dtheta) = +-(1 - f_n)/(6 lam) and the fold locus, each verified on the "
+                 "branch from zero load; stuck intervals between them evaluated on that branch")
+
+
+@dataclass(frozen=True)
+class AdhesionRegion:
+    """The stuck set, sampled at normal loads ``f_n`` (ascending, from ``f_n_min`` to 1).
+
+    Attributes
+    ----------
+    f_n : (n,) normal loads; ``f_n = 0`` is always a sample when ``f_n_min < 0``
+    f_t_min, f_t_max : (n,) the interval of stuck tangential loads at each ``f_n`` (NaN where no load sticks);
+        for a region with holes, the envelope of the intervals in ``intervals``
+    dtheta_min, dtheta_max : (n,) chord rotation at those boundary points, rad
+    intervals : per ``f_n``, the tuple of stuck ``(f_t_lo, f_t_hi)`` intervals
+    method : how the boundary was obtained
+    model : the seta model
+    """
+
+    f_n: np.ndarray
+    f_t_min: np.ndarray
+    f_t_max: np.ndarray
+    dtheta_min: np.ndarray
+    dtheta_max: np.ndarray
+    method: str
+    model: object = field(repr=False)
+    intervals: tuple = field(default=(), repr=False)
+
+    @cached_property
+    def area(self) -> float:
+        """Area of the sampled region (trapezoidal rule in ``f_n``; NaN widths count as 0)."""
+        if self.intervals:
+            width = np.array([sum(hi - lo for lo, hi in iv) for iv in self.intervals])
+        else:
+            width = np.nan_to_num(self.f_t_max - self.f_t_min)
+        return float(np.trapezoid(width, self.f_n))
+
+    @cached_property
+    def _robust(self):
+        from .robustness import largest_inscribed_circle
+
+        keep = (self.f_n >= 0) & np.isfinite(self.f_t_min) & np.isfinite(self.f_t_max)
+        return largest_inscribed_circle(self.f_n[keep], self.f_t_min[keep], self.f_t_max[keep])
+
+    @property
+    def robustness(self) -> float:
+        """Radius of the largest circle inside the region's ``f_n >= 0`` part (Fig. 3.2b); computed on
+        first access."""
+        return self._robust[0]
+
+    @property
+    def robustness_center(self) -> tuple[float, float]:
+        """``(f_t, f_n)`` of that circle's centre."""
+        return self._robust[1]
+
+    def polygon(self) -> np.ndarray:
+        """Closed boundary polyline ``(m, 2)`` of ``(f_t, f_n)``: up the left edge, down the right."""
+        ok = np.isfinite(self.f_t_min) & np.isfinite(self.f_t_max)
+        left = np.column_stack([self.f_t_min[ok], self.f_n[ok]])
+        right = np.column_stack([self.f_t_max[ok], self.f_n[ok]])[::-1]
+        return np.vstack([left, right, left[:1]])
+
+
+def normal_load_samples(n: int, f_n_min: float) -> np.ndarray:
+    """``n`` evenly spaced normal loads from ``f_n_min`` to 1, with 0 added when it lies inside."""
+    f_n = np.linspace(f_n_min, 1.0, n)
+    if f_n_min < 0 and not np.any(f_n == 0):
+        f_n = np.sort(np.append(f_n, 0.0))
+    return f_n
+
+
+def adhesion_region(model, n: int = 400, f_n_min: float = -0.5) -> AdhesionRegion:
+    """Adhesion region of ``model`` at ``n`` normal loads from ``f_n_min`` (< 1) to 1."""
+    n = _validate.count("n", n, 3)
+    f_n_min = _validate.real("f_n_min", f_n_min)
+    if not f_n_min < 1:
+        raise ValueError(f"f_n_min = {f_n_min!r}, but it must be < 1 (no load with f_n >= 1 sticks)")
+    f_n = normal_load_samples(n, f_n_min)
+    spring = getattr(model, "_spring", None) if math.isfinite(model.stiffness) else None
+    if spring is not None and not hasattr(spring, "k"):
+        return _cubic_region(model, f_n)
+    return _linear_region(model, f_n)
+
+
+def boundary_load(f_n, dtheta, moment, theta0, k_t):
+    """Tangential load at which rotation ``dtheta`` balances ``moment`` (the spring's total ``g``) under
+    normal load ``f_n``: the root of ``(1 + (f_t c + f_n s)/k_t)(f_n c - f_t s) = moment`` continuous with
+    the inextensible ``f_t = (f_n c - moment)/s``; NaN where the quadratic has no real root."""
+    theta = theta0 + dtheta
+    c, s = np.cos(theta), np.sin(theta)
+    if math.isinf(k_t):
+        return (f_n * c - moment) / s
+    qa = -c * s / k_t
+    qb = -s * (1.0 + f_n * s / k_t) + f_n * c * c / k_t
+    qc = f_n * c * (1.0 + f_n * s / k_t) - moment
+    disc = qb * qb - 4.0 * qa * qc
+    with np.errstate(invalid="ignore"):
+        return np.where(disc >= 0, -2.0 * qc / (qb + np.copysign(np.sqrt(np.maximum(disc, 0)), qb)), np.nan)
+
+
+def _linear_region(model, f_n) -> AdhesionRegion:
+    m_star = moment_limit(f_n, model.lam)
+    k_t = model._k_t
+    sides = []
+    for sign in (1.0, -1.0):
+        m_c = np.where(m_star >= 0, sign * m_star, np.nan)
+        if math.isinf(model.stiffness):
+            dtheta = np.zeros_like(f_n)
+            moment = m_c
+        else:
+            moment = m_c / model._share
+            dtheta = moment / model.stiffness
+        f_t = boundary_load(f_n, dtheta, moment, model.theta0, k_t)
+        ok = np.isfinite(f_t) & (model.theta0 + dtheta > 0) & (model.theta0 + dtheta < math.pi)
+        if not math.isinf(model.stiffness):
+            ok = _on_branch(model, f_t, f_n, dtheta, ok)
+        sides.append((np.where(ok, f_t, np.nan), np.where(ok, dtheta, np.nan)))
+    (lo, dlo), (hi, dhi) = sides
+    kind = "linear (k_t = inf)" if math.isinf(k_t) else "quadratic (extension, Eq. 10)"
+    if math.isinf(model.stiffness):
+        kind = "linear rigid-wedge"
+    return AdhesionRegion(f_n, lo, hi, dlo, dhi, _LINEAR_METHOD.format(kind=kind), model)
+
+
+def _on_branch(model, f_t, f_n, dtheta, ok):
+    """Keep the boundary points that are the states reached from zero load (certified, else re-solved)."""
+    spring, k_t = model._spring, model._k_t
+    lo, hi = np.minimum(0, dtheta), np.maximum(0, dtheta)
+    ft, fn = np.nan_to_num(f_t), np.broadcast_to(f_n, f_t.shape)
+    good = ok & certified(lo, hi, ft, fn, model.theta0, k_t, spring)
+    doubt = np.flatnonzero(ok & ~good)
+    if doubt.size:
+        br = radial_branch(spring, model.theta0, ft[doubt], fn[doubt], k_t)
+        same = np.abs(br.dtheta - dtheta[doubt]) < 1e-8
+        good[doubt[same]] = True
+    return good
+
+
+def _cubic_region(model, f_n) -> AdhesionRegion:
+    spring = model._spring
+    lo = np.full(f_n.shape, np.nan)
+    hi = np.full(f_n.shape, np.nan)
+    dlo = np.full(f_n.shape, np.nan)
+    dhi = np.full(f_n.shape, np.nan)
+    cand_ft = _cubic_candidates(spring, model.theta0, model.lam, f_n)
+    cand_ft = [np.concatenate([c, f]) for c, f in zip(cand_ft, _fold_locus(spring, model.theta0, f_n))]
+    intervals = []
+    for i, c in enumerate(cand_ft):
+        c = np.unique(c[np.isfinite(c)])
+        if c.size == 0 or f_n[i] >= 1:
+            intervals.append(())
+            continue
+        mids = np.concatenate([[c[0] - 1.0], 0.5 * (c[1:] + c[:-1]), [c[-1] + 1.0]])
+        stuck = model.equilibrium(mids, f_n[i]).stuck
+        iv = tuple((float(c[j - 1]), float(c[j])) for j in range(1, c.size) if stuck[j])
+        intervals.append(iv)
+        if iv:
+            lo[i], hi[i] = iv[0][0], iv[-1][1]
+            e = model.equilibrium(np.array([lo[i], hi[i]]), f_n[i])
+            dlo[i], dhi[i] = e.dtheta
+    # the apex f_n = 1: the single load with no moment
+    return AdhesionRegion(f_n, lo, hi, dlo, dhi, _CUBIC_METHOD, model, tuple(intervals))
+
+
+def _cubic_candidates(spring, theta0, lam, f_n):
+    """Per ``f_n``, the tangential loads where ``g(dtheta) = +-m*`` on an admissible chord angle."""
+    a3, a2, a1 = spring.k3 / theta0**2, spring.k2 / theta0, spring.k1
+    out = []
+    for fn, m in zip(f_n, moment_limit(f_n, lam)):
+        fts = []
+        for target in ((m, -m) if m > 0 else (0.0,) if m == 0 else ()):
+            roots = np.roots([a3, a2, a1, -target]) if a3 else np.roots([a2, a1, -target])
+            x = roots[np.abs(roots.imag) < 1e-12].real
+            x = x[(theta0 + x > 0) & (theta0 + x < math.pi)]
+            fts.append(boundary_load(fn, x, spring.moment(x), theta0, math.inf))
+        out.append(np.concatenate(fts) if fts else np.empty(0))
+    return out
+
+
+def _fold_locus(spring, theta0, f_n, n_grid=4000):
+    """Per ``f_n``, the tangential loads at which the state reached from zero sits exactly on a fold."""
+    x = np.linspace(-theta0, math.pi - theta0, n_grid)[1:-1]
+    th = theta0 + x
+    g, dg = spring.moment(x), spring.tangent(x)
+    fn_x = np.cos(th) * g - np.sin(th) * dg
+    ft_x = -np.sin(th) * g - np.cos(th) * dg
+    out = []
+    for fn in f_n:
+        r = fn_x - fn
+        j = np.flatnonzero(np.sign(r[1:]) != np.sign(r[:-1]))
+        # linear interpolation inside the grid cell, then the load at that rotation
+        t = r[j] / (r[j] - r[j + 1])
+        out.append(ft_x[j] + t * (ft_x[j + 1] - ft_x[j]))
+    return out

@@ -1,0 +1,110 @@
+"""Robustness of adhesion (thesis Fig. 3.2b): the radius of the largest circle inside the region's
+``f_n >= 0`` part.
+
+The region at each sampled ``f_n`` is an interval ``[f_t_min, f_t_max]``, so the polygon is monotone in
+``f_n`` and the inside test is an interpolation. The circle is found by the cell-subdivision method of
+*polylabel* (Garcia-Castellanos & Lombardo 2007; Mapbox 2016), vectorised over each generation of cells:
+a cell of half-size ``h`` whose centre lies at signed distance ``d`` can hold no circle larger than
+``d + h sqrt(2)``, so cells that cannot beat the best centre by a coarse tolerance (1e-2 of the region's size) are dropped.
+The centre is then polished by Nelder–Mead on the distance to the boundary segments near it, to ``tol``.
+The result is optimal for the sampled polygon; the polygon approximates the region to ``O(df_n^2)``.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+def _segments(f_n, lo, hi):
+    """Boundary segments ``(m, 2, 2)`` of the monotone polygon, the bottom edge at ``f_n[0]`` included."""
+    left = np.column_stack([lo, f_n])
+    right = np.column_stack([hi, f_n])[::-1]
+    ring = np.vstack([left, right, left[:1]])
+    return np.stack([ring[:-1], ring[1:]], axis=1)
+
+
+def _signed_distance(pts, seg, f_n, lo, hi):
+    """Distance from each point ``(k, 2)`` (as ``(f_t, f_n)``) to the polygon, negative outside."""
+    a = seg[None, :, 0, :]
+    ab = seg[None, :, 1, :] - a
+    ap = pts[:, None, :] - a
+    t = np.clip(np.sum(ap * ab, axis=2) / np.maximum(np.sum(ab * ab, axis=2), 1e-300), 0.0, 1.0)
+    d = np.sqrt(np.min(np.sum((ap - t[..., None] * ab) ** 2, axis=2), axis=1))
+    y = pts[:, 1]
+    inside = (y >= f_n[0]) & (y <= f_n[-1])
+    inside &= (pts[:, 0] >= np.interp(y, f_n, lo)) & (pts[:, 0] <= np.interp(y, f_n, hi))
+    return np.where(inside, d, -d)
+
+
+def _within(seg, pts, reach):
+    """Segments that can be nearer than ``reach`` to some point of the bounding box of ``pts``."""
+    c = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
+    half = 0.5 * float(np.hypot(*(pts.max(axis=0) - pts.min(axis=0))))
+    length = np.hypot(*(seg[:, 1] - seg[:, 0]).T)
+    d_end = np.minimum(np.hypot(*(seg[:, 0] - c).T), np.hypot(*(seg[:, 1] - c).T))
+    return seg[d_end - length <= reach + half]
+
+
+def largest_inscribed_circle(f_n, f_t_min, f_t_max, tol: float = 1e-7):
+    """Radius and centre ``(f_t, f_n)`` of the largest circle inside the sampled region.
+
+    Parameters
+    ----------
+    f_n : (n,) ascending normal loads (the ``f_n >= 0`` samples)
+    f_t_min, f_t_max : (n,) the stuck interval at each ``f_n``
+    tol : absolute tolerance on the radius
+
+    Returns
+    -------
+    (radius, (f_t, f_n)); ``(0.0, (nan, nan))`` for an empty or degenerate region.
+    """
+    f_n = np.asarray(f_n, dtype=float)
+    lo = np.asarray(f_t_min, dtype=float)
+    hi = np.asarray(f_t_max, dtype=float)
+    if f_n.size < 2 or not np.any(hi > lo):
+        return 0.0, (float("nan"), float("nan"))
+    seg = _segments(f_n, lo, hi)
+    x0, x1 = float(np.min(lo)), float(np.max(hi))
+    y0, y1 = float(f_n[0]), float(f_n[-1])
+    size = min(x1 - x0, y1 - y0)
+    coarse = 1e-2 * size
+    h = 0.5 * size / 8
+    xs = np.arange(x0 + h, x1 + h, 2 * h)
+    ys = np.arange(y0 + h, y1 + h, 2 * h)
+    cells = np.column_stack([g.ravel() for g in np.meshgrid(xs, ys)])
+    # start from the middle of the widest interval
+    k = int(np.argmax(hi - lo))
+    best_pt = np.array([0.5 * (lo[k] + hi[k]), f_n[k]])
+    best = float(_signed_distance(best_pt[None], seg, f_n, lo, hi)[0])
+    near = seg
+    while cells.size and h > 0.25 * coarse:
+        d = _signed_distance(cells, near, f_n, lo, hi)
+        j = int(np.argmax(d))
+        if d[j] > best:
+            best, best_pt = float(d[j]), cells[j].copy()
+        alive = d + h * np.sqrt(2.0) > best + coarse
+        c = cells[alive]
+        if c.size:
+            near = _within(seg, c, float(np.max(d[alive])) + 2 * h * np.sqrt(2.0))
+        h *= 0.5
+        offs = np.array([[-h, -h], [h, -h], [-h, h], [h, h]])
+        cells = (c[:, None, :] + offs[None, :, :]).reshape(-1, 2)
+    if best <= 0:
+        return 0.0, (float("nan"), float("nan"))
+    return _polish(best_pt, best, seg, f_n, lo, hi, tol)
+
+
+def _polish(pt, r, seg, f_n, lo, hi, tol):
+    """Nelder–Mead on the distance to the segments within reach of the coarse centre."""
+    from scipy.optimize import minimize
+
+    near = _within(seg, pt[None], 1.01 * r + 1e-12)
+
+    def neg(p):
+        return -float(_signed_distance(p[None], near, f_n, lo, hi)[0])
+
+    res = minimize(neg, pt, method="Nelder-Mead",
+                   options={"xatol": tol, "fatol": tol, "initial_simplex": pt + 2e-2 * r * np.array([[0, 0], [1, 0], [0, 1]])})
+    p = res.x if -res.fun > r else pt
+    # the distance to *all* segments at the polished centre is the answer
+    d = float(_signed_distance(p[None], seg, f_n, lo, hi)[0])
+    return max(d, 0.0), (float(p[0]), float(p[1]))

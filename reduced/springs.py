@@ -1,0 +1,71 @@
+"""Moment–rotation laws of the seta's bending, ``m = g(dtheta)``.
+
+A spring law exposes its moment ``g``, tangent ``g'`` and energy ``G = int_0^dtheta g``, plus the two
+bounds the branch solver uses to certify that a root is the first one and that no fold lies before it.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class LinearSpring:
+    """``g = k dtheta``."""
+
+    k: float
+
+    def moment(self, x):
+        return self.k * x
+
+    def tangent(self, x):
+        return np.full_like(np.asarray(x, dtype=float), self.k)
+
+    def energy(self, x):
+        return 0.5 * self.k * x * x
+
+    def tangent_min(self, lo, hi):
+        """Lower bound of ``g'`` on ``[lo, hi]`` (exact here)."""
+        return np.full_like(np.asarray(lo, dtype=float), self.k)
+
+    def rotation_bound(self, m):
+        """Largest ``|dtheta|`` with ``|g(dtheta)| <= m``."""
+        return m / self.k
+
+
+@dataclass(frozen=True)
+class CubicSpring:
+    """Thesis Eq. 5: ``g = k_nl(dtheta) dtheta`` with ``k_nl = k1 + k2 (dtheta/theta0) + k3 (dtheta/theta0)^2``."""
+
+    k1: float
+    k2: float
+    k3: float
+    theta0: float
+
+    def moment(self, x):
+        r = x / self.theta0
+        return (self.k1 + self.k2 * r + self.k3 * r * r) * x
+
+    def tangent(self, x):
+        r = x / self.theta0
+        return self.k1 + 2.0 * self.k2 * r + 3.0 * self.k3 * r * r
+
+    def energy(self, x):
+        r = x / self.theta0
+        return (0.5 * self.k1 + self.k2 * r / 3.0 + 0.25 * self.k3 * r * r) * x * x
+
+    def tangent_min(self, lo, hi):
+        """Exact minimum of the quadratic ``g'`` on ``[lo, hi]``."""
+        lo = np.asarray(lo, dtype=float)
+        hi = np.asarray(hi, dtype=float)
+        cands = [self.tangent(lo), self.tangent(hi)]
+        if self.k3 > 0:
+            xv = -self.k2 * self.theta0 / (3.0 * self.k3)
+            inside = (lo <= xv) & (xv <= hi)
+            cands.append(np.where(inside, self.tangent(xv), np.inf))
+        return np.minimum.reduce(np.broadcast_arrays(*cands))
+
+    def rotation_bound(self, m):
+        """No cheap bound in general: the caller marches instead."""
+        return np.full_like(np.asarray(m, dtype=float), np.inf)
