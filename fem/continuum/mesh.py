@@ -23,6 +23,9 @@ import numpy as np
 class MeshSpec:
     """Resolution of the seta + pad mesh.
 
+    The default (60 x 6 strip, 6 pad layers, radical grading 2) puts the detachment load within
+    0.5 % of its mesh limit for the default seta (``docs/detachment.md``, mesh study).
+
     Parameters
     ----------
     n_along : int
@@ -31,24 +34,26 @@ class MeshSpec:
         Elements through the strip thickness, >= 1.
     n_pad : int
         Element layers through the pad thickness, >= 1.
-    pad_grading : float
-        Ratio of the element width at the pad's edges to that in the middle, in (0, 1]; values
-        below 1 concentrate the elements toward the pad edges, where a stiff interface
-        concentrates the traction.
+    corner_grading : float
+        Exponent ``beta`` in [1, 4] of the radical grading ``(i/n)^beta`` toward the two
+        re-entrant corners where the strip joins the pad (along the strip's last quarter,
+        through the pad thickness toward its top, and along the pad toward the joint); 1 is
+        uniform; also through the strip thickness toward both faces. Those corners are stress singularities (exponent about 0.5) that otherwise
+        limit the convergence of the detachment load to first order in the element size.
     """
 
-    n_along: int = 40
-    n_across: int = 2
-    n_pad: int = 2
-    pad_grading: float = 1.0
+    n_along: int = 60
+    n_across: int = 6
+    n_pad: int = 6
+    corner_grading: float = 2.0
 
     def __post_init__(self):
         for name, value, low in (("n_along", self.n_along, 4), ("n_across", self.n_across, 1),
                                  ("n_pad", self.n_pad, 1)):
             if int(value) != value or value < low:
                 raise ValueError(f"MeshSpec: {name} = {value!r}, allowed an integer >= {low}")
-        if not 0 < self.pad_grading <= 1:
-            raise ValueError(f"MeshSpec: pad_grading = {self.pad_grading!r}, allowed in (0, 1]")
+        if not 1 <= self.corner_grading <= 4:
+            raise ValueError(f"MeshSpec: corner_grading = {self.corner_grading!r}, allowed in [1, 4]")
 
     def refined(self, factor: int = 2) -> "MeshSpec":
         """The same mesh with every element count multiplied by ``factor``."""
@@ -126,17 +131,11 @@ def _end_parameter(seta, eta):
     return brentq(y, lo, hi, xtol=1e-12 * L)
 
 
-def _graded(a, b, n, grading, toward):
-    """``n + 1`` points from ``a`` to ``b`` whose spacing shrinks geometrically toward ``toward``
-    (``"a"`` or ``"b"``) so that the last cell is ``grading`` times the first."""
-    if n == 1 or grading == 1.0:
-        return np.linspace(a, b, n + 1)
-    r = grading ** (1.0 / (n - 1))
-    widths = r ** np.arange(n)
-    if toward == "a":
-        widths = widths[::-1]
-    x = np.concatenate([[0.0], np.cumsum(widths)]) / widths.sum()
-    return a + (b - a) * x
+def _graded(a, b, n, power, toward):
+    """``n + 1`` points from ``a`` to ``b`` crowded toward the end ``toward`` (``"a"`` or ``"b"``)
+    by the power law ``|x - x_end| ~ (i / n)^power`` (radical grading; 1 is uniform)."""
+    x = np.linspace(0.0, 1.0, n + 1) ** power
+    return a + (b - a) * x if toward == "a" else b - (b - a) * x[::-1]
 
 
 def _depth_at(seta, s):
@@ -180,9 +179,14 @@ def seta_mesh(seta, pad_width: float, pad_thickness: float, spec: MeshSpec = Mes
     if not (np.isfinite(pad_thickness) and pad_thickness > 0):
         raise ValueError(f"pad_thickness = {pad_thickness!r}, allowed > 0")
     L = float(seta.length)
-    etas = np.linspace(-1.0, 1.0, spec.n_across + 1)
+    xi = np.linspace(-1.0, 1.0, spec.n_across + 1)
+    # radical grading toward both faces, whose ends are the re-entrant corners at the pad
+    etas = np.sign(xi) * (1.0 - (1.0 - np.abs(xi)) ** spec.corner_grading)
     s_end = np.array([_end_parameter(seta, e) for e in etas])
-    frac = np.linspace(0.0, 1.0, spec.n_along + 1)
+    g = spec.corner_grading
+    n_end = max(1, spec.n_along // 4)
+    frac = np.concatenate([np.linspace(0.0, 0.75, spec.n_along - n_end + 1)[:-1],
+                           _graded(0.75, 1.0, n_end, g, "b")])
     # strip vertices, index = i * (n_across + 1) + j  (i along, j across)
     strip = np.hstack([_offset_point(seta, s_end[j] * f, etas[j])
                        for f in frac for j in range(etas.size)])
@@ -205,9 +209,9 @@ def seta_mesh(seta, pad_width: float, pad_thickness: float, spec: MeshSpec = Mes
             f"[{x_lo:.4g}, {x_hi:.4g}], which must lie inside (-w/2, w/2)")
     n_l = max(1, int(np.ceil((x_lo + half) / dx - 1e-9)))
     n_r = max(1, int(np.ceil((half - x_hi) / dx - 1e-9)))
-    xs = np.concatenate([_graded(-half, x_lo, n_l, spec.pad_grading, "a")[:-1], x_end[order],
-                         _graded(x_hi, half, n_r, spec.pad_grading, "b")[1:]])
-    ys = np.linspace(-pad_thickness, 0.0, spec.n_pad + 1)
+    xs = np.concatenate([_graded(-half, x_lo, n_l, g, "b")[:-1], x_end[order],
+                         _graded(x_hi, half, n_r, g, "a")[1:]])
+    ys = _graded(-pad_thickness, 0.0, spec.n_pad, g, "b")
     nx = xs.size
     pad_id = -np.ones((spec.n_pad + 1, nx), dtype=int)
     pad_id[-1, n_l:n_l + nc + 1] = vid[na][order]

@@ -198,6 +198,9 @@ class ContinuumModel:
         self.n_rigid = 3 if setup.root == "free" else 2
         self.nz = self.n_free + self.n_rigid
         self.force_unit = c.sigma_ad * c.pad_width * b
+        area = self.basis.dx.sum(axis=1)
+        self._unit_strain_force = float(np.sqrt(np.sum(
+            (self.geometry.modulus * self.geometry.depth) ** 2 * area)))
         self._P_free = sp.csr_matrix((np.ones(self.n_free), (self.free, np.arange(self.n_free))),
                                      shape=(self.ndof, self.nz))
 
@@ -276,11 +279,13 @@ class ContinuumModel:
         from scipy.sparse.linalg import spsolve
 
         z = z0.copy()
-        tol = self.setup.rtol * self.force_unit
         history = []
         for it in range(1, self.setup.max_iter + 1):
             rz, Kz = self._reduced(z, load)
             norm = float(np.linalg.norm(rz))
+            # relative to the load unit, but never below the round-off floor of the assembly:
+            # E = (F^T F - I)/2 loses eps absolutely, so nodal forces carry errors ~ eps E b h
+            tol = max(self.setup.rtol * self.force_unit, 1e-13 * self._unit_strain_force)
             history.append(norm)
             if not np.isfinite(norm):
                 break
