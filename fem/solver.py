@@ -1,0 +1,205 @@
+"""Large-deflection equilibrium of the root-clamped seta under dead chord-frame tip loads: :func:`solve`."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .beam import BeamModel
+from .path import Problem, Settings, follow
+from .tipload import make_model, root_dofs, tip_kinematics, tip_load_vector
+
+TIPS = ("free", "guided", "pinned")
+
+
+@dataclass(frozen=True)
+class State:
+    """Fields along the arc length at one converged load step (SI units, shapes (n,) or (2, n)).
+
+    ``rotation`` is the section rotation, counter-clockwise (rad); ``bending_moment`` ``M = EI (curvature -
+    reference curvature)`` counter-clockwise; ``curvature`` the current one (1/m); ``fibre_stress_top`` /
+    ``_bottom`` the extreme-fibre axial stress on the ``+n`` / ``-n`` side, ``N/A -/+ M (h/2)/I`` (Pa).
+    """
+
+    load_factor: float
+    s: np.ndarray
+    position: np.ndarray
+    displacement: np.ndarray
+    rotation: np.ndarray
+    axial_force: np.ndarray
+    shear_force: np.ndarray
+    bending_moment: np.ndarray
+    curvature: np.ndarray
+    axial_strain: np.ndarray
+    shear_strain: np.ndarray
+    fibre_stress_top: np.ndarray
+    fibre_stress_bottom: np.ndarray
+    thickness: np.ndarray
+    section_angle: np.ndarray
+
+
+@dataclass(frozen=True)
+class Solution:
+    """Result of :func:`solve` at the full load (the last state), with every converged step.
+
+    ``chord_strain``: change of chord length / L0; ``chord_rotation``: change of the chord angle theta (rad,
+    > 0: the seta rose; unwrapped along the path); ``tip_rotation``: tip-section rotation in the same
+    (clockwise) sense; ``tip_displacement``: (2,) m, surface/normal axes.  ``reactions``: at the root
+    ``force`` (2,) N and ``moment`` (N m, counter-clockwise) applied by the support to the beam, and the same
+    at the tip for a guided or pinned tip.  ``log``: one :class:`fem.path.StepRecord` per step;
+    ``events``: tangent-determinant sign changes (limit points, bifurcations); ``notes``: switches of method.
+    """
+
+    chord_strain: float
+    chord_rotation: float
+    tip_rotation: float
+    tip_displacement: np.ndarray
+    reactions: dict
+    states: tuple
+    log: tuple
+    events: tuple
+    notes: tuple
+    loads: dict
+    seta: object = field(repr=False)
+
+    def as_dict(self) -> dict:
+        """JSON-ready summary (the ``seta solve --json`` object)."""
+        return {
+            "chord_strain": self.chord_strain,
+            "chord_rotation": self.chord_rotation,
+            "tip_rotation": self.tip_rotation,
+            "tip_displacement": [float(x) for x in self.tip_displacement],
+            "loads": self.loads,
+            "reactions": {k: {kk: (vv.tolist() if isinstance(vv, np.ndarray) else vv) for kk, vv in v.items()}
+                          for k, v in self.reactions.items()},
+            "steps": [
+                {"step": r.step, "load_factor": r.load_factor, "iterations": r.iterations, "residual": r.residual,
+                 "det_sign": r.det_sign, "method": r.method}
+                for r in self.log
+            ],
+            "events": [{"kind": e.kind, "load_factor": e.load_factor, "between": list(e.between)} for e in self.events],
+            "notes": list(self.notes),
+        }
+
+    def write_vtk(self, directory) -> str:
+        """One ``.vtu`` per load step and a ``.pvd`` series in ``directory``; returns the ``.pvd`` path."""
+        from .vtk import write_series
+
+        return write_series(self.states, self.seta, directory)
+
+    def plot(self, path, *, steps=None) -> str:
+        """Off-screen PNG of the deformed shapes (pyvista; matplotlib if rendering fails); returns the path."""
+        from .vtk import plot_states
+
+        return plot_states(self.states, path, steps=steps)
+
+
+def solve(seta, tension: float = 0.0, shear: float = 0.0, moment: float = 0.0, *, steps: int = 10,
+          tip: str = "free", tip_displacement=None, order: int = 2, n_elements: int | None = None,
+          method: str = "auto", settings: Settings = Settings(), max_steps: int = 2000) -> Solution:
+    """Equilibrium of the root-clamped seta under dead tip loads, by load stepping from zero.
+
+    Parameters
+    ----------
+    seta : Seta or BeamSpec
+    tension, shear : float
+        Tip force along the chord (``T > 0`` stretches) and perpendicular to it (``P > 0`` raises), N.
+    moment : float
+        Tip moment, N m, ``M > 0`` raises (clockwise in the seta frame).
+    steps : int
+        Initial number of load steps (adaptive: halved on failure, grown back after fast convergence).
+    tip : {"free", "guided", "pinned"}
+        Free; guided (tip rotation held, the pad parallel to the surface); pinned (tip position held).
+    tip_displacement : (2,) array or None
+        Prescribed tip displacement (m, seta frame) reached at the last step, instead of a tip force
+        (``tension`` and ``shear`` must then be 0); the tip force is then a reaction.
+    order, n_elements : int
+        Element order and count (``None``: the default for the order).
+    method : {"auto", "load", "arc"}
+        Load control, arc-length, or load control with an arc-length fall-back at a limit point.
+
+    Raises
+    ------
+    ValueError
+        Bad input (names the parameter).
+    fem.errors.ConvergenceError
+        The path could not be followed to the full load (carries the load factor reached).
+    """
+    if tip not in TIPS:
+        raise ValueError(f"tip = {tip!r}: must be one of {TIPS}")
+    if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 1:
+        raise ValueError(f"steps = {steps!r}: must be an integer >= 1")
+    for name, v in (("tension", tension), ("shear", shear), ("moment", moment)):
+        if not math.isfinite(float(v)):
+            raise ValueError(f"{name} = {v!r}: must be finite")
+    model = make_model(seta, order, n_elements)
+    root, tipd = root_dofs(model, seta), model.vertex_dofs(seta.length)
+    fixed = [root]
+    g = np.zeros(model.n)
+    if tip == "guided":
+        fixed.append(tipd[2:])
+    elif tip == "pinned":
+        fixed.append(tipd[:2])
+    if tip_displacement is not None:
+        td = np.asarray(tip_displacement, dtype=float)
+        if td.shape != (2,) or not np.all(np.isfinite(td)):
+            raise ValueError(f"tip_displacement = {tip_displacement!r}: must be 2 finite numbers (m)")
+        if tension or shear or tip == "pinned":
+            raise ValueError("tip_displacement: give either a tip displacement or tip forces (tension/shear), "
+                             "and not with tip = 'pinned'")
+        fixed.append(tipd[:2])
+        g[tipd[0]], g[tipd[1]] = td / model.L
+    F = tip_load_vector(model, seta, tension, shear, moment)
+    problem = Problem(model, np.concatenate(fixed), F, g, settings=settings)
+    path = follow(problem, 1.0, steps=steps, method=method, max_steps=max_steps)
+    states = tuple(_state(model, seta, U, lam) for U, lam in zip(path.U, path.lam))
+    # chord rotation unwrapped along the path
+    th = np.array([tip_kinematics(model, seta, U)["chord_angle"] for U in path.U])
+    dth = np.unwrap(th) - seta.chord_angle
+    kin = tip_kinematics(model, seta, path.U[-1])
+    reactions = _reactions(model, problem, path.U[-1], root, tipd, tip, tip_displacement is not None)
+    return Solution(
+        chord_strain=kin["chord_length"] / seta.chord_length - 1.0,
+        chord_rotation=float(dth[-1]),
+        tip_rotation=kin["tip_rotation"],
+        tip_displacement=kin["tip_displacement"],
+        reactions=reactions,
+        states=states,
+        log=tuple(path.log),
+        events=tuple(path.events),
+        notes=tuple(path.notes),
+        loads={"tension": float(tension), "shear": float(shear), "moment": float(moment), "tip": tip},
+        seta=seta,
+    )
+
+
+def _reactions(model: BeamModel, problem: Problem, U, root, tipd, tip, prescribed) -> dict:
+    """Support reactions on the beam from the residual at the held dofs (SI)."""
+    R = model.internal_force(U) - problem.F
+    out = {"root": {"force": R[root[:2]] * model.F0, "moment": float(R[root[2]] * model.M0)}}
+    if tip in ("guided", "pinned") or prescribed:
+        t = {}
+        if tip == "pinned" or prescribed:
+            t["force"] = R[tipd[:2]] * model.F0
+        if tip == "guided":
+            t["moment"] = float(R[tipd[2]] * model.M0)
+        out["tip"] = t
+    return out
+
+
+def _state(model: BeamModel, seta, U: np.ndarray, lam: float) -> State:
+    f = model.fields(U)
+    L, F0, M0 = model.L, model.F0, model.M0
+    s = model.s_out * L
+    A, I, h = seta.area(s), seta.inertia(s), seta.thickness(s)
+    N, V, M = f["axial_force"] * F0, f["shear_force"] * F0, f["bending_moment"] * M0
+    pos = f["position"] * L
+    return State(
+        load_factor=float(lam), s=s, position=pos, displacement=pos - model.r0_out * L,
+        rotation=f["rotation"], axial_force=N, shear_force=V, bending_moment=M,
+        curvature=seta.curvature(s) + f["curvature_change"] / L,
+        axial_strain=f["axial_strain"], shear_strain=f["shear_strain"],
+        fibre_stress_top=N / A - M * 0.5 * h / I, fibre_stress_bottom=N / A + M * 0.5 * h / I,
+        thickness=h, section_angle=seta.tangent_angle(s) + f["rotation"],
+    )
