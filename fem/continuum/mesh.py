@@ -37,7 +37,8 @@ class MeshSpec:
     corner_grading : float
         Exponent ``beta`` in [1, 4] of the radical grading ``(i/n)^beta`` toward the two
         re-entrant corners where the strip joins the pad (along the strip's last quarter,
-        through the pad thickness toward its top, and along the pad toward the joint); 1 is
+        through the pad thickness toward its top, and along the pad toward the joint and toward
+        its edges); 1 is
         uniform; also through the strip thickness toward both faces. Those corners are stress singularities (exponent about 0.5) that otherwise
         limit the convergence of the detachment load to first order in the element size.
     """
@@ -147,6 +148,13 @@ def _depth_at(seta, s):
     return np.full(s.shape, float(seta.depth))
 
 
+def _graded_both(a, b, n, power):
+    """``n + 1`` points from ``a`` to ``b`` crowded toward both ends by radical grading."""
+    xi = np.linspace(-1.0, 1.0, n + 1)
+    eta = np.sign(xi) * (1.0 - (1.0 - np.abs(xi)) ** power)
+    return a + 0.5 * (b - a) * (eta + 1.0)
+
+
 def seta_mesh(seta, pad_width: float, pad_thickness: float, spec: MeshSpec = MeshSpec(),
               pad_modulus: float | None = None, pad_depth: float | None = None) -> SetaMesh:
     """Mesh a seta strip and its pad.
@@ -209,8 +217,10 @@ def seta_mesh(seta, pad_width: float, pad_thickness: float, spec: MeshSpec = Mes
             f"[{x_lo:.4g}, {x_hi:.4g}], which must lie inside (-w/2, w/2)")
     n_l = max(1, int(np.ceil((x_lo + half) / dx - 1e-9)))
     n_r = max(1, int(np.ceil((half - x_hi) / dx - 1e-9)))
-    xs = np.concatenate([_graded(-half, x_lo, n_l, g, "b")[:-1], x_end[order],
-                         _graded(x_hi, half, n_r, g, "a")[1:]])
+    # crowded toward the joint (the re-entrant corners) and toward the pad edges (where a stiff
+    # interface concentrates the traction)
+    xs = np.concatenate([_graded_both(-half, x_lo, n_l, g)[:-1], x_end[order],
+                         _graded_both(x_hi, half, n_r, g)[1:]])
     ys = _graded(-pad_thickness, 0.0, spec.n_pad, g, "b")
     nx = xs.size
     pad_id = -np.ones((spec.n_pad + 1, nx), dtype=int)

@@ -1,0 +1,66 @@
+"""Mesh convergence of the detachment load and behaviour of the two detachment measures."""
+import numpy as np
+import pytest
+
+from fem.continuum import ArcStrip, ContinuumModel, ContinuumSetup, Interface, MeshSpec, PadContact
+from fem.continuum.cohesive import PadTrace, window_peak
+from fem.continuum.detachment import detach_along, ray_directions
+
+
+def _t(f, **kw):
+    spec = MeshSpec(n_along=10 * f, n_across=f, n_pad=f)
+    m = ContinuumModel(ContinuumSetup(ArcStrip(arc_angle=0.5), mesh=spec, **kw))
+    return detach_along(m, (1.0, 0.5), rtol=1e-7).t
+
+
+def test_detachment_load_converges_at_better_than_first_order():
+    """Radical grading toward the strip–pad corners: observed order ~2.5 on h = 1/2, 1/4, 1/8.
+
+    Without grading the corner singularities (exponent ~0.5) hold it to first order.
+    """
+    t = np.array([_t(f) for f in (2, 4, 8)])
+    d = np.abs(np.diff(t))
+    rate = np.log2(d[0] / d[1])
+    assert rate > 1.5
+    # remaining error of the f = 8 mesh by Richardson with the observed rate: well under 1 %
+    assert d[1] / (2**rate - 1) / t[-1] < 5e-3
+
+
+def test_averaged_measure_is_below_peak_and_converges_for_a_stiff_interface():
+    """k_n = 5e5 MPa/µm (1e4 x default): both measures settle; the window mean stays below the peak."""
+    stiff = dict(interface=Interface(5e5, 2e5))
+    crit, peaks = [], []
+    for f in (2, 4, 8):
+        m = ContinuumModel(ContinuumSetup(ArcStrip(arc_angle=0.5), mesh=MeshSpec(10 * f, f, f), **stiff))
+        s = m.solve(0.03, 0.015)
+        crit.append(s.criterion)
+        peaks.append(s.peak)
+    assert np.all(np.array(crit) <= np.array(peaks))
+    dc = np.abs(np.diff(crit))
+    assert dc[1] < dc[0]
+
+
+def test_window_peak_of_linear_trace_is_exact():
+    """For sigma = a + c x on [-w/2, w/2], the window mean at the right edge is a + c (w - ell)/2."""
+    x = np.linspace(-5.5, 5.5, 9)
+
+    class B:  # the two attributes PadTrace.from_basis reads
+        doflocs = np.vstack([x, np.zeros_like(x)])
+
+        def get_dofs(self, name):
+            return np.arange(x.size)
+
+    trace = PadTrace.from_basis(B())
+    a, c, ell = 0.3, 0.1, 0.55
+    sigma = a + c * trace.x
+    assert window_peak(trace, sigma, ell) == pytest.approx(a + c * (11.0 - ell) / 2, rel=1e-12)
+    F, M = trace.resultants(sigma)
+    assert F == pytest.approx(a * 11.0, rel=1e-12)
+    assert M == pytest.approx(c * 11.0**3 / 12, rel=1e-12)
+
+
+def test_ray_directions_are_unit_and_ordered():
+    d = ray_directions(12, aspect=3.0)
+    np.testing.assert_allclose(np.hypot(d[:, 0], d[:, 1]), 1.0)
+    ang = np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
+    assert np.all(np.diff(ang) > 0)
