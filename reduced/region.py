@@ -28,6 +28,7 @@ import numpy as np
 from . import _validate
 from .branch import certified, radial_branch
 from .mechanics import moment_limit
+from .springs import CubicSpring
 
 _LINEAR_METHOD = ("closed form: m_c = +-(1 - f_n)/(6 lam) gives dtheta explicitly, f_t from the {kind} "
                   "moment balance; every point certified on the branch from zero load")
@@ -109,8 +110,7 @@ def adhesion_region(model, n: int = 400, f_n_min: float = -0.5) -> AdhesionRegio
     if not f_n_min < 1:
         raise ValueError(f"f_n_min = {f_n_min!r}, but it must be < 1 (no load with f_n >= 1 sticks)")
     f_n = normal_load_samples(n, f_n_min)
-    spring = getattr(model, "_spring", None) if math.isfinite(model.stiffness) else None
-    if spring is not None and not hasattr(spring, "k"):
+    if isinstance(getattr(model, "_spring", None), CubicSpring):
         return _cubic_region(model, f_n)
     return _linear_region(model, f_n)
 

@@ -1,0 +1,87 @@
+"""Bad input: a ValueError that names the parameter, shows the value and says what is allowed."""
+import math
+
+import numpy as np
+import pytest
+
+from reduced import GeckoSeta, RigidSeta, SpringSeta
+
+
+@pytest.mark.parametrize("make, match", [
+    (lambda: RigidSeta(0.0, 10), r"theta0 = 0.0 .*\(0, pi/2\]"),
+    (lambda: RigidSeta(2.0, 10), r"theta0 = 2.0 .*\(0, pi/2\]"),
+    (lambda: RigidSeta(math.nan, 10), r"theta0 = nan"),
+    (lambda: RigidSeta(0.5, 0), r"lam = 0.*> 0"),
+    (lambda: RigidSeta(0.5, -1), r"lam = -1.*> 0"),
+    (lambda: SpringSeta(0.5, 10, 0), r"k = 0.*> 0"),
+    (lambda: SpringSeta(0.5, 10, -0.1), r"k = -0.1.*> 0"),
+    (lambda: SpringSeta(0.5, 10, (1, 2)), r"triple"),
+    (lambda: SpringSeta(0.5, 10, (-1, 0, 1)), r"k1 and k3 must be >= 0"),
+    (lambda: SpringSeta(0.5, 10, (0, 1, 0)), r"cannot both be 0"),
+    (lambda: SpringSeta(0.5, 10, "stiff"), r"k = 'stiff'.*real number"),
+    (lambda: GeckoSeta(0.5, 10, 0.0375), r"exactly one of eta and k_g"),
+    (lambda: GeckoSeta(0.5, 10, 0.0375, eta=0.1, k_g=0.3), r"exactly one of eta and k_g"),
+    (lambda: GeckoSeta(0.5, 10, -0.0375, eta=0.1), r"k_c = -0.0375"),
+    (lambda: GeckoSeta(0.5, 10, 0.0375, eta=0), r"eta = 0"),
+    (lambda: GeckoSeta(0.5, 10, 0.0375, k_g=-1), r"k_g = -1"),
+    (lambda: GeckoSeta(0.5, 10, 0.0375, eta=0.1, k_t=0), r"k_t = 0"),
+    (lambda: GeckoSeta(0.5, 10, 0.0375, eta=0.1, k_t=math.nan), r"k_t = nan"),
+])
+def test_bad_parameters(make, match):
+    with pytest.raises(ValueError, match=match):
+        make()
+
+
+def test_infinite_tensile_stiffness_is_allowed():
+    assert GeckoSeta(0.5, 10, 0.0375, eta=0.1, k_t=math.inf).k_t == math.inf
+
+
+@pytest.mark.parametrize("ft, fn, name", [(math.nan, 0.1, "f_t"), (0.1, math.inf, "f_n"), ([0, -math.inf], 0, "f_t")])
+def test_non_finite_loads(ft, fn, name):
+    with pytest.raises(ValueError, match=rf"{name} contains"):
+        GeckoSeta(0.5, 10, 0.0375, eta=0.1).equilibrium(ft, fn)
+
+
+def test_loads_that_do_not_broadcast():
+    with pytest.raises(ValueError, match=r"do not broadcast"):
+        RigidSeta(0.5, 10).equilibrium(np.zeros(3), np.zeros(4))
+
+
+def test_pull_off_load_is_valid_but_never_stuck():
+    for m in (RigidSeta(0.5, 10), SpringSeta(0.5, 10, 0.0375), GeckoSeta(0.5, 10, 0.0375, eta=0.1, k_t=5)):
+        e = m.equilibrium([0.0, math.cos(0.5) / math.sin(0.5)], [1.0, 1.0])
+        assert not np.any(e.stuck)
+        e = m.equilibrium(2.0, 1.5)
+        assert not e.stuck
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"n": 2}, r"n = 2.*>= 3"), ({"n": 10.5}, r"n = 10.5"), ({"f_n_min": 1.0}, r"f_n_min = 1.0.*< 1"),
+    ({"f_n_min": math.nan}, r"f_n_min = nan"),
+])
+def test_bad_region_arguments(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        RigidSeta(0.5, 10).adhesion_region(**kwargs)
+
+
+@pytest.mark.parametrize("points, match", [
+    ([[0.1, math.nan]], r"NaN or inf"), ([0.1, 0.2, 0.3], r"shape"),
+])
+def test_bad_load_paths(points, match):
+    with pytest.raises(ValueError, match=match):
+        SpringSeta(0.5, 10, 0.0375).load_path(points)
+
+
+def test_bad_energy_map_axes():
+    with pytest.raises(ValueError, match=r"f_t has shape"):
+        SpringSeta(0.5, 10, 0.0375).energy_map([0.1], [0.0, 0.1])
+
+
+def test_changed_copy_keeps_the_named_stiffness():
+    import dataclasses
+
+    g = GeckoSeta(0.5, 10, 0.0375, eta=0.1, k_t=5)
+    a = dataclasses.replace(g, k_c=0.075, k_g=None)
+    assert a.eta == pytest.approx(0.1) and a.k_g == pytest.approx(0.75)
+    b = dataclasses.replace(g, k_g=g.k_g / 2, eta=None)
+    assert b.k_c == 0.0375 and b.eta == pytest.approx(0.2)

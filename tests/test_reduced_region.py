@@ -1,0 +1,185 @@
+"""Adhesion regions and robustness: closed forms, convergence and the thesis's claims (Sec. 3.3-3.4)."""
+import math
+
+import numpy as np
+import pytest
+
+from reduced import GeckoSeta, RigidSeta, SpringSeta
+
+TH0 = math.pi / 4
+LAM = 10
+
+
+def _triangle_inradius(a, apex):
+    """Inradius = 2 area / perimeter of the triangle (-a, 0), (a, 0), apex."""
+    A, B, C = np.array([-a, 0.0]), np.array([a, 0.0]), np.asarray(apex)
+    per = np.linalg.norm(B - A) + np.linalg.norm(C - A) + np.linalg.norm(C - B)
+    area = 0.5 * abs((B - A)[0] * (C - A)[1] - (B - A)[1] * (C - A)[0])
+    return 2 * area / per
+
+
+@pytest.mark.parametrize("theta0", [math.radians(30), math.pi / 4, math.radians(80)])
+def test_rigid_wedge_closed_form(theta0):
+    """Eq. 1-3 with dtheta = 0: f_t in (f_n cos +- (1 - f_n)/(6 lam)) / sin, a triangle with apex (cot, 1)."""
+    r = RigidSeta(theta0, LAM).adhesion_region(n=101, f_n_min=-0.5)
+    s, c = math.sin(theta0), math.cos(theta0)
+    np.testing.assert_allclose(r.f_t_min, (r.f_n * c - (1 - r.f_n) / (6 * LAM)) / s, rtol=1e-13, atol=1e-15)
+    np.testing.assert_allclose(r.f_t_max, (r.f_n * c + (1 - r.f_n) / (6 * LAM)) / s, rtol=1e-13, atol=1e-15)
+    # width 2(1 - f_n)/(6 lam sin) integrates to (1 - f_n_min)^2 / (6 lam sin); trapezoid is exact for it
+    assert r.area == pytest.approx(1.5**2 / (6 * LAM * s), rel=1e-12)
+    a = 1 / (6 * LAM * s)
+    assert r.robustness == pytest.approx(_triangle_inradius(a, (c / s, 1.0)), rel=1e-6)
+
+
+def test_stiff_spring_region_tends_to_the_rigid_wedge():
+    rigid = RigidSeta(TH0, LAM).adhesion_region(n=51, f_n_min=0)
+    errs = []
+    for k in (1e2, 1e3, 1e4):
+        r = SpringSeta(TH0, LAM, k).adhesion_region(n=51, f_n_min=0)
+        errs.append(np.max(np.abs(r.f_t_max - rigid.f_t_max)))
+    rates = np.log10(np.array(errs[:-1]) / np.array(errs[1:]))
+    np.testing.assert_allclose(rates, 1.0, atol=0.05)
+
+
+def test_two_springs_with_vanishing_root_spring_give_the_single_spring_region():
+    a = SpringSeta(TH0, LAM, 0.0375).adhesion_region(n=101, f_n_min=0)
+    b = GeckoSeta(TH0, LAM, 0.0375, k_g=1e-10).adhesion_region(n=101, f_n_min=0)
+    np.testing.assert_allclose(b.f_t_min, a.f_t_min, rtol=1e-8, atol=1e-10)
+    np.testing.assert_allclose(b.f_t_max, a.f_t_max, rtol=1e-8, atol=1e-10)
+
+
+def test_huge_tensile_stiffness_gives_the_inextensible_region():
+    a = GeckoSeta(TH0, LAM, 0.0375, eta=0.1).adhesion_region(n=101, f_n_min=0)
+    b = GeckoSeta(TH0, LAM, 0.0375, eta=0.1, k_t=1e10).adhesion_region(n=101, f_n_min=0)
+    np.testing.assert_allclose(b.f_t_max, a.f_t_max, atol=1e-8)
+    np.testing.assert_allclose(b.f_t_min, a.f_t_min, atol=1e-8)
+
+
+@pytest.mark.parametrize("model", [
+    SpringSeta(TH0, LAM, 0.0375),
+    GeckoSeta(TH0, LAM, 0.0375, eta=0.1, k_t=5),
+    GeckoSeta(math.radians(60), LAM, 0.0375, eta=0.1, k_t=50),
+    SpringSeta(TH0, LAM, (0.0, 0.0, 1.0)),
+    SpringSeta(TH0, LAM, (0.0375, 1.0, 1.0)),
+], ids=["spring", "gecko-kt5", "gecko-60deg", "cubic-3.4b", "cubic-3.4a"])
+def test_boundary_agrees_with_brute_force_stuck_mask(model):
+    """Every grid load inside the boundary (by more than the grid step) is stuck; every one outside is not."""
+    r = model.adhesion_region(n=61, f_n_min=0.0)
+    fn = r.f_n[1:-1]
+    ft = np.linspace(-1.0, 3.0, 801)
+    h = ft[1] - ft[0]
+    e = model.equilibrium(ft[None, :], fn[:, None])
+    if r.intervals:
+        inside = np.zeros(e.stuck.shape, bool)
+        edge = np.zeros(e.stuck.shape, bool)
+        for i, iv in enumerate(r.intervals[1:-1]):
+            for lo, hi in iv:
+                inside[i] |= (ft > lo + h) & (ft < hi - h)
+                edge[i] |= (np.abs(ft - lo) <= h) | (np.abs(ft - hi) <= h)
+    else:
+        lo, hi = r.f_t_min[1:-1, None], r.f_t_max[1:-1, None]
+        inside = (ft > lo + h) & (ft < hi - h)
+        edge = (np.abs(ft - lo) <= h) | (np.abs(ft - hi) <= h)
+    assert np.all(e.stuck[inside])
+    assert not np.any(e.stuck[~inside & ~edge])
+
+
+def test_area_converges_at_second_order_in_the_f_n_spacing():
+    model = GeckoSeta(TH0, LAM, 0.0375, eta=0.1, k_t=5)
+    ref = model.adhesion_region(n=6401, f_n_min=0).area
+    ns = np.array([51, 101, 201, 401])
+    err = np.array([abs(model.adhesion_region(n=int(n), f_n_min=0).area - ref) for n in ns])
+    rate = -np.polyfit(np.log(ns - 1), np.log(err), 1)[0]
+    assert rate == pytest.approx(2.0, abs=0.15)  # trapezoidal rule on a smooth boundary
+
+
+def test_robustness_is_computed_on_first_access_only():
+    r = GeckoSeta(TH0, LAM, 0.0375, eta=0.1, k_t=5).adhesion_region(n=200)
+    assert "_robust" not in r.__dict__
+    rad = r.robustness
+    assert "_robust" in r.__dict__ and rad > 0
+    c = np.array(r.robustness_center)
+    assert c[1] >= rad - 1e-9  # the circle lies in f_n >= 0
+
+
+def test_robustness_converges_with_boundary_samples():
+    model = SpringSeta(TH0, LAM, 0.0375)
+    vals = [model.adhesion_region(n=n, f_n_min=0).robustness for n in (101, 401, 1601)]
+    assert abs(vals[1] - vals[2]) < abs(vals[0] - vals[2]) and abs(vals[1] - vals[2]) < 1e-4
+
+
+# --- the thesis's claims, as numbers ---------------------------------------------------------------
+
+@pytest.mark.parametrize("theta0_deg", [45, 30])
+def test_flexible_region_is_larger_than_rigid(theta0_deg):
+    """Fig. 3.2a: 'allowing the seta to bend massively increases the adhesion region'."""
+    th = math.radians(theta0_deg)
+    flex = SpringSeta(th, LAM, 0.0375).adhesion_region(n=400, f_n_min=0)
+    rigid = RigidSeta(th, LAM).adhesion_region(n=400, f_n_min=0)
+    print(f"theta0 = {theta0_deg} deg: flexible area {flex.area:.4f}, rigid {rigid.area:.4f}")
+    assert flex.area > 3 * rigid.area
+    assert flex.robustness > 3 * rigid.robustness
+
+
+def test_two_spring_region_is_wider_at_zero_normal_load():
+    """Fig. 3.6a: the two-spring model 'supports a much broader range of tangential forces under small
+    normal force'."""
+    gecko = GeckoSeta(TH0, LAM, 0.0375, eta=0.1, k_t=5).adhesion_region(n=201)
+    single = SpringSeta(TH0, LAM, 0.0375).adhesion_region(n=201)
+    i = int(np.flatnonzero(gecko.f_n == 0)[0])
+    wg = gecko.f_t_max[i] - gecko.f_t_min[i]
+    ws = single.f_t_max[i] - single.f_t_min[i]
+    print(f"width at f_n = 0: two springs {wg:.4f}, single spring {ws:.4f}")
+    assert wg > 3 * ws
+
+
+def test_robustness_grows_as_the_canting_angle_falls_and_as_the_seta_softens():
+    """Fig. 3.2b."""
+    angles = np.radians([75, 60, 45, 30, 20])
+    for k in (0.0375, 0.075, 0.15):
+        rob = [SpringSeta(a, LAM, k).adhesion_region(n=300, f_n_min=0).robustness for a in angles]
+        assert np.all(np.diff(rob) > 0), (k, rob)
+    for a in angles:
+        rob = [SpringSeta(a, LAM, k).adhesion_region(n=300, f_n_min=0).robustness for k in (0.15, 0.075, 0.0375)]
+        assert np.all(np.diff(rob) > 0), (a, rob)
+
+
+@pytest.mark.parametrize("k_t", [5.0, 50.0])
+def test_bending_stays_below_25_5_degrees_in_the_fig_3_7_region(k_t):
+    """MODEL.md: |dtheta| <= 1/(6 lam k_c) = 25.5 deg for f_n >= 0 when k_c = 0.0375; the bound is reached
+    at f_n = 0 (m_c = k_c dtheta and |m_c| <= (1 - f_n)/(6 lam))."""
+    model = GeckoSeta(TH0, LAM, 0.0375, eta=0.1, k_t=k_t)
+    r = model.adhesion_region(n=201, f_n_min=0)
+    bound = 1 / (6 * LAM * 0.0375)
+    assert math.degrees(bound) == pytest.approx(25.46, abs=0.01)
+    worst = np.nanmax(np.abs(np.concatenate([r.dtheta_min, r.dtheta_max])))
+    assert worst == pytest.approx(bound, rel=1e-9)
+    ft = np.linspace(-0.5, 2.5, 301)
+    e = model.energy_map(ft, np.linspace(0, 1, 101))
+    assert np.nanmax(np.abs(e.dtheta[e.stuck])) <= bound + 1e-12
+
+
+def test_tensile_stiffness_changes_the_region_little_but_the_energy_a_lot():
+    """Fig. 3.7a-b: k_t = 5 vs 50."""
+    soft = GeckoSeta(TH0, LAM, 0.0375, eta=0.1, k_t=5)
+    stiff = GeckoSeta(TH0, LAM, 0.0375, eta=0.1, k_t=50)
+    ra, rb = soft.adhesion_region(n=400, f_n_min=0), stiff.adhesion_region(n=400, f_n_min=0)
+    area_ratio = ra.area / rb.area
+    ft, fn = np.linspace(-0.5, 2.5, 121), np.linspace(0, 1, 81)
+    ea, eb = soft.energy_map(ft, fn), stiff.energy_map(ft, fn)
+    both = ea.stuck & eb.stuck
+    energy_ratio = np.max(ea.energy[both]) / np.max(eb.energy[both])
+    print(f"k_t 5 -> 50: region area ratio {area_ratio:.4f}, largest stuck energy ratio {energy_ratio:.3f}")
+    assert abs(area_ratio - 1) < 0.15
+    assert energy_ratio > 2.0
+
+
+def test_region_grows_as_eta_and_k_c_fall():
+    """Fig. 3.6c: 'the adhesion region expands with decreasing eta and decreasing k_c'."""
+    def area(**kw):
+        return GeckoSeta(TH0, LAM, k_t=5, **kw).adhesion_region(n=300, f_n_min=0).area
+
+    a = [area(k_c=0.0375, eta=e) for e in (0.2, 0.1, 0.05)]
+    assert np.all(np.diff(a) > 0), a
+    b = [area(k_c=k, eta=0.1) for k in (0.075, 0.0375, 0.01875)]
+    assert np.all(np.diff(b) > 0), b
