@@ -103,7 +103,7 @@ class BeamModel:
         self.F0 = self.EI_ref / L**2  # N
         self.M0 = self.EI_ref / L  # N m
         self._setup_dofs()
-        sq = self.basis.global_coordinates().value[0]  # (ne, nq), scaled s
+        sq = np.asarray(self.basis.global_coordinates())[0]  # (ne, nq), scaled s
         self.s_q = sq
         self.w_q = self.basis.dx  # (ne, nq) quadrature weights times Jacobian (scaled)
         self.N_q, self.dN_q = self._shape(self.basis)
@@ -158,7 +158,7 @@ class BeamModel:
     # ---- shape functions ------------------------------------------------------------------------
     @staticmethod
     def _shape(basis) -> tuple[np.ndarray, np.ndarray]:
-        N = np.stack([b[0].value for b in basis.basis], axis=1)  # (ne, nloc, nq)
+        N = np.stack([np.asarray(b[0]) for b in basis.basis], axis=1)  # (ne, nloc, nq)
         dN = np.stack([b[0].grad[0] for b in basis.basis], axis=1)
         return N, dN
 
@@ -169,7 +169,7 @@ class BeamModel:
         loc = np.linspace(0.0, 1.0, p + 1)
         ob = Basis(self.mesh, self.element, quadrature=(loc[None, :], np.full(p + 1, 1.0 / (p + 1))))
         self._out_N, self._out_dN = self._shape(ob)
-        so = ob.global_coordinates().value[0]  # (ne, p+1)
+        so = np.asarray(ob.global_coordinates())[0]  # (ne, p+1)
         # unique output points: vertices shared between neighbouring elements
         ne = self.n_elements
         idx = (np.arange(ne)[:, None] * p + np.arange(p + 1)[None, :])

@@ -101,6 +101,10 @@ class Problem:
         self.g = np.zeros(model.n) if g is None else np.asarray(g, dtype=float)
         self.g_fixed = np.where(self.cons.free, 0.0, self.g)
         self.settings = settings
+        # round-off floor of the residual: eps times the largest section stiffness (internal units); the axial
+        # term EA (r'.t - 1) cancels to ~eps EA in every dof
+        S = model.sections
+        self.floor = 50.0 * np.finfo(float).eps * max(S.EA.max(), S.GA.max(), S.EI.max())
 
     def residual(self, U, lam):
         fint = self.model.internal_force(U)
@@ -114,7 +118,7 @@ class Problem:
     def converged(self, R, lam, fint) -> tuple[bool, float]:
         res = float(np.abs(R).max())
         sc = self.scale(lam, fint)
-        return res <= self.settings.rtol * sc + self.settings.atol, res / sc
+        return res <= self.settings.rtol * sc + self.settings.atol + self.floor, res / sc
 
     def tangent(self, U):
         """Factorised constrained tangent at U and dU/dlam (the tangent predictor)."""
