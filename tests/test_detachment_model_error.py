@@ -1,0 +1,57 @@
+"""Region metrics and the 1-D beam + pad level of calibration.model_error."""
+import numpy as np
+import pytest
+
+from calibration.model_error import BeamPad, compare_regions, ray_targets, reduced_models
+
+
+def _square(x0, y0, a):
+    return np.array([[x0, y0], [x0 + a, y0], [x0 + a, y0 + a], [x0, y0 + a]])
+
+
+def test_identical_regions():
+    sq = _square(-0.2, -0.3, 0.5)
+    m = compare_regions(sq, sq, f_n_min=-0.5)
+    assert m["iou"] == pytest.approx(1.0, abs=1e-12)
+    # midpoint scan lines, dy = 1.5 / 2000: a horizontal edge costs at most dy x width
+    assert m["area"] == pytest.approx(0.25, abs=1e-3)
+    assert m["max_distance"] == 0.0
+
+
+def test_shifted_square_iou_and_distance():
+    """Unit square vs the same shifted by 0.25 in f_t: IoU = 0.75 / 1.25, Hausdorff 0.25."""
+    a, b = _square(0.0, -0.5, 1.0), _square(0.25, -0.5, 1.0)
+    m = compare_regions(a, b, f_n_min=-0.5)
+    assert m["iou"] == pytest.approx(0.75 / 1.25, rel=1e-9)
+    assert m["area_ratio"] == pytest.approx(1.0, rel=1e-9)
+    assert m["max_distance"] == pytest.approx(0.25, rel=1e-2)  # boundary sampled at 20 points per edge
+
+
+def test_window_clips_below_f_n_min():
+    a = _square(0.0, -1.0, 1.0)  # f_n in [-1, 0]
+    m = compare_regions(a, a, f_n_min=-0.5)
+    assert m["area"] == pytest.approx(0.5, abs=1e-3)
+    with pytest.raises(ValueError, match="f_n_min"):
+        compare_regions(a, a, f_n_min=1.0)
+
+
+def test_ray_targets_unit_sorted():
+    d = ray_targets(_square(-0.5, -0.5, 1.0), 16)
+    np.testing.assert_allclose(np.hypot(d[:, 0], d[:, 1]), 1.0)
+    assert np.all(np.diff(np.arctan2(d[:, 1], d[:, 0])) > 0)
+
+
+def test_beam_pad_matches_two_spring_for_a_straight_beam_at_small_load():
+    """Straight uniform beam: eta = 1, so m_c = M_F / 2 (MODEL.md two springs); small load, linear."""
+    from fem import Contact, Seta
+
+    seta = Seta(shape="straight", section="rectangle", depth=4.2e-6, height=4.2e-6, arc_angle=0.0)
+    contact = Contact()
+    models, dims = reduced_models(seta, contact)
+    assert dims["eta"] == pytest.approx(1.0, rel=1e-6)
+    f_t, f_n = 2e-3, 1e-3
+    gecko = models["two-spring"].equilibrium(f_t, f_n)
+    lam = dims["lam"]
+    expected = f_n + 6 * lam * abs(float(np.asarray(gecko.m_c)))
+    # the beam keeps shear and axial compliance and the load's small geometric stiffening: 1e-3
+    assert BeamPad(seta, contact).criterion(f_t, f_n) == pytest.approx(expected, rel=1e-3)
