@@ -177,20 +177,23 @@ def _cubic_region(model, f_n) -> AdhesionRegion:
     dhi = np.full(f_n.shape, np.nan)
     cand_ft = _cubic_candidates(spring, model.theta0, model.lam, f_n)
     cand_ft = [np.concatenate([c, f]) for c, f in zip(cand_ft, _fold_locus(spring, model.theta0, f_n))]
+    # the stuck state between consecutive candidates, all levels in one vectorised solve
+    cands = [np.unique(c[np.isfinite(c)]) if fn < 1 else np.empty(0) for c, fn in zip(cand_ft, f_n)]
+    mids = [np.concatenate([[c[0] - 1.0], 0.5 * (c[1:] + c[:-1]), [c[-1] + 1.0]]) if c.size else np.empty(0)
+            for c in cands]
+    level = np.concatenate([np.full(m.size, fn) for m, fn in zip(mids, f_n)])
+    stuck_all = model.equilibrium(np.concatenate(mids), level).stuck if level.size else np.empty(0, bool)
+    splits = np.cumsum([m.size for m in mids])[:-1]
     intervals = []
-    for i, c in enumerate(cand_ft):
-        c = np.unique(c[np.isfinite(c)])
-        if c.size == 0 or f_n[i] >= 1:
-            intervals.append(())
-            continue
-        mids = np.concatenate([[c[0] - 1.0], 0.5 * (c[1:] + c[:-1]), [c[-1] + 1.0]])
-        stuck = model.equilibrium(mids, f_n[i]).stuck
+    for i, (c, stuck) in enumerate(zip(cands, np.split(stuck_all, splits))):
         iv = tuple((float(c[j - 1]), float(c[j])) for j in range(1, c.size) if stuck[j])
         intervals.append(iv)
         if iv:
             lo[i], hi[i] = iv[0][0], iv[-1][1]
-            e = model.equilibrium(np.array([lo[i], hi[i]]), f_n[i])
-            dlo[i], dhi[i] = e.dtheta
+    ends = np.isfinite(lo)
+    if ends.any():
+        e = model.equilibrium(np.concatenate([lo[ends], hi[ends]]), np.concatenate([f_n[ends], f_n[ends]]))
+        dlo[ends], dhi[ends] = np.split(e.dtheta, 2)
     # the apex f_n = 1: the single load with no moment
     return AdhesionRegion(f_n, lo, hi, dlo, dhi, _CUBIC_METHOD, model, tuple(intervals))
 

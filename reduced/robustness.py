@@ -5,7 +5,7 @@ The region at each sampled ``f_n`` is an interval ``[f_t_min, f_t_max]``, so the
 ``f_n`` and the inside test is an interpolation. The circle is found by the cell-subdivision method of
 *polylabel* (Garcia-Castellanos & Lombardo 2007; Mapbox 2016), vectorised over each generation of cells:
 a cell of half-size ``h`` whose centre lies at signed distance ``d`` can hold no circle larger than
-``d + h sqrt(2)``, so cells that cannot beat the best centre by 1e-3 of the best radius so far are dropped.
+``d + h sqrt(2)``, so cells that cannot beat the best centre by 1e-2 of the best radius so far are dropped.
 The centre is then polished by Nelder–Mead on the distance to the boundary segments near it, to ``tol``.
 The result is optimal for the sampled polygon; the polygon approximates the region to ``O(df_n^2)``.
 """
@@ -66,7 +66,7 @@ def largest_inscribed_circle(f_n, f_t_min, f_t_max, tol: float = 1e-7):
     x0, x1 = float(np.min(lo)), float(np.max(hi))
     y0, y1 = float(f_n[0]), float(f_n[-1])
     size = min(x1 - x0, y1 - y0)
-    h = 0.5 * size / 8
+    h = 0.5 * max(x1 - x0, y1 - y0) / 16
     xs = np.arange(x0 + h, x1 + h, 2 * h)
     ys = np.arange(y0 + h, y1 + h, 2 * h)
     cells = np.column_stack([g.ravel() for g in np.meshgrid(xs, ys)])
@@ -75,12 +75,12 @@ def largest_inscribed_circle(f_n, f_t_min, f_t_max, tol: float = 1e-7):
     best_pt = np.array([0.5 * (lo[k] + hi[k]), f_n[k]])
     best = float(_signed_distance(best_pt[None], seg, f_n, lo, hi)[0])
     near = seg
-    while cells.size and h > 0.25e-3 * max(best, 1e-12 * size):
+    while cells.size and h > 0.25e-2 * max(best, 1e-12 * size):
         d = _signed_distance(cells, near, f_n, lo, hi)
         j = int(np.argmax(d))
         if d[j] > best:
             best, best_pt = float(d[j]), cells[j].copy()
-        alive = d + h * np.sqrt(2.0) > best * (1 + 1e-3)
+        alive = d + h * np.sqrt(2.0) > best * (1 + 1e-2)
         c = cells[alive]
         if c.size:
             near = _within(seg, c, float(np.max(d[alive])) + 2 * h * np.sqrt(2.0))
@@ -93,20 +93,22 @@ def largest_inscribed_circle(f_n, f_t_min, f_t_max, tol: float = 1e-7):
 
 
 def _polish(pt, r, seg, f_n, lo, hi, tol):
-    """Nelder–Mead on the distance to the segments within reach of the coarse centre."""
+    """Nelder–Mead on the distance to the boundary, restarted (with a fresh simplex, re-centred, on the
+    segments within reach) until a restart gains less than ``tol``: NM alone stalls on the kinks of a
+    max-min function."""
     from scipy.optimize import minimize
 
-    # segments that can be nearest anywhere within r of the coarse centre (the polish moves far less)
-    near = _within(seg, pt[None], 2.0 * r + 1e-12)
+    p, best = np.asarray(pt, float), r
+    scale = 2e-2 * r
+    for _ in range(12):
+        centre = p.copy()
+        near = _within(seg, centre[None], 2.0 * best + 1e-12)
 
-    def neg(p):
-        if np.hypot(*(p - pt)) > r:  # outside the ball where ``near`` is complete
-            return 0.0
-        return -float(_signed_distance(p[None], near, f_n, lo, hi)[0])
+        def neg(q):
+            if np.hypot(*(q - centre)) > best:  # outside the ball where ``near`` is complete
+                return 0.0
+            return -float(_signed_distance(q[None], near, f_n, lo, hi)[0])
 
-    # Nelder–Mead stalls on the kinks of a max-min function: restart with a fresh, smaller simplex
-    p, best, scale = np.asarray(pt, float), r, 2e-2 * r
-    for _ in range(8):
         res = minimize(neg, p, method="Nelder-Mead",
                        options={"xatol": tol, "fatol": 0.1 * tol,
                                 "initial_simplex": p + scale * np.array([[0, 0], [1, 0], [0, 1]])})
@@ -115,7 +117,7 @@ def _polish(pt, r, seg, f_n, lo, hi, tol):
             p, best = res.x, -res.fun
         if gain < tol:
             break
-        scale *= 0.3
+        scale = max(0.3 * scale, 10 * tol)
     # the distance to *all* segments at the polished centre is the answer
     d = float(_signed_distance(p[None], seg, f_n, lo, hi)[0])
     return max(d, 0.0), (float(p[0]), float(p[1]))

@@ -1,0 +1,42 @@
+"""Adhesion regions as CSV and JSON (what ``seta region`` writes)."""
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+
+import numpy as np
+
+
+def model_parameters(model) -> dict:
+    """The model's parameters as a JSON-ready dict, with its class name and theta0 in degrees too."""
+    out = {"model": type(model).__name__}
+    for f in dataclasses.fields(model):
+        v = getattr(model, f.name)
+        out[f.name] = list(v) if isinstance(v, tuple) else (None if isinstance(v, float) and math.isinf(v) else v)
+    out["theta0_deg"] = math.degrees(model.theta0)
+    return out
+
+
+def region_csv(region) -> str:
+    """One row per normal-load sample: ``f_n, f_t_min, f_t_max, dtheta_min, dtheta_max`` (empty = none)."""
+    rows = ["f_n,f_t_min,f_t_max,dtheta_min_rad,dtheta_max_rad"]
+    for vals in zip(region.f_n, region.f_t_min, region.f_t_max, region.dtheta_min, region.dtheta_max):
+        rows.append(",".join("" if not np.isfinite(v) else repr(float(v)) for v in vals))
+    return "\n".join(rows) + "\n"
+
+
+def region_json(region, with_robustness: bool = True) -> str:
+    """The region, its area, robustness and how it was computed, as a JSON document."""
+    def arr(a):
+        return [None if not np.isfinite(v) else float(v) for v in a]
+
+    doc = {"parameters": model_parameters(region.model), "method": region.method,
+           "area": region.area, "f_n": arr(region.f_n), "f_t_min": arr(region.f_t_min),
+           "f_t_max": arr(region.f_t_max), "dtheta_min": arr(region.dtheta_min), "dtheta_max": arr(region.dtheta_max)}
+    if with_robustness:
+        doc["robustness"] = region.robustness
+        doc["robustness_center"] = list(region.robustness_center)
+    if region.intervals:
+        doc["intervals"] = [[list(iv) for iv in level] for level in region.intervals]
+    return json.dumps(doc, indent=1)

@@ -1,0 +1,77 @@
+"""Drawing helpers shared by the figure modules (matplotlib imported here, lazily by its users)."""
+from __future__ import annotations
+
+import numpy as np
+
+
+def new_axes(title: str):
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.0, 5.0), dpi=120)
+    ax.set_title(title, fontsize=9)
+    return fig, ax
+
+
+def region_axes(ax, xlim=(-0.5, 2.0), ylim=(-0.5, 1.05)):
+    ax.axhline(0, color="0.7", lw=0.6)
+    ax.axvline(0, color="0.7", lw=0.6)
+    ax.set_xlim(*xlim)
+    ax.set_ylim(*ylim)
+    ax.set_xlabel(r"tangential load $f_t = F_t/(\sigma_{ad} w b)$ (positive: toward the gecko)")
+    ax.set_ylabel(r"normal load $f_n = F_n/(\sigma_{ad} w b)$ (positive: pull-off)")
+
+
+def draw_region(ax, region, color, label, ls="-", lw=1.6, fill=True):
+    poly = region.polygon()
+    ax.plot(poly[:, 0], poly[:, 1], ls=ls, color=color, lw=lw, label=label)
+    if fill:
+        ax.fill(poly[:, 0], poly[:, 1], color=color, alpha=0.12, lw=0)
+
+
+def save(fig, path: str) -> str:
+    """Write the figure atomically (``reduced._io``) and close it."""
+    import io
+
+    import matplotlib.pyplot as plt
+
+    from .._io import write_bytes
+
+    buf = io.BytesIO()
+    try:
+        fig.savefig(buf, format="png", bbox_inches="tight")
+    finally:
+        plt.close(fig)
+    return write_bytes(path, buf.getvalue())
+
+
+def region_figure(regions, title, path, xlim=(-0.5, 2.0), ylim=(-0.5, 1.05)):
+    """``regions``: list of (region, color, label, linestyle)."""
+    fig, ax = new_axes(title)
+    region_axes(ax, xlim, ylim)
+    for region, color, label, ls in regions:
+        draw_region(ax, region, color, label, ls=ls, fill=ls == "-")
+    ax.legend(fontsize=8, loc="lower right")
+    return save(fig, path)
+
+
+def energy_figure(emap, region, title, path):
+    """Fig. 3.7 style: energy shading, the region boundary (thick black), u_t (red) and u_n (blue) contours."""
+    fig, ax = new_axes(title)
+    region_axes(ax, (emap.f_t[0], emap.f_t[-1]), (emap.f_n[0], emap.f_n[-1]))
+    energy = np.ma.masked_invalid(emap.energy)
+    vmax = float(np.nanpercentile(emap.energy, 99)) if np.isfinite(emap.energy).any() else 1.0
+    mesh = ax.pcolormesh(emap.f_t, emap.f_n, energy, shading="auto", cmap="plasma", vmin=0, vmax=vmax)
+    fig.colorbar(mesh, ax=ax, label=r"stored energy $U/(\sigma_{ad} w b L_0)$")
+    ax.contour(emap.f_t, emap.f_n, np.ma.masked_invalid(emap.u_t), levels=12, colors="red",
+               linestyles="--", linewidths=0.7)
+    ax.contour(emap.f_t, emap.f_n, np.ma.masked_invalid(emap.u_n), levels=12, colors="blue",
+               linestyles="--", linewidths=0.7)
+    poly = region.polygon()
+    ax.plot(poly[:, 0], poly[:, 1], color="black", lw=2.2, label="adhesion region")
+    ax.plot([], [], "r--", lw=0.7, label=r"constant $u_t$ ($f_t$ does no work)")
+    ax.plot([], [], "b--", lw=0.7, label=r"constant $u_n$ ($f_n$ does no work)")
+    ax.legend(fontsize=7, loc="lower right")
+    return save(fig, path)
