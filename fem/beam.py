@@ -188,6 +188,15 @@ class BeamModel:
             EI=self.seta.EI(s_m).reshape(so.shape) / (self.F0 * L**2),
         )
         self.r0_out = self.seta.position(self.s_out * L) / L  # (2, n_out) scaled
+        # stress resultants are sampled at the Gauss points (where reduced-integration elements are accurate) and
+        # extrapolated to the output points by the Lagrange polynomial through the Gauss points
+        xg = gauss_rule(self.nq)[0][0]
+        ex = np.ones((p + 1, self.nq))
+        for q in range(self.nq):
+            for m in range(self.nq):
+                if m != q:
+                    ex[:, q] *= (loc - xg[m]) / (xg[q] - xg[m])
+        self._extrapolate = ex
 
     # ---- band storage -----------------------------------------------------------------------
     def _setup_band(self):
@@ -213,8 +222,10 @@ class BeamModel:
         rx, ry = t0[0] + d[0], t0[1] + d[1]
         psi = psi0 + phi
         c, s = np.cos(psi), np.sin(psi)
-        eps = rx * c + ry * s - 1.0
-        gam = -rx * s + ry * c
+        # r'.t - 1 = (t0.t - 1) + u'.t with t0.t = cos(phi): written without the cancellation of 1 - 1,
+        # which would leave a residual of eps * EA (1e-8 of the load for a slender beam)
+        eps = -2.0 * np.sin(0.5 * phi) ** 2 + d[0] * c + d[1] * s
+        gam = -np.sin(phi) - d[0] * s + d[1] * c
         kap = d[2]
         return eps, gam, kap, c, s, phi, rx, ry
 
@@ -279,11 +290,15 @@ class BeamModel:
     def fields(self, U: np.ndarray) -> dict:
         """Fields at the output points ``s_out`` (scaled s), internal units, each (n_out,) or (2, n_out)."""
         N, dN = self._out_N, self._out_dN
-        eps, gam, kap, c, s, phi, _, _ = self._strains(U, N, dN, self._out_t0, self._out_psi0)
-        S = self._out_sec
+        phi = self._strains(U, N, dN, self._out_t0, self._out_psi0)[5]
+        eps, gam, kap = self._strains(U, self.N_q, self.dN_q, self.t0_q, self.psi0_q)[:3]
+        S, So = self.sections, self._out_sec
+        ex = self._extrapolate
+        Nf, V, M = (np.einsum("kq,eq->ek", ex, S.EA * eps), np.einsum("kq,eq->ek", ex, S.GA * gam),
+                    np.einsum("kq,eq->ek", ex, S.EI * kap))
         vals = {
-            "rotation": phi, "axial_strain": eps, "shear_strain": gam, "curvature_change": kap,
-            "axial_force": S.EA * eps, "shear_force": S.GA * gam, "bending_moment": S.EI * kap,
+            "rotation": phi, "axial_strain": Nf / So.EA, "shear_strain": V / So.GA, "curvature_change": M / So.EI,
+            "axial_force": Nf, "shear_force": V, "bending_moment": M,
         }
         out = {}
         for k, v in vals.items():

@@ -101,10 +101,9 @@ class Problem:
         self.g = np.zeros(model.n) if g is None else np.asarray(g, dtype=float)
         self.g_fixed = np.where(self.cons.free, 0.0, self.g)
         self.settings = settings
-        # round-off floor of the residual: eps times the largest section stiffness (internal units); the axial
-        # term EA (r'.t - 1) cancels to ~eps EA in every dof
+        # round-off floor of the residual: eps times the largest section stiffness (internal units)
         S = model.sections
-        self.floor = 50.0 * np.finfo(float).eps * max(S.EA.max(), S.GA.max(), S.EI.max())
+        self.floor = 1.0 * np.finfo(float).eps * max(S.EA.max(), S.GA.max(), S.EI.max())
 
     def residual(self, U, lam):
         fint = self.model.internal_force(U)
@@ -159,7 +158,7 @@ class Problem:
         """Newton correction below ``utol`` relative to the state (the state's error after applying it)."""
         return float(np.abs(dU).max()) <= self.settings.utol * float(np.abs(U).max()) + 1e-300
 
-    def arc_corrector(self, U, lam, dU_p, dlam_p):
+    def arc_corrector(self, U, lam, dU_p, dlam_p, psi=0.0):
         """Riks normal-plane corrector: iterate on (U, lam) keeping the correction normal to the predictor."""
         s = self.settings
         for it in range(s.max_iter + 1):
@@ -179,7 +178,7 @@ class Problem:
             rhs = np.column_stack([-R, np.where(self.cons.free, self.F, 0.0)])
             sol = fac.solve(rhs)
             dR, dT = sol[:, 0], sol[:, 1]
-            den = dU_p @ dT
+            den = dU_p @ dT + psi**2 * dlam_p
             if den == 0.0:
                 raise _Failed("arc-length constraint degenerate")
             dl = -(dU_p @ dR) / den
@@ -251,16 +250,26 @@ def follow(problem: Problem, lam_end: float | None = 1.0, steps: int = 1, method
     _record(result, U, 0.0, v, fac, 0, 0.0, 0.0, "load")
     if method in ("load", "auto"):
         ok = _follow_load(problem, result, lam_end, steps)
-        if ok or method == "load":
+        if ok:
             return result
+        if method == "load":
+            raise ConvergenceError(
+                f"load control: the load step fell below {problem.settings.min_step:g} x the initial step "
+                f"after {len(result.log) - 1} steps", result.lam[-1])
         result.notes.append(
             f"load control stopped at load factor {result.lam[-1]:.6g} (limit point?); continued by arc-length"
         )
+    # spherical arc length in displacement units: the load factor counts with the weight psi = |dU/dlam| at
+    # zero load, so that neither term dominates (Crisfield 1981)
+    psi = float(np.linalg.norm(result.dU_dlam[0]))
     dl0 = arc_length
     if dl0 is None:
-        target = 1.0 if lam_end is None else lam_end
-        dl0 = abs(target / steps) * float(np.linalg.norm(result.dU_dlam[-1]))
-    _follow_arc(problem, result, lam_end, dl0, max_steps, stop)
+        if len(result.lam) >= 2:  # continue with the size of the last load step
+            dl0 = math.hypot(np.linalg.norm(result.U[-1] - result.U[-2]), psi * (result.lam[-1] - result.lam[-2]))
+        else:
+            target = 1.0 if lam_end is None else lam_end
+            dl0 = math.sqrt(2.0) * abs(target / steps) * psi
+    _follow_arc(problem, result, lam_end, dl0, max_steps, stop, psi)
     return result
 
 
@@ -295,24 +304,25 @@ def _follow_load(problem: Problem, result: PathResult, lam_end: float, steps: in
             raise ConvergenceError("too many load steps", lam)
 
 
-def _follow_arc(problem, result, lam_end, dl0, max_steps, stop):
+def _follow_arc(problem, result, lam_end, dl0, max_steps, stop, psi):
     s = problem.settings
     dl, dl_max = dl0, 4.0 * dl0
     free = problem.cons.free
     direction = 1.0
     prev_dU, prev_dlam = None, None
+    if len(result.lam) >= 2:
+        prev_dU, prev_dlam = result.U[-1] - result.U[-2], result.lam[-1] - result.lam[-2]
     while len(result.log) < max_steps:
         lam, U, v = result.lam[-1], result.U[-1], result.dU_dlam[-1]
         # predictor along the tangent, oriented like the previous increment (Crisfield 1981)
-        nv = float(np.linalg.norm(v))
-        dlam_p = dl / nv
+        v = np.where(free, v, 0.0)
+        dlam_p = dl / math.sqrt(float(v @ v) + psi**2)
         if prev_dU is not None:
-            direction = 1.0 if (v @ prev_dU) >= 0 else -1.0
+            direction = 1.0 if (v @ prev_dU + psi**2 * prev_dlam) >= 0 else -1.0
         dlam_p *= direction
         dU_p = dlam_p * v
-        dU_p[~free] = 0.0
         try:
-            Un, lamn, it, res = problem.arc_corrector(U + dU_p, lam + dlam_p, dU_p, dlam_p)
+            Un, lamn, it, res = problem.arc_corrector(U + dU_p, lam + dlam_p, dU_p, dlam_p, psi)
             fac, vn, _ = problem.tangent(Un)
         except (_Failed, np.linalg.LinAlgError):
             dl *= 0.5

@@ -1,0 +1,128 @@
+"""solve(): large deflection of the real seta, boundary conditions, extreme cases and errors (items 2, 3, 7, 8)."""
+import math
+
+import numpy as np
+import pytest
+
+from fem import ConvergenceError, Seta, solve
+from fem.path import Settings
+from fem.reference import shoot
+
+SETA = Seta()  # MODEL.md default: tapered 60 deg arc, theta0 = 45 deg
+
+
+def _e(th):
+    return np.array([math.cos(th), -math.sin(th)]), np.array([-math.sin(th), -math.cos(th)])
+
+
+def test_real_seta_large_deflection_matches_shooting():
+    T, P, M = 4e-6, 6e-6, 5e-11
+    sol = solve(SETA, tension=T, shear=P, moment=M, steps=4, order=3, n_elements=32)
+    e_c, e_p = _e(SETA.chord_angle)
+    ref = shoot(SETA, T * e_c + P * e_p, -M, guess=-0.5)
+    np.testing.assert_allclose(sol.tip_displacement, ref.tip_displacement, rtol=0, atol=1e-7 * SETA.length)
+    assert sol.tip_rotation == pytest.approx(-ref.tip_rotation, rel=1e-7)
+    assert abs(sol.chord_rotation) > 0.3  # large: about 20 deg
+    assert sol.reactions["root"]["moment"] == pytest.approx(-ref.root_moment, rel=1e-7)
+
+
+def test_signs_of_the_cli_contract():
+    # P > 0 and M > 0 raise the seta (theta grows), T > 0 stretches the chord
+    assert solve(SETA, shear=1e-7, steps=1).chord_rotation > 0
+    m = solve(SETA, moment=1e-12, steps=1)
+    assert m.chord_rotation > 0 and m.tip_rotation > 0
+    assert solve(SETA, tension=1e-7, steps=1).chord_strain > 0
+    assert solve(SETA, tension=-1e-7, steps=1).chord_strain < 0
+
+
+def test_guided_and_pinned_tips():
+    g = solve(SETA, shear=5e-6, tip="guided", steps=2)
+    assert g.tip_rotation == 0.0
+    assert g.chord_rotation > 0
+    # guided: the pad moment opposes the rotation it prevents; moments balance about the root
+    assert g.reactions["tip"]["moment"] > 0
+    p = solve(SETA, moment=1e-10, tip="pinned", steps=2)
+    assert np.all(p.tip_displacement == 0.0) and abs(p.chord_rotation) < 1e-15
+    np.testing.assert_allclose(p.reactions["tip"]["force"], -p.reactions["root"]["force"], rtol=1e-9)
+
+
+def test_prescribed_tip_displacement_reproduces_the_force():
+    P = 5e-6
+    free = solve(SETA, shear=P, steps=3)
+    d = solve(SETA, tip_displacement=free.tip_displacement, steps=3)
+    np.testing.assert_allclose(d.tip_displacement, free.tip_displacement, rtol=1e-14)
+    e_c, e_p = _e(SETA.chord_angle)
+    # the support at the tip applies the force that produced that displacement
+    np.testing.assert_allclose(d.reactions["tip"]["force"], P * e_p, rtol=1e-7, atol=1e-9 * P)
+    assert d.chord_rotation == pytest.approx(free.chord_rotation, rel=1e-9)
+
+
+def test_compression_past_buckling_reports_instability():
+    # straight uniform cantilever, axial compression 1.5 x Euler's P_cr = pi^2 EI / (4 L^2)
+    seta = Seta(shape="straight", diameter=4.2e-6)
+    EI, L = seta.EI(0)[0], seta.length
+    P_cr = math.pi**2 * EI / (4 * L**2)
+    sol = solve(seta, tension=-1.5 * P_cr, steps=14, order=3, n_elements=16)  # P_cr inside a step
+    bif = [e for e in sol.events if e.kind == "bifurcation"]
+    assert len(bif) == 1
+    lo, hi = bif[0].between
+    # Engesser's shear correction and the axial shortening move P_cr by ~1e-3, well inside one step
+    assert lo * 1.5 < 1.0 < hi * 1.5
+    assert sol.log[-1].det_sign != sol.log[0].det_sign  # the returned (straight) state is unstable
+
+
+def test_tapered_arc_tip_moment_beyond_full_turn():
+    # pure moment: N = V = 0, curvature change M/EI(s) exactly; tip rotation M int ds/EI > 2 pi
+    from scipy.integrate import quad, quad_vec
+
+    seta = SETA
+    flex = quad(lambda s: 1.0 / seta.EI(np.array([s]))[0], 0, seta.length, epsrel=1e-13)[0]
+    M = 1.15 * 2 * math.pi / flex  # tip turns by 1.15 full turns
+    sol = solve(seta, moment=M, steps=12, order=3, n_elements=48)
+    assert sol.tip_rotation == pytest.approx(M * flex, rel=1e-9)
+    assert sol.tip_rotation > 2 * math.pi
+
+    def tangent(s):
+        phi = -M * quad(lambda x: 1.0 / seta.EI(np.array([x]))[0], 0, s, epsrel=1e-13)[0]  # CCW
+        psi = seta.tangent_angle(np.array([s]))[0] + phi
+        return np.array([math.cos(psi), math.sin(psi)])
+
+    chord = quad_vec(tangent, 0, seta.length, epsrel=1e-12)[0]
+    tip = seta.position(np.array([0.0]))[:, 0] + chord
+    np.testing.assert_allclose(sol.states[-1].position[:, -1], tip, atol=1e-8 * seta.length)
+
+
+def test_states_fields_are_consistent():
+    sol = solve(SETA, tension=1e-6, shear=3e-6, steps=2)
+    st = sol.states[-1]
+    n = st.s.size
+    assert st.position.shape == (2, n) and st.bending_moment.shape == (n,)
+    # tip loads only: the axial force at the tip is the tip force along the deformed tangent
+    e_c, e_p = _e(SETA.chord_angle)
+    F = 1e-6 * e_c + 3e-6 * e_p
+    t = np.array([math.cos(st.section_angle[-1]), math.sin(st.section_angle[-1])])
+    assert st.axial_force[-1] == pytest.approx(F @ t, rel=1e-3)
+    # and the bending moment along s is the moment of the tip force (equilibrium), to the element accuracy
+    d = st.position[:, -1:] - st.position
+    M_eq = d[0] * F[1] - d[1] * F[0]
+    assert np.abs(st.bending_moment - M_eq).max() < 1e-4 * np.abs(M_eq).max()
+    A, I, h = SETA.area(st.s), SETA.inertia(st.s), SETA.thickness(st.s)
+    np.testing.assert_allclose(st.fibre_stress_top, st.axial_force / A - st.bending_moment * h / (2 * I))
+
+
+def test_nonconvergence_raises_with_load_level():
+    with pytest.raises(ConvergenceError) as info:
+        solve(SETA, shear=2e-5, steps=1, method="load", settings=Settings(max_iter=2, min_step=0.01))
+    assert "load factor" in str(info.value)
+    assert 0.0 <= info.value.load_factor < 1.0
+
+
+@pytest.mark.parametrize(
+    "kwargs, word",
+    [(dict(steps=0), "steps"), (dict(steps=-3), "steps"), (dict(tip="glued"), "tip"),
+     (dict(tension=float("nan")), "tension"), (dict(method="newton"), "method"),
+     (dict(tip_displacement=(1e-6,)), "tip_displacement")],
+)
+def test_bad_input(kwargs, word):
+    with pytest.raises(ValueError, match=word):
+        solve(SETA, **kwargs)

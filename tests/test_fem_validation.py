@@ -1,0 +1,78 @@
+"""Validation cases of issue 3 item 5 (examples/fem_*.py compute them; these tests check their errors)."""
+import math
+
+import numpy as np
+import pytest
+
+from fem import Seta, solve
+from fem.beamspec import BeamSpec
+from fem.path import follow
+from fem.reference import elastica_tip_load, shoot
+
+
+def test_elastica_closed_form_reproduces_mattiasson_table():
+    import fem_elastica as ex
+
+    for alpha, printed in ex.MATTIASSON.items():
+        np.testing.assert_allclose(elastica_tip_load(alpha), printed, atol=0.6e-5)  # 5 printed digits
+
+
+def test_elastica_fe_to_1e6():
+    import fem_elastica as ex
+
+    assert ex.err < 1e-6  # P3, 16 elements, at P L^2/EI = 1, 2, 5, 10
+
+
+@pytest.mark.parametrize("order, ns, rate", [(1, (8, 16, 32), 2.0), (2, (4, 8, 16), 4.0), (3, (2, 4, 8), 6.0)])
+def test_elastica_convergence_rates(order, ns, rate):
+    # against the shooting solution of the same extensible, shearable beam (no inextensibility floor)
+    geom = Seta(shape="straight", length=1.0, chord_angle=0.0, diameter=0.01, modulus=1.0)
+    spec = BeamSpec(geom, EI_=1.0, EA_=1e4, GA_=1e4)  # the seta's slenderness, EA L^2/EI ~ 1e4
+    ref = shoot(spec, [0.0, -5.0], guess=-1.2).tip_displacement
+    errs = []
+    for n in ns:
+        sol = solve(spec, shear=5.0, steps=2, order=order, n_elements=n)
+        errs.append(np.abs(sol.tip_displacement - ref).max())
+    rates = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    assert np.all(rates > rate - 0.5), (errs, rates)
+
+
+def test_full_circle():
+    import fem_full_circle as ex
+
+    assert ex.err < 1e-9  # tip back at the root, in units of L
+    assert ex.rotation_err < 1e-9
+    st = ex.solution.states[-1]
+    # the beam starts along +x and the clockwise moment curls it about the centre (0, -R) below its root
+    R = 1.0 / (2 * math.pi)
+    centre = st.position[:, 0] + np.array([0.0, -R])
+    radius = np.linalg.norm(st.position - centre[:, None], axis=0)
+    # on the circle to the discretisation error (P2, 16 elements); the ends close exactly by symmetry
+    np.testing.assert_allclose(radius, R, rtol=3e-5)
+    finer = ex.full_circle(order=2, n_elements=32).states[-1].position
+    r_fine = np.linalg.norm(finer - (finer[:, :1] + np.array([[0.0], [-R]])), axis=0)
+    assert np.abs(r_fine / R - 1).max() < np.abs(radius / R - 1).max() / 8  # error falls at least like h^3
+
+
+def test_deep_arch_limit_load_and_path_past_it():
+    import fem_deep_arch as ex
+
+    assert ex.err < 1e-2  # P R^2/EI = 8.97 (DaDeppo & Schmidt 1975); computed 8.9733
+    assert ex.balance < 1e-8
+    assert ex.lam.max() < ex.limit_load + 1e-3 * ex.limit_load
+    assert ex.lam[-1] < 0.6 * ex.lam.max()  # followed past the limit point, down the unstable branch
+    assert any(e.kind == "limit point" for e in ex.result.events)
+
+
+def test_auto_switches_to_arc_length_at_a_limit_point():
+    # load control to P R^2/EI = 9.6 > limit: stops at the limit point, arc-length takes over, snaps through
+    import fem_deep_arch as ex
+
+    target = 135.0  # load factor, P R^2/EI = 135 R^2/L^2 = 9.59
+    res = follow(ex.problem, target, steps=10, method="auto", max_steps=2000)
+    assert res.notes and "continued by arc-length" in res.notes[0]
+    assert res.lam[-1] == target
+    kinds = [e.kind for e in res.events]
+    assert kinds.count("limit point") >= 2  # the limit point and the snap-back on the way to the far branch
+    crown = ex.model.vertex_dofs(0.5 * ex.model.L)[1]
+    assert -res.U[-1][crown] * ex.model.L > 1.5  # the crown has snapped far through (R = 1)
