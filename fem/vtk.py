@@ -56,7 +56,7 @@ def write_series(states, seta, directory, name: str = "seta") -> str:
     """Write ``name_0000.vtu ...`` and ``name.pvd`` into ``directory`` (created); return the ``.pvd`` path.
 
     The ``.pvd`` timestep is the step index (load factors can repeat on a folding path); the load factor is
-    stored as field data ``load_factor`` in each ``.vtu``.
+    a constant point-data array ``load_factor`` in each ``.vtu``.
     """
     import meshio
 
@@ -65,7 +65,8 @@ def write_series(states, seta, directory, name: str = "seta") -> str:
     for k, st in enumerate(states):
         points, cells, pd = state_mesh(st)
         fname = f"{name}_{k:04d}.vtu"
-        mesh = meshio.Mesh(points, cells, point_data=pd, field_data={"load_factor": np.array([st.load_factor])})
+        pd["load_factor"] = np.full(len(points), st.load_factor)  # meshio's vtu writer drops field data
+        mesh = meshio.Mesh(points, cells, point_data=pd)
         _atomic_write(os.path.join(directory, fname), lambda p, m=mesh: meshio.write(p, m, file_format="vtu"))
         entries.append(f'    <DataSet timestep="{k}" group="" part="0" file="{fname}"/>')
     xml = "\n".join(
