@@ -126,3 +126,19 @@ def test_compressive_limit_point_fails_with_the_load_reached():
     reached = np.asarray(info.value.load_reached)
     assert 0 < np.hypot(*reached) < np.hypot(3.0, 3.0)
     assert 0 <= info.value.fraction < 1
+
+
+def test_straight_column_in_compression_detaches_before_its_euler_load():
+    """Pushing a straight seta along its chord: the pad thickness gives F_t a lever arm t_p, an
+    imperfection that bending amplifies by 1/(1 - P/P_cr), so the pad detaches just below the
+    clamped–guided Euler load P_cr = pi^2 E I / L^2 (Timoshenko & Gere, Theory of Elastic Stability,
+    Sec. 2.1), and never above it; past P_cr load control would report the lost stability instead.
+    """
+    from fem.continuum.detachment import detach_along
+
+    m = ContinuumModel(ContinuumSetup(ArcStrip(arc_angle=0.0), mesh=MeshSpec(20, 2, 2)))
+    d = -np.array([np.cos(np.pi / 4), np.sin(np.pi / 4)])
+    r = detach_along(m, d, t_max=2.0)
+    f_euler = np.pi**2 * E * B * H**3 / 12 / L**2 / m.force_unit
+    assert r.status == "detached"
+    assert 0.85 * f_euler < r.t < f_euler

@@ -26,18 +26,26 @@ def test_detachment_load_converges_at_better_than_first_order():
     assert d[1] / (2**rate - 1) / t[-1] < 5e-3
 
 
-def test_averaged_measure_is_below_peak_and_converges_for_a_stiff_interface():
-    """k_n = 5e5 MPa/µm (1e4 x default): both measures settle; the window mean stays below the peak."""
-    stiff = dict(interface=Interface(5e5, 2e5))
+def test_stiff_interface_peak_grows_while_the_averaged_measure_converges():
+    """k_n = 5e5 MPa/µm (1e4 x default) under a 3 µm pad: the edge layer E t_p / k_n ~ 0.01 µm.
+
+    The nodal peak at the distal pad edge keeps growing as the mesh grades into that layer
+    (0.55, 0.72, 1.15 sigma_ad on these meshes; unbounded as k_n -> inf), while the traction
+    averaged over the spatula length w/20 settles (0.441, 0.447, 0.452): the criterion uses it.
+    """
     crit, peaks = [], []
     for f in (2, 4, 8):
-        m = ContinuumModel(ContinuumSetup(ArcStrip(arc_angle=0.5), mesh=MeshSpec(10 * f, f, f), **stiff))
+        m = ContinuumModel(ContinuumSetup(ArcStrip(arc_angle=0.5), contact=PadContact(pad_thickness=3.0),
+                                          interface=Interface(5e5, 2e5), mesh=MeshSpec(10 * f, f, f)))
         s = m.solve(0.03, 0.015)
+        x, sig = m.traction(s)
+        assert x[np.argmax(sig)] == pytest.approx(m.trace.x[-1])  # at the distal edge
         crit.append(s.criterion)
         peaks.append(s.peak)
-    assert np.all(np.array(crit) <= np.array(peaks))
+    assert peaks[2] > 1.5 * peaks[0]
     dc = np.abs(np.diff(crit))
-    assert dc[1] < dc[0]
+    assert dc[1] < dc[0] and dc[1] < 0.015 * crit[-1]
+    assert np.all(np.array(crit) < np.array(peaks))
 
 
 def test_window_peak_of_linear_trace_is_exact():

@@ -125,13 +125,18 @@ def detach_along(model: ContinuumModel, direction, t_guess: float | None = None,
         states[t] = s
         return s.criterion - 1.0
 
+    cap = np.inf
     if t_guess is None:
         t0 = 1e-3
         c0 = at(t0, 0.0) + 1.0
         t_guess = min(t_max, t0 / c0) if c0 > 0 else t_max
+        # the linear estimate knows nothing of buckling: when it predicts a large load (a load
+        # along the chord), march in steps of at most a tenth of the pull-off force so that
+        # Newton's method is not asked to jump toward a limit point from afar
+        cap = 0.1
     t_guess = float(np.clip(t_guess, 1e-6, t_max))
     lo, g_lo = 0.0, -1.0
-    step = max_step * t_guess
+    step = min(max_step * t_guess, cap)
     try:
         while True:
             hi = min(lo + step, t_max)
@@ -143,7 +148,8 @@ def detach_along(model: ContinuumModel, direction, t_guess: float | None = None,
             # aim the next step at the linear extrapolation of the crossing, within limits
             slope = (g_hi - g_lo) / (hi - lo)
             guess = hi - g_hi / slope if slope > 0 else hi + step
-            step = float(np.clip(1.1 * (guess - hi), 0.05 * t_guess, max_step * max(t_guess, hi)))
+            step = float(np.clip(1.1 * (guess - hi), min(0.05 * t_guess, cap),
+                                 min(max_step * max(t_guess, hi), cap)))
             lo, g_lo = hi, g_hi
         lo, hi = _illinois(g_lo, g_hi, lo, hi, lambda t: at(t, max(k for k in states if k < t)), rtol)
     except ConvergenceError as exc:

@@ -154,6 +154,31 @@ class Equilibrium:
     z: np.ndarray = field(repr=False)
 
 
+def _permutation_parity(p: np.ndarray) -> int:
+    """+1 for an even permutation, -1 for an odd one (cycle decomposition)."""
+    p = np.asarray(p)
+    seen = np.zeros(p.size, bool)
+    transpositions = 0
+    for i in range(p.size):
+        if not seen[i]:
+            j, length = i, 0
+            while not seen[j]:
+                seen[j] = True
+                j = p[j]
+                length += 1
+            transpositions += length - 1
+    return -1 if transpositions % 2 else 1
+
+
+def _det_sign(lu) -> int:
+    """Sign of det(A) from SuperLU's ``Pr A Pc = L U`` (L has a unit diagonal)."""
+    d = lu.U.diagonal()
+    if np.any(d == 0):
+        return 0
+    neg = int(np.count_nonzero(d < 0))
+    return (-1 if neg % 2 else 1) * _permutation_parity(lu.perm_r) * _permutation_parity(lu.perm_c)
+
+
 class ContinuumModel:
     """A built continuum model: mesh, bases, constant matrices; solves for equilibria.
 
@@ -275,8 +300,12 @@ class ContinuumModel:
         return rz, Kz
 
     def _newton(self, z0, load):
-        """Newton iterations at a fixed load; returns (z, iterations) or raises ConvergenceError."""
-        from scipy.sparse.linalg import spsolve
+        """Newton iterations at a fixed load.
+
+        Returns ``(z, iterations, det_sign)`` with the sign of the tangent's determinant at the
+        last factorisation, or raises ConvergenceError.
+        """
+        from scipy.sparse.linalg import splu
 
         z = z0.copy()
         history = []
@@ -290,10 +319,12 @@ class ContinuumModel:
             if not np.isfinite(norm):
                 break
             if norm <= tol and it > 1:
-                return z, it - 1
+                return z, it - 1, sign
             if len(history) > 4 and history[-1] > history[-4]:
                 break  # diverging
-            dz = spsolve(Kz, -rz)
+            lu = splu(Kz)
+            sign = _det_sign(lu)
+            dz = lu.solve(-rz)
             if not np.all(np.isfinite(dz)):
                 break
             z = z + dz
@@ -348,7 +379,7 @@ class ContinuumModel:
             dt = min(dt, 1.0 - t)
             guess = z if z_prev is None else z + (z - z_prev) * (dt / dt_prev)
             try:
-                z_new, its = self._newton(guess, a + (t + dt) * (target - a))
+                z_new, its, sign = self._newton(guess, a + (t + dt) * (target - a))
             except ConvergenceError as exc:
                 if dt / 2 < min_fraction:
                     reached = a + t * (target - a)
@@ -360,6 +391,20 @@ class ContinuumModel:
                 dt /= 2
                 z_prev = None
                 continue
+            if sign < 0:
+                # the tangent became indefinite: a limit point or a bifurcation (buckling) lies
+                # between the last two loads; locate it by halving, then stop: past it load
+                # control would follow an unstable (or no) equilibrium
+                if dt / 2 >= min_fraction:
+                    dt /= 2
+                    z_prev = None
+                    continue
+                lo, hi = a + t * (target - a), a + (t + dt) * (target - a)
+                raise ConvergenceError(
+                    f"load path to f = ({f_t:.6g}, {f_n:.6g}) stopped at f = ({lo[0]:.6g}, {lo[1]:.6g}) "
+                    f"({100 * t:.2f} % of the path): the tangent stiffness is indefinite at "
+                    f"f = ({hi[0]:.6g}, {hi[1]:.6g}), so a bifurcation (buckling) or a limit point lies "
+                    f"in between; the equilibrium beyond is unstable", load_reached=lo, fraction=t)
             z_prev, z, dt_prev, t = z, z_new, dt, t + dt
         return self._state(z, target, its)
 
