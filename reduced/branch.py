@@ -189,7 +189,14 @@ def radial_branch(spring, theta0: float, f_t, f_n, k_t: float, step: float = 0.0
     if doubt.size:
         ok2 = sampled_first_root(dtheta[doubt], f_t[doubt], f_n[doubt], theta0, k_t, spring)
         doubt = doubt[~ok2]
-    # 3. march where the bracket failed or the root is in doubt
+    # 3. no sign change at xb (an even number of roots in between): the first sign change on samples
+    nobr = np.flatnonzero((r0 != 0) & ~np.isfinite(b))
+    if nobr.size:
+        got = _sampled_bracket(nobr, xb, a, b, spring, theta0, f_t, f_n, k_t)
+        _solve_brackets(got, a, b, dtheta, spring, theta0, f_t, f_n, k_t)
+        ok3 = sampled_first_root(dtheta[got], f_t[got], f_n[got], theta0, k_t, spring)
+        doubt = np.union1d(doubt, got[~ok3])
+    # 4. march where no bracket was found or the root is in doubt
     marched = np.union1d(np.flatnonzero((r0 != 0) & ~np.isfinite(b)), doubt)
     if marched.size:
         dtheta[marched] = np.nan
@@ -202,6 +209,23 @@ def radial_branch(spring, theta0: float, f_t, f_n, k_t: float, step: float = 0.0
     admissible = np.isfinite(dtheta)
     return BranchState(dtheta, admissible, np.where(admissible, tangent, np.nan), snapped,
                        snap_load, snap_from, snap_to)
+
+
+def _sampled_bracket(idx, xb, a, b, spring, theta0, f_t, f_n, k_t, n=64):
+    """Bracket the first sign change of ``R(.; 1)`` on ``n`` samples of ``(0, xb]`` (in place in ``a, b``);
+    returns the entries that got a bracket."""
+    t = np.linspace(0.0, 1.0, n + 1)[1:]
+    xs = xb[idx, None] * t[None, :]
+    r, _ = residual(xs, f_t[idx, None], f_n[idx, None], theta0, k_t, spring)
+    r0, _ = residual(np.zeros(idx.size), f_t[idx], f_n[idx], theta0, k_t, spring)
+    change = np.sign(r) != np.sign(r0)[:, None]
+    has = change.any(axis=1)
+    j = np.argmax(change, axis=1)
+    rows = np.flatnonzero(has)
+    k = idx[rows]
+    a[k] = np.where(j[rows] > 0, xs[rows, np.maximum(j[rows] - 1, 0)], 0.0)
+    b[k] = xs[rows, j[rows]]
+    return k
 
 
 def _solve_brackets(idx, a, b, out, spring, theta0, f_t, f_n, k_t):

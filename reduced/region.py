@@ -26,7 +26,7 @@ from functools import cached_property
 import numpy as np
 
 from . import _validate
-from .branch import certified, radial_branch
+from .branch import certified, radial_branch, residual
 from .mechanics import moment_limit
 from .springs import CubicSpring
 
@@ -161,7 +161,11 @@ def _on_branch(model, f_t, f_n, dtheta, ok):
     lo, hi = np.minimum(0, dtheta), np.maximum(0, dtheta)
     ft, fn = np.nan_to_num(f_t), np.broadcast_to(f_n, f_t.shape)
     good = ok & certified(lo, hi, ft, fn, model.theta0, k_t, spring)
-    doubt = np.flatnonzero(ok & ~good)
+    # the branch leaves zero in the direction the residual pushes; a candidate behind it is not reached
+    r0, _ = residual(np.zeros_like(ft), ft, fn, model.theta0, k_t, spring)
+    ahead = (dtheta == 0) | (np.sign(dtheta) == -np.sign(r0))
+    good &= ahead
+    doubt = np.flatnonzero(ok & ~good & ahead)
     if doubt.size:
         br = radial_branch(spring, model.theta0, ft[doubt], fn[doubt], k_t)
         same = np.abs(br.dtheta - dtheta[doubt]) < 1e-8

@@ -2,7 +2,10 @@
 ``f_n >= 0`` part.
 
 The region at each sampled ``f_n`` is an interval ``[f_t_min, f_t_max]``, so the polygon is monotone in
-``f_n`` and the inside test is an interpolation. The circle is found by the cell-subdivision method of
+``f_n`` and the inside test is an interpolation. A **convex** polygon (the usual case: every region of the
+thesis figures) has its largest inscribed circle at the Chebyshev centre, the solution of the linear
+programme ``max r`` subject to ``n_i . c + r <= n_i . a_i`` for every edge (outward unit normal ``n_i``),
+solved exactly by HiGHS. Otherwise the circle is found by the cell-subdivision method of
 *polylabel* (Garcia-Castellanos & Lombardo 2007; Mapbox 2016), vectorised over each generation of cells:
 a cell of half-size ``h`` whose centre lies at signed distance ``d`` can hold no circle larger than
 ``d + h sqrt(2)``, so cells that cannot beat the best centre by 1e-2 of the best radius so far are dropped.
@@ -35,6 +38,37 @@ def _signed_distance(pts, seg, f_n, lo, hi):
     return np.where(inside, d, -d)
 
 
+def _convex(seg, tol=1e-12) -> bool:
+    """True if the closed ring of segments turns one way only (collinear runs allowed)."""
+    e = seg[:, 1] - seg[:, 0]
+    e = e[np.hypot(e[:, 0], e[:, 1]) > 0]
+    cross = e[:, 0] * np.roll(e[:, 1], -1) - e[:, 1] * np.roll(e[:, 0], -1)
+    return bool(np.all(cross <= tol) or np.all(cross >= -tol))
+
+
+def _chebyshev_centre(seg):
+    """Largest inscribed circle of a convex polygon by linear programming."""
+    from scipy.optimize import linprog
+
+    a = seg[:, 0]
+    e = seg[:, 1] - a
+    length = np.hypot(e[:, 0], e[:, 1])
+    keep = length > 0
+    a, e, length = a[keep], e[keep], length[keep]
+    normal = np.column_stack([e[:, 1], -e[:, 0]]) / length[:, None]
+    ring = np.vstack([a, a[:1]])
+    area2 = np.sum(ring[:-1, 0] * ring[1:, 1] - ring[1:, 0] * ring[:-1, 1])
+    if area2 < 0:  # clockwise ring: (e_y, -e_x) points inward
+        normal = -normal
+    a_ub = np.column_stack([normal, np.ones(len(length))])
+    b_ub = np.sum(normal * a, axis=1)
+    res = linprog([0.0, 0.0, -1.0], A_ub=a_ub, b_ub=b_ub, bounds=[(None, None), (None, None), (0, None)],
+                  method="highs")
+    if res.status != 0:
+        raise RuntimeError(f"robustness LP failed: {res.message}")
+    return float(res.x[2]), (float(res.x[0]), float(res.x[1]))
+
+
 def _within(seg, pts, reach):
     """Segments that can be nearer than ``reach`` to some point of the bounding box of ``pts``."""
     c = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
@@ -63,6 +97,8 @@ def largest_inscribed_circle(f_n, f_t_min, f_t_max, tol: float = 1e-7):
     if f_n.size < 2 or not np.any(hi > lo):
         return 0.0, (float("nan"), float("nan"))
     seg = _segments(f_n, lo, hi)
+    if _convex(seg):
+        return _chebyshev_centre(seg)
     x0, x1 = float(np.min(lo)), float(np.max(hi))
     y0, y1 = float(f_n[0]), float(f_n[-1])
     size = min(x1 - x0, y1 - y0)

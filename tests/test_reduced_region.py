@@ -183,3 +183,16 @@ def test_region_grows_as_eta_and_k_c_fall():
     assert np.all(np.diff(a) > 0), a
     b = [area(k_c=k, eta=0.1) for k in (0.075, 0.0375, 0.01875)]
     assert np.all(np.diff(b) > 0), b
+
+
+def test_linear_programme_and_cell_search_agree_on_a_convex_region(monkeypatch):
+    """The convex fast path (Chebyshev centre by LP) and the general polylabel + Nelder-Mead search."""
+    import reduced.robustness as rb
+
+    r = GeckoSeta(TH0, LAM, 0.0375, eta=0.1, k_t=5).adhesion_region(n=300, f_n_min=0)
+    args = (r.f_n, r.f_t_min, r.f_t_max)
+    lp = rb.largest_inscribed_circle(*args)
+    monkeypatch.setattr(rb, "_convex", lambda seg: False)
+    search = rb.largest_inscribed_circle(*args)
+    assert search[0] == pytest.approx(lp[0], abs=1e-7)
+    np.testing.assert_allclose(search[1], lp[1], atol=1e-4)
