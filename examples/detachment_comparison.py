@@ -75,7 +75,8 @@ def main(out: Path, n_rays: int = 48) -> None:
                          f"{m['iou']:.3f} | {m['max_distance']:.4f} | {note} |")
             ax_t.loglog([max(r.seconds, 1e-4)], [max(1 - m["iou"], 1e-4)],
                         markers.get(r.name, "x"), color={0: "C0", 1: "C1", 2: "C2"}[list(SETAE).index(name)])
-        ax.set_title(f"{name}: k_c = {info['k_c']:.3f}, eta = {info['eta']:.2f}, k_t = {info['k_t']:.2f}")
+        ax.set_title(f"{name}\nk_c = {info['k_c']:.3f}, eta = {info['eta']:.2f}, k_t = {info['k_t']:.2f}, "
+                     f"lam = {info['lam']:.2f}", fontsize=9)
         ax.set_xlabel("f_t")
         ax.set_ylabel("f_n")
         ax.axhline(info["f_n_min"], color="0.7", lw=0.5)

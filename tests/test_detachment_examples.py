@@ -1,0 +1,28 @@
+"""The detachment examples are importable and their helpers run on small meshes."""
+import numpy as np
+
+
+def test_comparison_example_helpers():
+    import detachment_comparison as ex
+
+    assert set(ex.SETAE) == {"default (h = 4.2 µm)", "stubby (h = 8.4 µm)", "slender (h = 2.1 µm)"}
+    s = ex.seta("stubby (h = 8.4 µm)")
+    assert s.section == "rectangle" and float(s.thickness(np.array([0.0]))[0]) == 8.4e-6
+    x = np.linspace(-5.5, 5.5, 5)
+    sig = ex.linear_traction(x, F_n=11.0 * 4.2, M_c=0.0, w=11.0, b=4.2)
+    np.testing.assert_allclose(sig, 1.0)
+
+
+def test_mesh_study_detachment_load_on_a_coarse_mesh():
+    import detachment_mesh_study as ex
+
+    t = ex.detachment_load(2)
+    assert 0.05 < t < 0.2
+
+
+def test_vtk_example_writes_a_series(tmp_path):
+    import detachment_vtk as ex
+    from fem.continuum import MeshSpec
+
+    pvd = ex.series(tmp_path, n_steps=2, mesh=MeshSpec(12, 2, 2))
+    assert pvd.exists() and len(list(tmp_path.glob("ray_*.vtu"))) == 2
