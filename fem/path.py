@@ -17,6 +17,10 @@ from .beam import BeamModel, Constraints, band_to_sparse
 from .errors import ConvergenceError
 
 
+#: relative residual above which a Newton iterate is followed by the (u, v) relaxation (see Problem.relax_displacements)
+RELAX_ABOVE = 1e-2
+
+
 @dataclass(frozen=True)
 class StepRecord:
     """One converged load step."""
@@ -101,9 +105,12 @@ class Problem:
         self.g = np.zeros(model.n) if g is None else np.asarray(g, dtype=float)
         self.g_fixed = np.where(self.cons.free, 0.0, self.g)
         self.settings = settings
-        # round-off floor of the residual: eps times the largest section stiffness (internal units)
+        # round-off floor of the residual: the strains carry an absolute error ~ eps |U| / h (differences of
+        # nodal values), times the largest section stiffness (internal units)
         S = model.sections
-        self.floor = 1.0 * np.finfo(float).eps * max(S.EA.max(), S.GA.max(), S.EI.max())
+        self._stiff = np.finfo(float).eps * max(S.EA.max(), S.GA.max(), S.EI.max())
+        self._h_min = float(np.diff(model.vertex_s).min())
+        self._uv = None
 
     def residual(self, U, lam):
         fint = self.model.internal_force(U)
@@ -117,7 +124,11 @@ class Problem:
     def converged(self, R, lam, fint) -> tuple[bool, float]:
         res = float(np.abs(R).max())
         sc = self.scale(lam, fint)
-        return res <= self.settings.rtol * sc + self.settings.atol + self.floor, res / sc
+        return res <= self.settings.rtol * sc + self.settings.atol, res / sc
+
+    def floor(self, U) -> float:
+        """Round-off level of the residual at state U (absolute, internal units)."""
+        return 100.0 * self._stiff * max(1.0, float(np.abs(U).max()) / self._h_min)
 
     def tangent(self, U):
         """Factorised constrained tangent at U and dU/dlam (the tangent predictor)."""
@@ -128,6 +139,26 @@ class Problem:
             rhs -= band_to_sparse(self.model, ab) @ self.g_fixed
         rhs[~self.cons.free] = self.g_fixed[~self.cons.free]
         return fac, fac.solve(rhs), ab
+
+    def relax_displacements(self, U, lam):
+        """Minimise the energy over the displacements (u, v) with the rotations held, in one linear solve.
+
+        For fixed rotations ``phi`` the strains are affine in ``u'`` (``eps = -2 sin^2(phi/2) + u'.t``,
+        ``gam = -sin(phi) + u'.n``), so the energy is quadratic in (u, v) and one Newton step on that block is
+        exact.  Applied to a load-step predictor it removes the axial and shear strains that a linear(ised)
+        extrapolation of a large rotation creates: with ``EA, GA >> EI/L^2`` those make the full Newton
+        iteration wander (SCIKIT-FEM-NOTES: plain Newton diverges at the seta's slenderness).
+        """
+        if self._uv is None:
+            phi = np.arange(2, self.model.n, 3)
+            self._uv = Constraints(self.model, np.concatenate([self.cons.fixed, phi]))
+        R, _ = self.residual(U, lam)
+        R[~self._uv.free] = 0.0
+        _, ab = self.model._assemble(U)
+        try:
+            return U - self._uv.factorise(ab).solve(R)
+        except np.linalg.LinAlgError:
+            return U
 
     def newton(self, U, lam):
         """Newton at a fixed load factor from U (prescribed values already set). Returns (U, iterations, res)."""
@@ -148,9 +179,11 @@ class Problem:
                 raise _Failed(str(exc)) from exc
             dU = fac.solve(R)
             U = U - dU
-            if self.small(dU, U) and res < 1e-6:
-                # the residual sits at its round-off floor (~ eps EA, large for slender beams): the correction
-                # is what measures the error that is left
+            if res > RELAX_ABOVE:
+                U = self.relax_displacements(U, lam)
+            if self.small(dU, U) and np.abs(R).max() <= self.floor(U):
+                # the residual sits at its round-off floor (~ eps GA |U| / h, large for slender beams): the
+                # correction is what measures the error that is left
                 return U, it + 1, res
         raise _Failed("unreachable")
 
@@ -184,7 +217,8 @@ class Problem:
             dl = -(dU_p @ dR) / den
             U = U + dR + dl * dT
             lam = lam + dl
-            if it > 0 and self.small(dR + dl * dT, U) and abs(dl) <= self.settings.utol * abs(lam) and res < 1e-6:
+            if (it > 0 and self.small(dR + dl * dT, U) and abs(dl) <= self.settings.utol * abs(lam)
+                    and np.abs(R).max() <= self.floor(U)):
                 return U, lam, it + 1, res
         raise _Failed("unreachable")
 
@@ -289,6 +323,7 @@ def _follow_load(problem: Problem, result: PathResult, lam_end: float, steps: in
         Up = U + dlam * v
         Up[~free] = (lam + dlam) * problem.g_fixed[~free]
         try:
+            Up = problem.relax_displacements(Up, lam + dlam)
             Un, it, res = problem.newton(Up, lam + dlam)
             fac, vn, _ = problem.tangent(Un)
         except (_Failed, np.linalg.LinAlgError):

@@ -73,5 +73,7 @@ def energy_figure(emap, region, title, path):
     ax.plot(poly[:, 0], poly[:, 1], color="black", lw=2.2, label="adhesion region")
     ax.plot([], [], "r--", lw=0.7, label=r"constant $u_t$ ($f_t$ does no work)")
     ax.plot([], [], "b--", lw=0.7, label=r"constant $u_n$ ($f_n$ does no work)")
+    if not np.all(np.isfinite(emap.energy)):
+        ax.fill([], [], facecolor="white", edgecolor="0.5", label=r"white: no equilibrium with $0<\theta<\pi$")
     ax.legend(fontsize=7, loc="lower right")
     return save(fig, path)
