@@ -1,0 +1,179 @@
+"""``seta run``, ``seta calibrate``, ``seta sweep``, ``seta design``: the calibration sub-commands.
+
+Registered by ``calibration/cli.py`` through :func:`add_parsers`. Bad input raises ``ValueError`` (the shell
+prints it and exits with 2). This module is the only calibration module that prints; progress goes to stderr.
+"""
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time
+
+
+def add_parsers(sub) -> None:
+    """Register the calibration sub-commands on an ``argparse`` sub-parser set."""
+    r = sub.add_parser("run", help="the main job: FE-calibrated adhesion region, energy map, shapes and report",
+                       description="Run a calibration scene (default: the embedded tokay seta) and write the summary "
+                                   "JSON, stiffness table, regions, energy map, robustness, ParaView .pvd of the "
+                                   "deformed shapes and report into the output folder.")
+    r.add_argument("scene", nargs="?", default=None, metavar="SCENE.toml", help="scene file (default: embedded)")
+    r.add_argument("--out", default="seta-out", help="output folder (default ./seta-out)")
+    r.add_argument("--cache", default=None, metavar="DIR", help="FE cache folder (default OUT/.cache)")
+    r.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    r.set_defaults(func=run_main)
+
+    c = sub.add_parser("calibrate", help="FE stiffnesses and the reduced parameters of a scene's seta",
+                       description="FE stiffnesses (the keys of `seta stiffness --json`) and the reduced two-spring, "
+                                   "single-spring and Eq. 5 parameters of the seta of SCENE.toml.")
+    c.add_argument("scene", nargs="?", default=None, metavar="SCENE.toml", help="scene file (default: embedded)")
+    c.add_argument("--json", action="store_true", help="print one JSON object")
+    c.add_argument("--no-fit", action="store_true", help="skip the large-deflection Eq. 5 fit")
+    c.add_argument("--cache", default=None, metavar="DIR", help="FE cache folder (default: none)")
+    c.set_defaults(func=run_calibrate)
+
+    s = sub.add_parser("sweep", help="sweep geometry/material parameters: maps of eta, k_c, k_t, area, robustness",
+                       description="Run the [sweep] of SCENE.toml on all local cores (or a Dask cluster with "
+                                   "--scheduler); an interrupted sweep resumes from the points it finished.")
+    s.add_argument("scene", metavar="SCENE.toml")
+    s.add_argument("--out", default="seta-sweep", help="output folder (default ./seta-sweep)")
+    s.add_argument("--workers", type=int, default=None, help="local processes (default: all cores)")
+    s.add_argument("--scheduler", default=None, metavar="ADDRESS", help="Dask distributed scheduler address")
+    s.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    s.set_defaults(func=run_sweep)
+
+    d = sub.add_parser("design", help="inverse design: the geometry within bounds that reaches target parameters",
+                       description="Solve the [design] of SCENE.toml: find the geometry within the given bounds whose "
+                                   "calibrated reduced parameters reach the targets.")
+    d.add_argument("scene", metavar="SCENE.toml")
+    d.add_argument("--json", action="store_true", help="print one JSON object")
+    d.add_argument("--out", default=None, help="also write design.json into this folder")
+    d.set_defaults(func=run_design)
+
+
+def _scene(path):
+    from .scene import default_scene, load_scene
+
+    return default_scene() if path is None else load_scene(path)
+
+
+class _Progress:
+    """Progress lines on stderr, only once a run has taken more than ``after`` seconds."""
+
+    def __init__(self, quiet: bool, after: float = 1.0):
+        self.quiet, self.after, self.t0 = quiet, after, time.perf_counter()
+
+    def __call__(self, stage: str, done: int, total: int) -> None:
+        t = time.perf_counter() - self.t0
+        if not self.quiet and (t > self.after or done == total and t > self.after):
+            print(f"  [{t:5.1f} s] {stage}: {done}/{total}", file=sys.stderr, flush=True)
+
+
+def run_main(args) -> int:
+    from .pipeline import run
+
+    scene = _scene(args.scene)
+    t0 = time.perf_counter()
+    if not args.quiet:
+        print(f"seta run: {scene.source} -> {args.out}", file=sys.stderr, flush=True)
+    res, files = run(scene, args.out, cache_dir=args.cache, progress=_Progress(args.quiet))
+    dt = time.perf_counter() - t0
+    print(f"seta run: {scene.source}  ({dt:.1f} s; steps: {', '.join(res.computed)})")
+    if res.calibration is not None:
+        c = res.calibration
+        print(f"  reduced: theta0 = {math.degrees(c.theta0):.4g} deg, lam = {c.lam:.4g}, k_c = {c.k_c:.4g}, "
+              f"k_g = {c.k_g:.4g}, eta = {c.eta:.4g}, k_t = {c.k_t:.4g}, single spring k = {c.k_single:.4g}")
+    if res.fit is not None:
+        f = res.fit
+        print(f"  Eq. 5 fit: k1 = {f.k1:.4g}, k2 = {f.k2:.4g}, k3 = {f.k3:.4g} (rms error {f.rms_error:.2%})")
+    for name, r in res.regions.items():
+        rob = f", robustness {r.robustness:.4g}" if scene.wants("robustness") else ""
+        print(f"  region {name:9s}: area {r.area:.4g}{rob}")
+    if res.cache_hits:
+        print(f"  reused cached FE work: {res.cache_hits}")
+    if "report_md" in files:
+        print(f"  report: {files['report_html']}")
+    print(f"  summary: {files['summary']}")
+    return 0
+
+
+def calibrate_dict(scene, *, fit: bool = True, cache=None) -> dict:
+    """The ``seta calibrate --json`` object: the ``seta stiffness --json`` keys plus ``reduced`` (and ``fit``)."""
+    from .cache import Cache
+    from .calibrate import calibrate, fit_from_path
+    from .pipeline import fe_guided_path, fe_stiffness
+    from .report import stiffness_dict
+
+    if scene.contact is None:
+        raise ValueError(f"{scene.source}: no [contact] table (the dimensionless parameters need it)")
+    cache = cache if cache is not None else Cache(None)
+    k = fe_stiffness(scene, cache)
+    d = stiffness_dict(k, scene.contact)
+    cal = calibrate(k, scene.contact)
+    d["reduced"] = cal.as_dict()
+    if fit:
+        f = fit_from_path(fe_guided_path(scene, k, cache), k, scene.contact)
+        d["fit"] = {key: v for key, v in f.as_dict().items() if key not in ("dtheta", "m_F")}
+    return d
+
+
+def run_calibrate(args) -> int:
+    from .cache import Cache
+
+    scene = _scene(args.scene)
+    d = calibrate_dict(scene, fit=not args.no_fit, cache=Cache(args.cache))
+    if args.json:
+        print(json.dumps(d, indent=2))
+        return 0
+    r = d["reduced"]
+    print(f"seta calibrate: {scene.source}")
+    print(f"  K_f = {d['K_f']:.6e}, K_m = {d['K_m']:.6e}, K_c = {d['K_c']:.6e}, K_g = {d['K_g']:.6e} N m/rad, "
+          f"K_t = {d['K_t']:.6e} N/m")
+    print(f"  beta_f = {d['beta_f']:.6g}, beta_m = {d['beta_m']:.6g}")
+    print(f"  reduced: theta0 = {r['theta0_deg']:.4g} deg, lam = {r['lam']:.4g}, k_c = {r['k_c']:.6g}, "
+          f"k_g = {r['k_g']:.6g}, eta = {r['eta']:.6g}, k_t = {r['k_t']:.6g}, single spring k = {r['k_single']:.6g}")
+    if "fit" in d:
+        f = d["fit"]
+        print(f"  Eq. 5: k1 = {f['k1']:.6g}, k2 = {f['k2']:.6g}, k3 = {f['k3']:.6g}, rms error {f['rms_error']:.2%}, "
+              f"max {f['max_error']:.2%}")
+    print("  neglected couplings: " + ", ".join(f"{k} = {v:+.4f}" for k, v in r["couplings"].items()))
+    return 0
+
+
+def run_sweep(args) -> int:
+    from .sweep import run_sweep as sweep
+
+    scene = _scene(args.scene)
+    prog = _Progress(args.quiet, after=0.0)
+    res = sweep(scene, args.out, workers=args.workers, scheduler=args.scheduler, progress=prog)
+    print(f"seta sweep: {scene.source}  {res.n_points} points ({res.n_resumed} resumed, {res.n_computed} computed, "
+          f"{res.n_failed} failed) -> {args.out}")
+    for k, v in res.files.items():
+        print(f"  {k}: {v}")
+    return 0
+
+
+def run_design(args) -> int:
+    from .design import design_from_scene
+
+    scene = _scene(args.scene)
+    res = design_from_scene(scene)
+    d = res.as_dict()
+    if args.out:
+        import os
+
+        from reduced._io import write_text
+
+        d["file"] = write_text(os.path.join(args.out, "design.json"), json.dumps(d, indent=2))
+    if args.json:
+        print(json.dumps(d, indent=2))
+        return 0
+    print(f"seta design: {scene.source}  ({'feasible' if res.feasible else 'NOT feasible'}, {res.evaluations} "
+          f"FE evaluations)")
+    for k, v in res.parameters.items():
+        print(f"  {k} = {v:.6g}")
+    for k, v in res.achieved.items():
+        t = res.targets.get(k)
+        extra = f" (target {t:.6g}, rel. error {abs(v - t) / abs(t):.2e})" if t is not None else ""
+        print(f"  achieved {k} = {v:.6g}{extra}")
+    return 0

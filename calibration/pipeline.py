@@ -1,0 +1,182 @@
+"""The main job: a scene -> FE stiffnesses -> reduced parameters -> regions, robustness, energy map, shapes.
+
+:func:`compute` runs only the steps the scene's outputs need (``Results.computed`` lists them) and takes
+the FE work through a :class:`calibration.cache.Cache`; :func:`calibration.report.write_outputs` writes the
+files; :func:`run` does both. Progress goes through an optional ``progress(stage, done, total)`` callback;
+the library never prints.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .cache import Cache, cached
+from .calibrate import Calibration, Eq5Fit, calibrate, fit_from_path, fit_levels
+
+
+@dataclass(frozen=True)
+class Results:
+    """What :func:`compute` produced (``None`` where the scene did not need it).
+
+    ``regions``: name -> :class:`reduced.AdhesionRegion` for "gecko", "spring", "spring_nl" (calibrated) and
+    "thesis"; ``models``: name -> the reduced model; ``solution``: the guided-tip FE solve (deformed shapes);
+    ``vtk_load``: its root load ``(f_t, f_n)``; ``computed``: the steps run, in order;
+    ``fe_calls``: FE computations actually run (cache misses); ``seconds``: wall time per step."""
+
+    scene: object
+    stiffness: object = None
+    calibration: Calibration | None = None
+    path: object = None
+    fit: Eq5Fit | None = None
+    models: dict = field(default_factory=dict)
+    regions: dict = field(default_factory=dict)
+    energy: object = None
+    solution: object = None
+    vtk_load: tuple | None = None
+    computed: tuple = ()
+    fe_calls: dict = field(default_factory=dict)
+    cache_hits: dict = field(default_factory=dict)
+    seconds: dict = field(default_factory=dict)
+
+
+def _fe_inputs(scene) -> dict:
+    return dict(seta=scene.seta, order=scene.fe.order, elements=scene.fe.elements)
+
+
+def fe_stiffness(scene, cache: Cache, counter: dict | None = None):
+    """Linear FE stiffnesses of the scene's seta (:func:`fem.stiffness`), through the cache."""
+    from fem import stiffness
+    from fem.stiffnesses import Stiffness
+
+    def compute():
+        if counter is not None:
+            counter["stiffness"] = counter.get("stiffness", 0) + 1
+        return stiffness(scene.seta, order=scene.fe.order, n_elements=scene.fe.elements)
+
+    return cached(cache, "stiffness", Stiffness, compute, **_fe_inputs(scene))
+
+
+def fe_guided_path(scene, stiff, cache: Cache, counter: dict | None = None):
+    """Large-deflection guided-tip path (:func:`fem.stiffness_path`) over the Eq. 5 fit range, through the cache."""
+    from fem import stiffness_path
+    from fem.stiffnesses import StiffnessPath
+
+    levels = fit_levels(stiff, scene.fe.fit_levels, math.radians(scene.fe.fit_max_rotation_deg))
+
+    def compute():
+        if counter is not None:
+            counter["path"] = counter.get("path", 0) + 1
+        return stiffness_path(scene.seta, "guided", levels, order=scene.fe.order, n_elements=scene.fe.elements)
+
+    return cached(cache, "guided_path", StiffnessPath, compute, levels=tuple(float(x) for x in levels),
+                  **_fe_inputs(scene))
+
+
+def root_load_to_chord(seta, f_t: float, f_n: float, force_scale: float) -> tuple[float, float]:
+    """Chord-frame tip loads ``(T, P)`` (N) of the FE model equivalent to the root load ``(f_t, f_n)``.
+
+    The FE seta is clamped at the root; pulling the root by ``(-F_t, F_n)`` with the tip held is the same as
+    pushing the tip by ``(F_t, -F_n)`` with the root held (MODEL.md sign conventions), so
+    ``T = F_t cos theta0 + F_n sin theta0`` (Eq. 10's axial load) and ``P = F_n cos theta0 - F_t sin theta0``."""
+    from fem.reference import chord_frame
+
+    e_c, e_p = chord_frame(seta)
+    tip = np.array([f_t, -f_n]) * force_scale
+    return float(tip @ e_c), float(tip @ e_p)
+
+
+def _vtk_load(region) -> tuple[float, float]:
+    """The load whose path is shown as deformed shapes: pure shear pull (f_n = 0) to the detachment boundary."""
+    i = int(np.argmin(np.abs(region.f_n)))
+    f_t = float(region.f_t_max[i])
+    if not math.isfinite(f_t):
+        raise ValueError("the calibrated region has no boundary at f_n = 0: no load to show as deformed shapes")
+    return f_t, float(region.f_n[i])
+
+
+def compute(scene, *, cache: Cache | None = None, progress=None) -> Results:
+    """Run the steps the scene's outputs need.
+
+    Parameters
+    ----------
+    scene : calibration.scene.Scene
+    cache : Cache or None
+        Where FE results are looked up and stored (``None``: no caching).
+    progress : callable or None
+        ``progress(stage: str, done: int, total: int)``, called before and after each step.
+    """
+    cache = cache if cache is not None else Cache(None)
+    hits0 = dict(cache.hits)
+    want = scene.wants
+    calibrated = [m for m in scene.calibrated]
+    need_region = want("region") or want("vtk") or want("energy")
+    region_models = calibrated if want("region") else (["gecko"] if need_region else [])
+    need_fit = want("fit") or ("spring_nl" in region_models)
+    need_cal = want("stiffness") or need_fit or bool(region_models)
+    steps = ([("stiffness", None)] if need_cal else []) + ([("fit", None)] if need_fit else []) + \
+        [(f"region:{m}", m) for m in region_models] + \
+        ([("region:thesis", "thesis")] if want("thesis_region") else []) + \
+        ([("energy", None)] if want("energy") else []) + ([("vtk", None)] if want("vtk") else [])
+    if want("robustness"):
+        steps.append(("robustness", None))
+    total = len(steps)
+    out: dict = dict(models={}, regions={}, seconds={})
+    counter: dict = {}
+    computed = []
+    for i, (name, arg) in enumerate(steps):
+        if progress is not None:
+            progress(name, i, total)
+        t0 = time.perf_counter()
+        if name == "stiffness":
+            out["stiffness"] = fe_stiffness(scene, cache, counter)
+            out["calibration"] = calibrate(out["stiffness"], scene.contact)
+        elif name == "fit":
+            out["path"] = fe_guided_path(scene, out["stiffness"], cache, counter)
+            out["fit"] = fit_from_path(out["path"], out["stiffness"], scene.contact)
+        elif name.startswith("region:"):
+            cal = out.get("calibration")
+            model = {"gecko": lambda: cal.gecko(), "spring": lambda: cal.spring(),
+                     "spring_nl": lambda: out["fit"].spring(cal.lam), "thesis": lambda: scene.thesis.model()}[arg]()
+            out["models"][arg] = model
+            out["regions"][arg] = model.adhesion_region(n=scene.region_n, f_n_min=scene.f_n_min)
+        elif name == "energy":
+            (a, b), (c, d), (nt, nn) = scene.energy_f_t, scene.energy_f_n, scene.energy_n
+            out["energy"] = out["models"]["gecko"].energy_map(np.linspace(a, b, nt), np.linspace(c, d, nn))
+        elif name == "vtk":
+            from fem import solve
+
+            f_t, f_n = _vtk_load(out["regions"]["gecko"])
+            T, P = root_load_to_chord(scene.seta, f_t, f_n, scene.contact.force_scale)
+            counter["solve"] = counter.get("solve", 0) + 1
+            out["solution"] = solve(scene.seta, tension=T, shear=P, tip="guided", steps=10, order=scene.fe.order,
+                                    n_elements=scene.fe.elements)
+            out["vtk_load"] = (f_t, f_n)
+        elif name == "robustness":
+            for r in out["regions"].values():
+                r.robustness  # noqa: B018 - lazy property: computed here so that its time is counted
+        out["seconds"][name] = time.perf_counter() - t0
+        computed.append(name)
+        if progress is not None:
+            progress(name, i + 1, total)
+    hits = {k: v - hits0.get(k, 0) for k, v in cache.hits.items() if v - hits0.get(k, 0)}
+    return Results(scene=scene, computed=tuple(computed), fe_calls=counter, cache_hits=hits, **out)
+
+
+def run(scene, out_dir, *, cache_dir=None, progress=None):
+    """:func:`compute` then :func:`calibration.report.write_outputs`; returns ``(Results, files)``.
+
+    ``cache_dir`` defaults to ``OUT/.cache`` (:func:`calibration.cache.default_cache_dir`)."""
+    from .cache import default_cache_dir
+    from .report import write_outputs
+
+    cache = Cache(cache_dir if cache_dir is not None else default_cache_dir(out_dir))
+    res = compute(scene, cache=cache, progress=progress)
+    if progress is not None:
+        progress("write", 0, 1)
+    files = write_outputs(res, out_dir)
+    if progress is not None:
+        progress("write", 1, 1)
+    return res, files

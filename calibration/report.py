@@ -1,0 +1,293 @@
+"""Outputs of the main job: summary JSON, stiffness table, regions, energy map, robustness, VTK, report.
+
+Every file is written atomically (``reduced._io``: a temporary file in the same folder, then ``os.replace``).
+matplotlib is imported lazily inside the drawing functions.
+"""
+from __future__ import annotations
+
+import base64
+import dataclasses
+import json
+import math
+import os
+
+import numpy as np
+
+from reduced._io import write_bytes, write_text
+
+#: how each reduced model is drawn: (colour, label, line style)
+_STYLE = {
+    "gecko": ("tab:blue", "calibrated two springs (Eq. 6-10)", "-"),
+    "spring": ("tab:green", "calibrated single spring k = k_c + k_g", "--"),
+    "spring_nl": ("tab:purple", "calibrated nonlinear spring (Eq. 5 fit)", ":"),
+    "thesis": ("tab:red", "thesis parameters (Fig. 3.6a)", "-."),
+}
+
+
+def _finite(x):
+    return None if x is None or not math.isfinite(float(x)) else float(x)
+
+
+def stiffness_dict(stiff, contact) -> dict:
+    """The ``seta stiffness --json`` object (:meth:`fem.Stiffness.as_dict`), the same keys for ``seta calibrate``."""
+    return stiff.as_dict(contact)
+
+
+def summary(res) -> dict:
+    """JSON-ready summary of :class:`calibration.pipeline.Results` (the numbers of the report)."""
+    from reduced.export import model_parameters
+
+    sc = res.scene
+    doc: dict = {"scene": sc.source, "outputs": list(sc.outputs), "computed": list(res.computed),
+                 "fe_calls": dict(res.fe_calls), "cache_hits": dict(res.cache_hits),
+                 "reused_fe_work": bool(res.cache_hits) and not res.fe_calls.get("stiffness"),
+                 "seconds": {k: float(v) for k, v in res.seconds.items()}}
+    if res.stiffness is not None:
+        doc["stiffness"] = stiffness_dict(res.stiffness, sc.contact)
+    if res.calibration is not None:
+        doc["reduced"] = res.calibration.as_dict()
+        doc["neglected_couplings"] = doc["reduced"]["couplings"]
+    if res.fit is not None:
+        doc["fit"] = {k: v for k, v in res.fit.as_dict().items() if k not in ("dtheta", "m_F")}
+    if res.regions:
+        doc["regions"] = {}
+        for name, r in res.regions.items():
+            d = {"parameters": model_parameters(r.model), "area": float(r.area), "method": r.method}
+            if sc.wants("robustness"):
+                d["robustness"] = float(r.robustness)
+                d["robustness_center"] = [float(x) for x in r.robustness_center]
+            doc["regions"][name] = d
+    if res.vtk_load is not None:
+        doc["deformed_shapes"] = {"root_load": {"f_t": res.vtk_load[0], "f_n": res.vtk_load[1]},
+                                  "tip": "guided (pad held flat)",
+                                  "chord_rotation_deg": math.degrees(res.solution.chord_rotation),
+                                  "steps": len(res.solution.states)}
+        if "gecko" in res.models:
+            e = res.models["gecko"].equilibrium(*res.vtk_load)
+            doc["deformed_shapes"]["reduced_chord_rotation_deg"] = math.degrees(float(e.dtheta))
+    return doc
+
+
+def stiffness_csv(stiff, contact) -> str:
+    """The stiffness table: name, value, unit, dimensionless value (MODEL.md scales)."""
+    d = stiff.dimensionless(contact)
+    rows = ["name,value,unit,dimensionless"]
+    for name, unit, dn in (("K_f", "N m/rad", "k_f"), ("K_m", "N m/rad", "k_m"), ("K_c", "N m/rad", "k_c"),
+                           ("K_g", "N m/rad", "k_g"), ("K_t", "N/m", "k_t")):
+        rows.append(f"{name},{getattr(stiff, name)!r},{unit},{float(d[dn])!r}")
+    for name in ("beta_f", "beta_m", "eta"):
+        v = float(getattr(stiff, name))
+        rows.append(f"{name},{v!r},-,{v!r}")
+    rows.append(f"lam,{float(d['lam'])!r},-,{float(d['lam'])!r}")
+    rows.append(f"theta0,{stiff.theta0!r},rad,{math.degrees(stiff.theta0)!r} deg")
+    for k, v in stiff.couplings.items():
+        rows.append(f"coupling_{k},{float(v)!r},-,{float(v)!r}")
+    return "\n".join(rows) + "\n"
+
+
+def _region_limits(regions) -> tuple:
+    pts = np.vstack([r.polygon() for r in regions.values() if r.polygon().size])
+    lo, hi = float(pts[:, 0].min()), float(pts[:, 0].max())
+    pad = 0.08 * (hi - lo)
+    return (min(lo - pad, -0.1), hi + pad), (float(pts[:, 1].min()) - 0.05, 1.05)
+
+
+def regions_figure(res, path: str) -> str:
+    """The calibrated regions beside the thesis-parameter one, in one PNG."""
+    from reduced.figures._draw import region_figure
+
+    rows = [(r, *_STYLE[name]) for name, r in res.regions.items()]
+    rows = [(r, c, f"{lab} (area {r.area:.3g})", ls) for r, c, lab, ls in rows]
+    xlim, ylim = _region_limits(res.regions)
+    return region_figure(rows, f"Adhesion regions: {res.scene.source}", path, xlim, ylim)
+
+
+def fit_figure(fit, path: str) -> str:
+    """FE guided-tip moment–rotation curve, the Eq. 5 fit and the best linear spring."""
+    from reduced.figures._draw import new_axes, save
+
+    fig, ax = new_axes(f"Eq. 5 fit: k1 = {fit.k1:.4g}, k2 = {fit.k2:.4g}, k3 = {fit.k3:.4g} "
+                       f"(rms error {fit.rms_error:.2%})")
+    th = np.linspace(fit.dtheta.min(), fit.dtheta.max(), 200)
+    ax.plot(np.degrees(fit.dtheta), fit.m_F, "ko", ms=4, label="FE, guided tip (large deflection)")
+    ax.plot(np.degrees(th), fit.moment(th), "-", color="tab:purple", label="Eq. 5 fit")
+    ax.plot(np.degrees(th), fit.k_linear * th, "--", color="tab:green",
+            label=f"linear k = {fit.k_linear:.4g} (rms error {fit.linear_rms_error:.2%})")
+    ax.set_xlabel(r"chord rotation $\Delta\theta$ (deg, positive: the seta rises)")
+    ax.set_ylabel(r"$m_F = M_F / (L_0 \sigma_{ad} w b)$")
+    ax.legend(fontsize=8)
+    return save(fig, path)
+
+
+def shapes_figure(solution, path: str) -> str:
+    """Deformed centrelines of every load step (matplotlib; the .pvd holds the full fields)."""
+    from reduced.figures._draw import new_axes, save
+
+    fig, ax = new_axes("Deformed shapes, guided tip, shear pull to detachment (root clamped)")
+    n = len(solution.states)
+    for i, st in enumerate(solution.states):
+        ax.plot(st.position[0] * 1e6, st.position[1] * 1e6, color=(i / max(n - 1, 1), 0.2, 1 - i / max(n - 1, 1)),
+                lw=1.2)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (um, along the surface)")
+    ax.set_ylabel("y (um, normal)")
+    return save(fig, path)
+
+
+def _npz_bytes(**arrays) -> bytes:
+    import io
+
+    buf = io.BytesIO()
+    np.savez_compressed(buf, **arrays)
+    return buf.getvalue()
+
+
+def write_outputs(res, out_dir) -> dict:
+    """Write every file the scene asked for into ``out_dir``; returns ``{label: path}``."""
+    from reduced.export import region_csv, region_json
+    from reduced.figures._draw import energy_figure
+
+    sc = res.scene
+    os.makedirs(out_dir, exist_ok=True)
+    p = lambda name: os.path.join(str(out_dir), name)  # noqa: E731
+    files: dict = {}
+    if sc.wants("stiffness") and res.stiffness is not None:
+        files["stiffness_json"] = write_text(p("stiffness.json"), json.dumps(stiffness_dict(res.stiffness, sc.contact),
+                                                                              indent=2))
+        files["stiffness_table"] = write_text(p("stiffness.csv"), stiffness_csv(res.stiffness, sc.contact))
+    if sc.wants("fit") and res.fit is not None:
+        files["fit_json"] = write_text(p("fit.json"), json.dumps(res.fit.as_dict(), indent=1))
+        files["fit_figure"] = fit_figure(res.fit, p("fit.png"))
+    show = {k: r for k, r in res.regions.items() if (k == "thesis" and sc.wants("thesis_region"))
+            or (k != "thesis" and sc.wants("region"))}
+    for name, r in show.items():
+        files[f"region_{name}_csv"] = write_text(p(f"region_{name}.csv"), region_csv(r))
+        files[f"region_{name}_json"] = write_text(p(f"region_{name}.json"),
+                                                  region_json(r, with_robustness=sc.wants("robustness")))
+    if show:
+        files["regions_figure"] = regions_figure(dataclasses.replace(res, regions=show), p("regions.png"))
+    if sc.wants("robustness") and res.regions:
+        rob = {k: {"robustness": float(r.robustness), "center": [float(x) for x in r.robustness_center]}
+               for k, r in show.items()}
+        files["robustness"] = write_text(p("robustness.json"), json.dumps(rob, indent=2))
+    if res.energy is not None:
+        e = res.energy
+        files["energy_figure"] = energy_figure(e, res.regions["gecko"], "Stored energy, calibrated two-spring seta "
+                                               "(dashed: constant u_t red, u_n blue)", p("energy.png"))
+        files["energy_data"] = write_bytes(p("energy.npz"), _npz_bytes(
+            f_t=e.f_t, f_n=e.f_n, energy=e.energy, stuck=e.stuck, u_t=e.u_t, u_n=e.u_n, dtheta=e.dtheta))
+    if res.solution is not None:
+        files["vtk_series"] = res.solution.write_vtk(p("vtk"))
+        files["shapes_figure"] = shapes_figure(res.solution, p("shapes.png"))
+    doc = summary(res)
+    doc["files"] = {k: os.path.relpath(v, str(out_dir)) for k, v in files.items()}
+    if sc.wants("report"):
+        files["report_md"] = write_text(p("report.md"), report_markdown(doc, embed=False, out_dir=str(out_dir)))
+        files["report_html"] = write_text(p("report.html"), report_html(doc, str(out_dir)))
+        doc["files"]["report_md"], doc["files"]["report_html"] = "report.md", "report.html"
+    files["summary"] = write_text(p("summary.json"), json.dumps(doc, indent=2))
+    return files
+
+
+def _fmt(v, spec=".4g") -> str:
+    return "-" if v is None else format(v, spec)
+
+
+def report_markdown(doc: dict, *, embed: bool = False, out_dir: str = ".") -> str:
+    """One-page Markdown report from :func:`summary` (figures linked, or embedded as data URIs)."""
+    def img(key, alt):
+        rel = doc["files"].get(key)
+        if rel is None:
+            return ""
+        if embed:
+            with open(os.path.join(out_dir, rel), "rb") as fh:
+                src = "data:image/png;base64," + base64.b64encode(fh.read()).decode()
+        else:
+            src = rel
+        return f"![{alt}]({src})\n"
+
+    L = [f"# Seta calibration report: {doc['scene']}", ""]
+    if "stiffness" in doc:
+        s, d = doc["stiffness"], doc["stiffness"]["dimensionless"]
+        L += ["## FE stiffnesses (root clamped, chord frame; curved Reissner beam, "
+              f"P{s['order']} x {s['n_elements']} elements)", "",
+              "| quantity | value | unit | dimensionless |", "|---|---|---|---|"]
+        for n, u, dn in (("K_f", "N m/rad", "k_f"), ("K_m", "N m/rad", "k_m"), ("K_c", "N m/rad", "k_c"),
+                         ("K_g", "N m/rad", "k_g"), ("K_t", "N/m", "k_t")):
+            L.append(f"| {n} | {s[n]:.6e} | {u} | {d[dn]:.6g} |")
+        L += [f"| beta_f | {s['beta_f']:.6g} | - | |", f"| beta_m | {s['beta_m']:.6g} | - | |",
+              f"| eta = k_c/k_g | {s['eta']:.6g} | - | |", f"| lam = L0/w | | | {d['lam']:.6g} |",
+              f"| theta0 | | deg | {d['theta0_deg']:.6g} |", "",
+              f"Chord length L0 = {s['chord_length'] * 1e6:.5g} um. Guided-tip direct check: K_c = {s['K_c_direct']:.6e}, "
+              f"K_g = {s['K_g_direct']:.6e} N m/rad. Maxwell-Betti symmetry error {s['symmetry_error']:.1e}.", ""]
+    if "neglected_couplings" in doc:
+        L += ["Compliance couplings the reduced model neglects (C_ij / sqrt(C_ii C_jj)): "
+              + ", ".join(f"{k} = {v:+.3f}" for k, v in doc["neglected_couplings"].items()) + ".", ""]
+    if "fit" in doc:
+        f = doc["fit"]
+        L += ["## Nonlinear spring (Eq. 5) fitted to the FE large-deflection curve", "",
+              f"k1 = {f['k1']:.5g}, k2 = {f['k2']:.5g}, k3 = {f['k3']:.5g} over dtheta in "
+              f"[{f['dtheta_range_deg'][0]:.3g}, {f['dtheta_range_deg'][1]:.3g}] deg; fit error (moment, relative "
+              f"to max |m_F|): rms {f['rms_error']:.2%}, max {f['max_error']:.2%}; best linear spring "
+              f"k = {f['k_linear']:.5g}, rms {f['linear_rms_error']:.2%}.", "", img("fit_figure", "Eq. 5 fit")]
+    if "regions" in doc:
+        L += ["## Adhesion regions", "", "| model | parameters | area | robustness |", "|---|---|---|---|"]
+        for name, r in doc["regions"].items():
+            par = ", ".join(f"{k} = {_fmt(v) if isinstance(v, float) else v}" for k, v in r["parameters"].items()
+                            if k not in ("model", "theta0"))
+            L.append(f"| {name} ({r['parameters']['model']}) | {par} | {r['area']:.4g} | "
+                     f"{_fmt(r.get('robustness'))} |")
+        L += ["", "Loads in units of sigma_ad w b; f_t > 0 pulls the root toward the gecko, f_n > 0 off the surface; "
+              "stuck iff f_n + 6 lam |m_c| <= 1 (thesis Eq. 2-3). Robustness: radius of the largest circle inside "
+              "the f_n >= 0 part (Fig. 3.2b).", "", img("regions_figure", "adhesion regions")]
+    if "energy_figure" in doc["files"]:
+        L += ["## Energy map (calibrated two-spring seta, Fig. 3.7 style)", "", img("energy_figure", "energy map")]
+    if "deformed_shapes" in doc:
+        v = doc["deformed_shapes"]
+        L += ["## Deformed shapes", "",
+              f"Guided tip (pad held flat), root load (f_t, f_n) = ({v['root_load']['f_t']:.4g}, "
+              f"{v['root_load']['f_n']:.4g}) — the calibrated region's f_n = 0 edge — in {v['steps']} steps: FE chord "
+              f"rotation {v['chord_rotation_deg']:.3g} deg (reduced two-spring model: "
+              f"{_fmt(v.get('reduced_chord_rotation_deg'), '.3g')} deg). ParaView series: "
+              f"`{doc['files'].get('vtk_series', '-')}`.", "", img("shapes_figure", "deformed shapes")]
+    L += ["## Run", "", f"Steps computed: {', '.join(doc['computed'])}. FE computations run: "
+          f"{doc['fe_calls'] or 'none'}; cache hits: {doc['cache_hits'] or 'none'}.", ""]
+    return "\n".join(L)
+
+
+def report_html(doc: dict, out_dir: str) -> str:
+    """The Markdown report rendered as self-contained HTML (figures embedded as base64 PNG)."""
+    import html
+    import re
+
+    md = report_markdown(doc, embed=True, out_dir=out_dir)
+    body, in_table = [], False
+    for line in md.splitlines():
+        if line.startswith("|"):
+            cells = [c.strip() for c in line.strip("|").split("|")]
+            if all(set(c) <= {"-"} for c in cells):
+                continue
+            tag = "th" if not in_table else "td"
+            if not in_table:
+                body.append("<table>")
+                in_table = True
+            body.append("<tr>" + "".join(f"<{tag}>{html.escape(c)}</{tag}>" for c in cells) + "</tr>")
+            continue
+        if in_table:
+            body.append("</table>")
+            in_table = False
+        m = re.match(r"!\[(.*)\]\((.*)\)", line)
+        if m:
+            body.append(f'<p><img alt="{html.escape(m.group(1))}" src="{m.group(2)}" style="max-width:640px"></p>')
+        elif line.startswith("## "):
+            body.append(f"<h2>{html.escape(line[3:])}</h2>")
+        elif line.startswith("# "):
+            body.append(f"<h1>{html.escape(line[2:])}</h1>")
+        elif line.strip():
+            body.append(f"<p>{html.escape(line).replace('`', '')}</p>")
+    if in_table:
+        body.append("</table>")
+    style = "body{font-family:sans-serif;max-width:900px;margin:auto}table{border-collapse:collapse}" \
+            "td,th{border:1px solid #ccc;padding:2px 6px;font-size:90%}"
+    return f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(doc['scene'])}</title>" \
+           f"<style>{style}</style></head><body>{''.join(body)}</body></html>\n"

@@ -1,0 +1,286 @@
+"""Calibration scenes: a TOML file with the seta, its contact, the reduced models and the outputs wanted.
+
+Layout (every table but ``[seta]`` optional; unknown keys, wrong types and missing values are errors that
+name the key and the file)::
+
+    [seta]      # fem.scene: shape, length, arc_angle_deg, chord_angle_deg, section, diameter, modulus, ...
+    [contact]   # fem.scene: sigma_ad, pad_width, pad_depth (required when an output needs the calibration)
+    [models]    # calibrated = ["gecko", "spring", "spring_nl"] ; thesis = true/false
+    [thesis]    # the thesis-parameter reduced model: theta0_deg, lam, k_c, eta, k_t (MODEL.md, Fig. 3.6)
+    [outputs]   # wanted = ["stiffness", "fit", "region", "thesis_region", "energy", "robustness", "vtk", "report"]
+    [fe]        # order, elements (the beam mesh), fit_levels, fit_max_rotation_deg (Eq. 5 fit)
+    [region]    # n, f_n_min
+    [energy]    # f_t = [lo, hi], f_n = [lo, hi], n = [n_t, n_n]
+    [sweep]     # see calibration.sweep
+    [design]    # see calibration.design
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from importlib import resources
+from typing import Any
+
+from fem import Contact, Seta
+from fem.scene import contact_from_table, seta_from_table
+
+#: outputs a scene can ask for (``[outputs] wanted``)
+OUTPUTS = ("stiffness", "fit", "region", "thesis_region", "energy", "robustness", "vtk", "report")
+#: calibrated reduced models (``[models] calibrated``)
+MODELS = ("gecko", "spring", "spring_nl")
+
+_TABLES = {"seta", "contact", "models", "thesis", "outputs", "fe", "region", "energy", "sweep", "design"}
+
+
+def _is_num(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _check_keys(table: Any, allowed: set, where: str) -> dict:
+    if not isinstance(table, dict):
+        raise ValueError(f"{where}: must be a table, got {type(table).__name__}")
+    extra = sorted(set(table) - allowed)
+    if extra:
+        raise ValueError(f"{where}: unknown key(s) {', '.join(map(repr, extra))}; allowed: {', '.join(sorted(allowed))}")
+    return table
+
+
+def get_number(table: dict, key: str, where: str, default=None, *, lo=-math.inf, hi=math.inf,
+               integer: bool = False, lo_open: bool = False):
+    """``table[key]`` as a number in ``[lo, hi]`` (``(lo, hi]`` with ``lo_open``), or ``default`` if absent.
+
+    Raises ``ValueError`` naming ``where`` (file and table), the key, the value and the allowed range.
+    """
+    if key not in table:
+        if default is None:
+            raise ValueError(f"{where}: missing required key {key!r}")
+        return default
+    v = table[key]
+    if integer and not (isinstance(v, int) and not isinstance(v, bool)):
+        raise ValueError(f"{where}: key {key!r} = {v!r}: must be an integer")
+    if not _is_num(v) or not math.isfinite(v):
+        raise ValueError(f"{where}: key {key!r} = {v!r}: must be a finite number")
+    if v < lo or v > hi or (lo_open and v == lo):
+        raise ValueError(f"{where}: key {key!r} = {v!r}: must be in {'(' if lo_open else '['}{lo:g}, {hi:g}]")
+    return int(v) if integer else float(v)
+
+
+def _pair(table: dict, key: str, where: str, default, *, integer=False) -> tuple:
+    if key not in table:
+        return default
+    v = table[key]
+    ok = isinstance(v, list) and len(v) == 2 and all(
+        (isinstance(x, int) and not isinstance(x, bool)) if integer else _is_num(x) for x in v)
+    if not ok:
+        kind = "integers" if integer else "numbers"
+        raise ValueError(f"{where}: key {key!r} = {v!r}: must be a list of two {kind}")
+    return tuple(int(x) if integer else float(x) for x in v)
+
+
+def _names(table: dict, key: str, where: str, allowed: tuple, default: tuple) -> tuple:
+    if key not in table:
+        return default
+    v = table[key]
+    if not (isinstance(v, list) and all(isinstance(x, str) for x in v)):
+        raise ValueError(f"{where}: key {key!r} = {v!r}: must be a list of strings from {', '.join(allowed)}")
+    bad = [x for x in v if x not in allowed]
+    if bad:
+        raise ValueError(f"{where}: key {key!r}: unknown value(s) {', '.join(map(repr, bad))}; allowed: "
+                         f"{', '.join(allowed)}")
+    return tuple(dict.fromkeys(v))
+
+
+@dataclass(frozen=True)
+class ThesisParameters:
+    """The reduced model with the thesis's parameters (MODEL.md, "Parameters used by the thesis figures").
+
+    ``theta0`` in rad; ``k_c``, ``eta``, ``k_t`` dimensionless (Fig. 3.6: 45 deg, lam 10, 0.0375, 0.1, 5)."""
+
+    theta0: float = math.radians(45.0)
+    lam: float = 10.0
+    k_c: float = 0.0375
+    eta: float = 0.1
+    k_t: float = 5.0
+
+    def model(self):
+        """The :class:`reduced.GeckoSeta` with these parameters."""
+        from reduced import GeckoSeta
+
+        return GeckoSeta(self.theta0, self.lam, self.k_c, eta=self.eta, k_t=self.k_t)
+
+
+@dataclass(frozen=True)
+class FESettings:
+    """Beam discretisation and the large-deflection fit range (Eq. 5).
+
+    ``order``: element order 1..8; ``elements``: count (None: fem's default for the order);
+    ``fit_levels``: guided-tip load levels per sign; ``fit_max_rotation_deg``: the fit spans chord rotations up to
+    about this (the levels are set from the linear stiffness)."""
+
+    order: int = 2
+    elements: int | None = 32
+    fit_levels: int = 6
+    fit_max_rotation_deg: float = 25.0
+
+    def __post_init__(self):
+        if not (isinstance(self.order, int) and 1 <= self.order <= 8):
+            raise ValueError(f"order = {self.order!r}: must be an integer in [1, 8]")
+        if self.elements is not None and not (isinstance(self.elements, int) and self.elements >= 1):
+            raise ValueError(f"elements = {self.elements!r}: must be None or an integer >= 1")
+        if not (isinstance(self.fit_levels, int) and 2 <= self.fit_levels <= 100):
+            raise ValueError(f"fit_levels = {self.fit_levels!r}: must be an integer in [2, 100]")
+        if not (0.0 < self.fit_max_rotation_deg <= 60.0):
+            raise ValueError(f"fit_max_rotation_deg = {self.fit_max_rotation_deg!r}: must be in (0, 60]")
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A parsed scene (see the module docstring). ``source`` names the file in messages and reports."""
+
+    seta: Seta
+    contact: Contact | None
+    outputs: tuple = ("stiffness", "fit", "region", "thesis_region", "energy", "robustness", "vtk", "report")
+    calibrated: tuple = ("gecko", "spring", "spring_nl")
+    thesis: ThesisParameters | None = field(default_factory=ThesisParameters)
+    fe: FESettings = field(default_factory=FESettings)
+    region_n: int = 200
+    f_n_min: float = -0.5
+    energy_f_t: tuple = (-0.5, 2.0)
+    energy_f_n: tuple = (-0.5, 1.05)
+    energy_n: tuple = (121, 81)
+    sweep: dict | None = None
+    design: dict | None = None
+    source: str = "<scene>"
+
+    def __post_init__(self):
+        bad = [o for o in self.outputs if o not in OUTPUTS]
+        if bad:
+            raise ValueError(f"{self.source}: outputs {bad!r}: allowed are {', '.join(OUTPUTS)}")
+        bad = [m for m in self.calibrated if m not in MODELS]
+        if bad:
+            raise ValueError(f"{self.source}: calibrated models {bad!r}: allowed are {', '.join(MODELS)}")
+        if "thesis_region" in self.outputs and self.thesis is None:
+            raise ValueError(f"{self.source}: output 'thesis_region' needs [models] thesis = true")
+        if self.needs_calibration() and self.contact is None:
+            raise ValueError(f"{self.source}: no [contact] table, but the outputs "
+                             f"{[o for o in self.outputs if o not in ('thesis_region', 'robustness', 'report')]!r} need one")
+
+    def wants(self, output: str) -> bool:
+        """True if the scene asks for ``output`` (one of :data:`OUTPUTS`)."""
+        return output in self.outputs
+
+    def needs_calibration(self) -> bool:
+        """True if any requested output needs the FE-calibrated reduced parameters."""
+        return any(o in self.outputs for o in ("stiffness", "fit", "region", "energy", "vtk"))
+
+
+def parse_scene(data: dict, source: str = "<scene>") -> Scene:
+    """Build a :class:`Scene` from a parsed TOML document; every error names ``source`` and the key."""
+    _check_keys(data, _TABLES, source)
+    if "seta" not in data:
+        raise ValueError(f"{source}: no [seta] table")
+    seta = seta_from_table(data["seta"], source)
+    contact = contact_from_table(data["contact"], source) if "contact" in data else None
+    kw: dict[str, Any] = dict(seta=seta, contact=contact, source=source)
+
+    w = f"{source}: [models]"
+    t = _check_keys(data.get("models", {}), {"calibrated", "thesis"}, w)
+    kw["calibrated"] = _names(t, "calibrated", w, MODELS, Scene.calibrated)
+    want_thesis = t.get("thesis", True)
+    if not isinstance(want_thesis, bool):
+        raise ValueError(f"{w}: key 'thesis' = {want_thesis!r}: must be true or false")
+
+    w = f"{source}: [thesis]"
+    t = _check_keys(data.get("thesis", {}), {"theta0_deg", "lam", "k_c", "eta", "k_t"}, w)
+    d = ThesisParameters()
+    kw["thesis"] = ThesisParameters(
+        theta0=math.radians(get_number(t, "theta0_deg", w, math.degrees(d.theta0), lo=0.0, hi=90.0, lo_open=True)),
+        lam=get_number(t, "lam", w, d.lam, lo=0.0, lo_open=True),
+        k_c=get_number(t, "k_c", w, d.k_c, lo=0.0, lo_open=True),
+        eta=get_number(t, "eta", w, d.eta, lo=0.0, lo_open=True),
+        k_t=get_number(t, "k_t", w, d.k_t, lo=0.0, lo_open=True),
+    ) if want_thesis else None
+
+    w = f"{source}: [outputs]"
+    t = _check_keys(data.get("outputs", {}), {"wanted"}, w)
+    outputs = _names(t, "wanted", w, OUTPUTS, Scene.outputs)
+    if kw["thesis"] is None:
+        outputs = tuple(o for o in outputs if o != "thesis_region") if "wanted" not in t else outputs
+    kw["outputs"] = outputs
+
+    w = f"{source}: [fe]"
+    t = _check_keys(data.get("fe", {}), {"order", "elements", "fit_levels", "fit_max_rotation_deg"}, w)
+    d = FESettings()
+    elements = t.get("elements", d.elements)
+    if elements is not None:
+        elements = get_number(t, "elements", w, d.elements, lo=1, hi=100000, integer=True)
+    try:
+        kw["fe"] = FESettings(order=get_number(t, "order", w, d.order, lo=1, hi=8, integer=True), elements=elements,
+                              fit_levels=get_number(t, "fit_levels", w, d.fit_levels, lo=2, hi=100, integer=True),
+                              fit_max_rotation_deg=get_number(t, "fit_max_rotation_deg", w, d.fit_max_rotation_deg,
+                                                              lo=0.0, hi=60.0, lo_open=True))
+    except ValueError as exc:
+        raise ValueError(f"{w}: {exc}") from exc
+
+    w = f"{source}: [region]"
+    t = _check_keys(data.get("region", {}), {"n", "f_n_min"}, w)
+    kw["region_n"] = get_number(t, "n", w, Scene.region_n, lo=8, hi=20000, integer=True)
+    kw["f_n_min"] = get_number(t, "f_n_min", w, Scene.f_n_min, lo=-10.0, hi=0.99)
+
+    w = f"{source}: [energy]"
+    t = _check_keys(data.get("energy", {}), {"f_t", "f_n", "n"}, w)
+    kw["energy_f_t"] = _pair(t, "f_t", w, Scene.energy_f_t)
+    kw["energy_f_n"] = _pair(t, "f_n", w, Scene.energy_f_n)
+    kw["energy_n"] = _pair(t, "n", w, Scene.energy_n, integer=True)
+    for key in ("f_t", "f_n"):
+        lo, hi = kw[f"energy_{key}"]
+        if not lo < hi:
+            raise ValueError(f"{w}: key {key!r} = [{lo:g}, {hi:g}]: the first value must be below the second")
+    if min(kw["energy_n"]) < 2 or max(kw["energy_n"]) > 2000:
+        raise ValueError(f"{w}: key 'n' = {list(kw['energy_n'])}: each must be in [2, 2000]")
+
+    for name in ("sweep", "design"):
+        if name in data:
+            if not isinstance(data[name], dict):
+                raise ValueError(f"{source}: [{name}]: must be a table, got {type(data[name]).__name__}")
+            kw[name] = data[name]
+    scene = Scene(**kw)
+    # parse now so that a bad [sweep] / [design] fails when the scene is read, not half-way through a run
+    if scene.sweep is not None:
+        from .sweep import sweep_spec
+
+        sweep_spec(scene)
+    if scene.design is not None:
+        from .design import design_spec
+
+        design_spec(scene)
+    return scene
+
+
+def load_scene(path) -> Scene:
+    """Read and validate a scene TOML file (see the module docstring)."""
+    import tomllib
+
+    source = str(path)
+    try:
+        with open(path, "rb") as fh:
+            data = tomllib.load(fh)
+    except FileNotFoundError as exc:
+        raise ValueError(f"scene file {source!r} not found") from exc
+    except IsADirectoryError as exc:
+        raise ValueError(f"scene file {source!r} is a directory") from exc
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError(f"{source}: not valid TOML: {exc}") from exc
+    return parse_scene(data, source)
+
+
+def default_scene_text() -> str:
+    """The TOML text of the embedded default scene (a tokay seta, ``calibration/default_scene.toml``)."""
+    return resources.files("calibration").joinpath("default_scene.toml").read_text(encoding="utf-8")
+
+
+def default_scene() -> Scene:
+    """The embedded default scene (what ``seta run`` runs with no argument)."""
+    import tomllib
+
+    return parse_scene(tomllib.loads(default_scene_text()), "default_scene.toml (embedded)")
