@@ -22,20 +22,26 @@ REFERENCE = 8.97  # P R^2 / EI, DaDeppo & Schmidt 1975
 ANGLE = math.radians(215.0)
 
 
-def arch_path(n_elements: int = 40, order: int = 2, stop_fraction: float = 0.6):
-    """Follow the path past the limit point; return (P R^2/EI along the path, crown deflection / R, result, model)."""
+def arch_problem(n_elements: int = 40, order: int = 2):
+    """The arch (R = 1, EI = 1) as a path-following problem: crown load -1 (internal units EI / L^2)."""
     R = 1.0
     L = R * ANGLE
     # chord along the surface (theta0 = 0): root at (-L0, 0), the arch rises from the root and lands at the origin
     geom = Seta(shape="arc", length=L, chord_angle=0.0, arc_angle=ANGLE, diameter=0.01, modulus=1.0)
     spec = BeamSpec(geom, EI_=1.0, EA_=1e7, GA_=1e7)
     model = BeamModel(spec, order=order, n_elements=n_elements)
-    crown = model.vertex_dofs(0.5 * L)
     F = np.zeros(model.n)
-    F[crown[1]] = -1.0  # downward, internal units EI / L^2
+    F[model.vertex_dofs(0.5 * L)[1]] = -1.0  # downward at the crown (n_elements even: a vertex there)
     fixed = np.concatenate([model.vertex_dofs(0.0), model.vertex_dofs(L)[:2]])  # clamped root, pinned tip
-    problem = Problem(model, fixed, F)
-    to_PR2 = model.F0 * R**2 / 1.0  # P R^2 / EI per unit load factor
+    return model, Problem(model, fixed, F)
+
+
+def arch_path(n_elements: int = 40, order: int = 2, stop_fraction: float = 0.6):
+    """Follow the path past the limit point; return (P R^2/EI along the path, crown deflection / R, result, model,
+    problem)."""
+    model, problem = arch_problem(n_elements, order)
+    crown = model.vertex_dofs(0.5 * model.L)
+    to_PR2 = model.F0  # P R^2 / EI per unit load factor (R = 1, EI = 1)
     peak = [0.0]
 
     def stop(lam, U):
@@ -44,7 +50,7 @@ def arch_path(n_elements: int = 40, order: int = 2, stop_fraction: float = 0.6):
 
     res = follow(problem, None, steps=20, method="arc", arc_length=0.05, stop=stop, max_steps=600)
     lam = np.array(res.lam) * to_PR2
-    w = np.array([-U[crown[1]] for U in res.U]) * model.L / R
+    w = np.array([-U[crown[1]] for U in res.U]) * model.L
     return lam, w, res, model, problem
 
 

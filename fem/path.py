@@ -17,6 +17,9 @@ from .beam import BeamModel, Constraints, band_to_sparse
 from .errors import ConvergenceError
 
 
+#: a load step whose Newton solution is farther than JUMP x (predictor increment) from its predictor is refused
+JUMP = 2.0
+
 #: relative residual above which a Newton iterate is followed by the (u, v) relaxation (see Problem.relax_displacements)
 RELAX_ABOVE = 1e-2
 
@@ -283,7 +286,9 @@ def follow(problem: Problem, lam_end: float | None = 1.0, steps: int = 1, method
     fac, v, _ = problem.tangent(U)
     _record(result, U, 0.0, v, fac, 0, 0.0, 0.0, "load")
     if method in ("load", "auto"):
-        ok = _follow_load(problem, result, lam_end, steps)
+        # in "auto" mode a limit point is handed to the arc-length method early (a step 1e-3 of the nominal one)
+        ok = _follow_load(problem, result, lam_end, steps,
+                          min_step=problem.settings.min_step if method == "load" else max(1e-3, problem.settings.min_step))
         if ok:
             return result
         if method == "load":
@@ -296,19 +301,21 @@ def follow(problem: Problem, lam_end: float | None = 1.0, steps: int = 1, method
     # spherical arc length in displacement units: the load factor counts with the weight psi = |dU/dlam| at
     # zero load, so that neither term dominates (Crisfield 1981)
     psi = float(np.linalg.norm(result.dU_dlam[0]))
+    target = 1.0 if lam_end is None else lam_end
+    nominal = math.sqrt(2.0) * abs(target / steps) * psi  # the arc length of one nominal load step
     dl0 = arc_length
     if dl0 is None:
         if len(result.lam) >= 2:  # continue with the size of the last load step
             dl0 = math.hypot(np.linalg.norm(result.U[-1] - result.U[-2]), psi * (result.lam[-1] - result.lam[-2]))
         else:
-            target = 1.0 if lam_end is None else lam_end
-            dl0 = math.sqrt(2.0) * abs(target / steps) * psi
-    _follow_arc(problem, result, lam_end, dl0, max_steps, stop, psi)
+            dl0 = nominal
+    _follow_arc(problem, result, lam_end, dl0, max_steps, stop, psi, 4.0 * max(dl0, nominal))
     return result
 
 
-def _follow_load(problem: Problem, result: PathResult, lam_end: float, steps: int) -> bool:
+def _follow_load(problem: Problem, result: PathResult, lam_end: float, steps: int, min_step: float | None = None) -> bool:
     s = problem.settings
+    min_step = s.min_step if min_step is None else min_step
     dmax = (lam_end - result.lam[-1]) / steps
     if dmax == 0.0:
         return True
@@ -325,10 +332,14 @@ def _follow_load(problem: Problem, result: PathResult, lam_end: float, steps: in
         try:
             Up = problem.relax_displacements(Up, lam + dlam)
             Un, it, res = problem.newton(Up, lam + dlam)
+            if np.abs(Un - Up).max() > JUMP * np.abs(Up - U).max():
+                # Newton landed far from the predicted state: possibly on another branch past a limit point
+                # (a snap that must not be jumped silently); retry with a smaller step
+                raise _Failed("converged far from the predictor")
             fac, vn, _ = problem.tangent(Un)
         except (_Failed, np.linalg.LinAlgError):
             dlam *= 0.5
-            if abs(dlam) < s.min_step * abs(dmax):
+            if abs(dlam) < min_step * abs(dmax):
                 return False
             continue
         lam_new = lam + dlam if abs(lam + dlam - lam_end) > 1e-14 * max(1, abs(lam_end)) else lam_end
@@ -339,9 +350,9 @@ def _follow_load(problem: Problem, result: PathResult, lam_end: float, steps: in
             raise ConvergenceError("too many load steps", lam)
 
 
-def _follow_arc(problem, result, lam_end, dl0, max_steps, stop, psi):
+def _follow_arc(problem, result, lam_end, dl0, max_steps, stop, psi, dl_max):
     s = problem.settings
-    dl, dl_max = dl0, 4.0 * dl0
+    dl = dl0
     free = problem.cons.free
     direction = 1.0
     prev_dU, prev_dlam = None, None
@@ -382,7 +393,7 @@ def _follow_arc(problem, result, lam_end, dl0, max_steps, stop, psi):
         prev_dU, prev_dlam = Un - U, lamn - lam
         if stop is not None and stop(lamn, Un):
             return
-        if it <= 4:
+        if it <= 5:  # Newton with the consistent tangent: 4-6 iterations is the normal, fast rate
             dl = min(dl * s.grow, dl_max)
         elif it > 8:
             dl *= 0.7

@@ -68,11 +68,21 @@ def test_auto_switches_to_arc_length_at_a_limit_point():
     # load control to P R^2/EI = 9.6 > limit: stops at the limit point, arc-length takes over, snaps through
     import fem_deep_arch as ex
 
-    target = 135.0  # load factor, P R^2/EI = 135 R^2/L^2 = 9.59
-    res = follow(ex.problem, target, steps=10, method="auto", max_steps=2000)
+    model, problem = ex.arch_problem(n_elements=20)
+    target = 9.6 / model.F0  # P R^2/EI = 9.6, above the limit load 8.97
+    res = follow(problem, target, steps=10, method="auto", max_steps=2000)
     assert res.notes and "continued by arc-length" in res.notes[0]
     assert res.lam[-1] == target
     kinds = [e.kind for e in res.events]
     assert kinds.count("limit point") >= 2  # the limit point and the snap-back on the way to the far branch
-    crown = ex.model.vertex_dofs(0.5 * ex.model.L)[1]
-    assert -res.U[-1][crown] * ex.model.L > 1.5  # the crown has snapped far through (R = 1)
+    assert res.events[0].load_factor * model.F0 == pytest.approx(8.97, rel=1e-2)
+    crown = model.vertex_dofs(0.5 * model.L)[1]
+    w = [-U[crown] * model.L for U in res.U]
+    assert w[-1] > w[res.events[0].step]  # the crown has gone on past its deflection at the limit point
+    assert res.log[-1].det_sign == res.log[0].det_sign  # ... to a state with the unloaded state's stability
+    # and load control alone refuses to jump the snap: it raises with the load level it reached
+    from fem.errors import ConvergenceError
+
+    with pytest.raises(ConvergenceError) as info:
+        follow(problem, target, steps=10, method="load")
+    assert info.value.load_factor * model.F0 == pytest.approx(8.97, rel=1e-2)

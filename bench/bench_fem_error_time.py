@@ -1,0 +1,245 @@
+"""Error against wall time of the fem beam, per element order and mesh size; OpenSeesPy on the same elastica.
+
+Two problems (issue 3, item 6):
+
+1. the five linear stiffnesses ``K_f, K_m, K_c, K_g, K_t`` of the tapered, graded 60 deg arc
+   (``Seta(modulus=(1.6e9, 1.2e9))``) against the unit-load (Castigliano) integrals by adaptive quadrature;
+   the time is the whole ``fem.stiffness`` call (model set-up, one factorisation, three solves, guided solve);
+2. the elastica ``P L^2/EI = 5`` at the seta's slenderness (``EA L^2/EI = 1.097e4``, shear-rigid), against the
+   shooting solution of the same extensible beam (``fem.reference.shoot``); the time is the whole ``fem.solve``
+   call.  OpenSeesPy (``elasticBeamColumn`` + ``geomTransf Corotational``, ``NewtonLineSearch``, 2 load
+   steps, the settings SCIKIT-FEM-NOTES found fastest) solves the same problem; its time includes building
+   the model.
+
+Times are medians over ``--repeats`` runs in this process.  Writes ``docs/bench/fem_error_time.{md,json,png}``.
+Run: ``/tmp/venv/bin/python bench/bench_fem_error_time.py`` (OpenSeesPy is a benchmark-only dependency).
+"""
+from __future__ import annotations
+
+import argparse
+import ctypes
+import glob
+import json
+import math
+import os
+import statistics
+import sys
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+OUT = os.path.join(os.path.dirname(HERE), "docs", "bench")
+FIVE = ("K_f", "K_m", "K_c", "K_g", "K_t")
+ALPHA = 5.0
+EA_RATIO = 16 * (110e-6 / 4.2e-6) ** 2  # EA L^2 / EI of a solid circular seta, L = 110 um, d = 4.2 um
+
+
+def median_time(fn, repeats):
+    times, out = [], None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times), out
+
+
+def stiffness_rows(repeats):
+    from fem import Seta, stiffness
+    from fem.reference import unit_load_compliance
+    from fem.stiffnesses import compliance_to_stiffness
+
+    seta = Seta(modulus=(1.6e9, 1.2e9))
+    ref = compliance_to_stiffness(unit_load_compliance(seta), seta.chord_length)
+    rows = []
+    for order, ns in ((1, (50, 100, 200, 400, 800)), (2, (4, 8, 16, 32, 64)), (3, (4, 6, 8, 12, 16, 24)),
+                      (4, (2, 4, 6, 8, 12))):
+        for n in ns:
+            t, k = median_time(lambda: stiffness(seta, order=order, n_elements=n), repeats)
+            err = max(abs(getattr(k, name) / ref[name] - 1.0) for name in FIVE)
+            rows.append(dict(problem="stiffness", code="fem", order=order, n=n, error=err, seconds=t))
+    return rows
+
+
+def _elastica_spec():
+    from fem import Seta
+    from fem.beamspec import BeamSpec
+
+    geom = Seta(shape="straight", length=1.0, chord_angle=0.0, diameter=0.01, modulus=1.0)
+    return BeamSpec(geom, EI_=1.0, EA_=EA_RATIO, GA_=1e8)  # shear deflection 7e-8 of the total (OpenSees is Euler-Bernoulli)
+
+
+def elastica_reference():
+    from fem.reference import shoot
+
+    return shoot(_elastica_spec(), [0.0, -ALPHA], guess=-1.2).tip_displacement
+
+
+def elastica_rows(repeats, ref):
+    from fem import solve
+
+    spec = _elastica_spec()
+    rows = []
+    for order, ns in ((1, (16, 32, 64, 128, 256)), (2, (4, 8, 16, 32, 64)), (3, (2, 4, 6, 8, 12, 16)),
+                      (4, (2, 3, 4, 6, 8))):
+        for n in ns:
+            t, sol = median_time(lambda: solve(spec, shear=ALPHA, steps=1, order=order, n_elements=n), repeats)
+            err = float(np.linalg.norm(sol.tip_displacement - ref) / np.linalg.norm(ref))
+            rows.append(dict(problem="elastica", code="fem", order=order, n=n, error=err, seconds=t,
+                             steps=len(sol.log) - 1, iterations=sum(r.iterations for r in sol.log)))
+    return rows
+
+
+def _load_opensees():
+    import importlib.util
+
+    spec = importlib.util.find_spec("openseespylinux")
+    if spec is None:
+        return None
+    libdir = os.path.join(os.path.dirname(spec.origin), "lib")
+    # the wheel's module has no RPATH to its bundled BLAS/LAPACK (SCIKIT-FEM-NOTES): preload them
+    for name in ("libquadmath.so.0", "libgfortran.so.4", "libgomp.so.1", "libblas.so.3", "liblapack.so.3"):
+        for path in glob.glob(os.path.join(libdir, name)):
+            ctypes.CDLL(path, mode=ctypes.RTLD_GLOBAL)
+    import openseespy.opensees as ops
+
+    return ops
+
+
+def opensees_elastica(ops, n, steps=2):
+    """Tip displacement (2,) of the same cantilever with n corotational elastic beam-columns."""
+    ops.wipe()
+    ops.model("basic", "-ndm", 2, "-ndf", 3)
+    for i in range(n + 1):
+        ops.node(i + 1, i / n, 0.0)
+    ops.fix(1, 1, 1, 1)
+    ops.geomTransf("Corotational", 1)
+    A, E, I = EA_RATIO, 1.0, 1.0
+    for i in range(n):
+        ops.element("elasticBeamColumn", i + 1, i + 1, i + 2, A, E, I, 1)
+    ops.timeSeries("Linear", 1)
+    ops.pattern("Plain", 1, 1)
+    ops.load(n + 1, 0.0, -ALPHA, 0.0)
+    ops.system("BandGeneral")
+    ops.numberer("RCM")
+    ops.constraints("Plain")
+    ops.test("NormDispIncr", 1e-12, 50, 0)
+    ops.algorithm("NewtonLineSearch")
+    ops.integrator("LoadControl", 1.0 / steps)
+    ops.analysis("Static")
+    if ops.analyze(steps) != 0:
+        raise RuntimeError(f"OpenSees did not converge with n = {n}")
+    return np.array([ops.nodeDisp(n + 1, 1), ops.nodeDisp(n + 1, 2)])
+
+
+def opensees_rows(repeats, ref):
+    ops = _load_opensees()
+    if ops is None:
+        return []
+    rows = []
+    for n in (32, 64, 128, 256, 334, 512):
+        t, u = median_time(lambda: opensees_elastica(ops, n), repeats)
+        err = float(np.linalg.norm(u - ref) / np.linalg.norm(ref))
+        rows.append(dict(problem="elastica", code="opensees", order=1, n=n, error=err, seconds=t))
+    ops.wipe()
+    return rows
+
+
+def time_at_error(rows, target):
+    """Smallest time reaching ``error <= target``, log-log interpolated between the bracketing runs."""
+    pts = sorted((r["seconds"], r["error"]) for r in rows)
+    best = None
+    for (t0, e0), (t1, e1) in zip(pts, pts[1:]):
+        if e0 > target >= e1:
+            a = math.log(target / e0) / math.log(e1 / e0)
+            t = math.exp(math.log(t0) + a * (math.log(t1) - math.log(t0)))
+            best = t if best is None else min(best, t)
+    hits = [t for t, e in pts if e <= target]
+    if hits:
+        best = min(hits) if best is None else min(best, min(hits))
+    return best
+
+
+def write(rows, repeats):
+    os.makedirs(OUT, exist_ok=True)
+    target = 1e-6
+    summary = {}
+    for prob in ("stiffness", "elastica"):
+        for order in (1, 2, 3, 4):
+            sel = [r for r in rows if r["problem"] == prob and r["code"] == "fem" and r["order"] == order]
+            summary[f"{prob}/fem/P{order}"] = time_at_error(sel, target)
+    sel = [r for r in rows if r["code"] == "opensees"]
+    summary["elastica/opensees"] = time_at_error(sel, target) if sel else None
+    fem_best = min((v for k, v in summary.items() if k.startswith("elastica/fem") and v), default=None)
+    ratio = (summary["elastica/opensees"] / fem_best) if (fem_best and summary["elastica/opensees"]) else None
+    data = {"rows": rows, "time_at_1e-6": summary, "opensees_over_fem_at_1e-6": ratio, "repeats": repeats,
+            "python": sys.version.split()[0]}
+    _atomic(os.path.join(OUT, "fem_error_time.json"), json.dumps(data, indent=1))
+    lines = ["# fem: error against wall time", "",
+             f"Medians over {repeats} runs, one process; `python bench/bench_fem_error_time.py`.", "",
+             "| problem | code | order | elements | relative error | time (ms) |", "|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['problem']} | {r['code']} | {r['order']} | {r['n']} | {r['error']:.2e} | "
+                     f"{r['seconds'] * 1e3:.2f} |")
+    lines += ["", "Time to reach 1e-6 relative error (log-log interpolation between runs):", ""]
+    for k, v in summary.items():
+        lines.append(f"- {k}: " + (f"{v * 1e3:.2f} ms" if v else "not reached"))
+    if ratio:
+        lines.append(f"- OpenSeesPy / fem (best order) at 1e-6, elastica: {ratio:.1f}x")
+    _atomic(os.path.join(OUT, "fem_error_time.md"), "\n".join(lines) + "\n")
+    plot(rows)
+    return data
+
+
+def _atomic(path, text):
+    tmp = path + ".tmp"
+    with open(tmp, "w") as fh:
+        fh.write(text)
+    os.replace(tmp, path)
+
+
+def plot(rows):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    for ax, prob, title in ((axes[0], "stiffness", "five stiffnesses, tapered arc"),
+                            (axes[1], "elastica", "elastica P L$^2$/EI = 5, EA L$^2$/EI = 1.1e4")):
+        for order in (1, 2, 3, 4):
+            sel = [r for r in rows if r["problem"] == prob and r["code"] == "fem" and r["order"] == order]
+            if sel:
+                ax.loglog([r["seconds"] for r in sel], [r["error"] for r in sel], "o-", label=f"fem P{order}")
+        sel = [r for r in rows if r["problem"] == prob and r["code"] == "opensees"]
+        if sel:
+            ax.loglog([r["seconds"] for r in sel], [r["error"] for r in sel], "s--k", label="OpenSeesPy corotational")
+        ax.axhline(1e-6, color="grey", lw=0.8)
+        ax.set_xlabel("wall time (s)")
+        ax.set_ylabel("relative error")
+        ax.set_title(title)
+        ax.legend()
+    fig.tight_layout()
+    tmp = os.path.join(OUT, ".fem_error_time.png")
+    fig.savefig(tmp, dpi=110, format="png")
+    os.replace(tmp, os.path.join(OUT, "fem_error_time.png"))
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--repeats", type=int, default=7)
+    args = p.parse_args(argv)
+    # warm-up: imports and first-call costs are not part of any timing
+    stiffness_rows(1)
+    ref = elastica_reference()
+    rows = stiffness_rows(args.repeats) + elastica_rows(args.repeats, ref) + opensees_rows(args.repeats, ref)
+    data = write(rows, args.repeats)
+    for k, v in data["time_at_1e-6"].items():
+        print(f"{k:24s} " + (f"{v * 1e3:8.2f} ms" if v else "not reached"))
+    if data["opensees_over_fem_at_1e-6"]:
+        print(f"OpenSeesPy / fem at 1e-6 (elastica): {data['opensees_over_fem_at_1e-6']:.1f}x")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
