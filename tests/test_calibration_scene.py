@@ -1,0 +1,94 @@
+"""Calibration scenes (issue 4, item 1): the embedded default, and errors that name the key and the file."""
+import math
+
+import pytest
+
+from calibration.scene import OUTPUTS, default_scene, load_scene
+
+SETA = """
+[seta]
+shape = "arc"
+length = 110e-6
+arc_angle_deg = 60
+chord_angle_deg = 45
+section = "circle"
+diameter = [4.2e-6, 1.68e-6]
+modulus = 1.6e9
+poisson = 0.3
+"""
+CONTACT = """
+[contact]
+sigma_ad = 1e6
+pad_width = 10.5e-6
+pad_depth = 4.2e-6
+"""
+
+
+def write(tmp_path, text, name="scene.toml"):
+    p = tmp_path / name
+    p.write_text(text)
+    return str(p)
+
+
+def test_default_scene_is_the_tokay_seta_of_model_md():
+    sc = default_scene()
+    # MODEL.md "Seta data": ~110 um long, 4.2 um diameter, 1.6 GPa (Peattie et al. 2007), canting 45 deg
+    assert sc.seta.length == 110e-6 and sc.seta.shape == "arc"
+    assert sc.seta.diameter == (4.2e-6, 1.68e-6)
+    assert sc.seta.modulus == 1.6e9
+    assert math.isclose(sc.seta.chord_angle, math.radians(45.0))
+    assert set(sc.outputs) == set(OUTPUTS)
+    # lam = L0 / w = 10 as in every thesis figure (the TOML's comment says so)
+    assert math.isclose(sc.seta.chord_length / sc.contact.pad_width, 10.0, rel_tol=1e-3)
+    # sigma_ad w b ~ 40 uN per seta (Autumn et al. 2000)
+    assert 30e-6 < sc.contact.force_scale < 60e-6
+
+
+def test_minimal_scene_gets_defaults(tmp_path):
+    sc = load_scene(write(tmp_path, SETA + CONTACT))
+    assert sc.fe.order == 2 and sc.thesis is not None and sc.source.endswith("scene.toml")
+
+
+@pytest.mark.parametrize("extra, key", [
+    ("[outputs]\nwanted = ['stiffness']\ncolour = 1\n", "colour"),
+    ("[fe]\nordre = 2\n", "ordre"),
+    ("[region]\nn = 10\nfnmin = 0\n", "fnmin"),
+    ("[bogus]\nx = 1\n", "bogus"),
+])
+def test_unknown_keys_name_key_and_file(tmp_path, extra, key):
+    path = write(tmp_path, SETA + CONTACT + extra)
+    with pytest.raises(ValueError, match=key) as err:
+        load_scene(path)
+    assert "scene.toml" in str(err.value)
+
+
+@pytest.mark.parametrize("extra, key", [
+    ("[fe]\norder = 'two'\n", "order"),
+    ("[fe]\nelements = 2.5\n", "elements"),
+    ("[region]\nn = 10\nf_n_min = 1.5\n", "f_n_min"),
+    ("[energy]\nf_t = [1.0]\n", "f_t"),
+    ("[thesis]\neta = -1\n", "eta"),
+    ("[models]\nthesis = 'yes'\n", "thesis"),
+    ("[outputs]\nwanted = ['stifness']\n", "stifness"),
+])
+def test_wrong_types_and_ranges_name_the_key(tmp_path, extra, key):
+    path = write(tmp_path, SETA + CONTACT + extra)
+    with pytest.raises(ValueError, match=key) as err:
+        load_scene(path)
+    assert "scene.toml" in str(err.value)
+
+
+def test_missing_values(tmp_path):
+    with pytest.raises(ValueError, match=r"scene\.toml.*\[seta\]"):
+        load_scene(write(tmp_path, CONTACT))
+    with pytest.raises(ValueError, match="modulus"):
+        load_scene(write(tmp_path, SETA.replace("modulus = 1.6e9\n", "") + CONTACT))
+    # the calibration needs the contact; a thesis-only scene does not
+    with pytest.raises(ValueError, match=r"scene\.toml.*\[contact\]"):
+        load_scene(write(tmp_path, SETA))
+    sc = load_scene(write(tmp_path, SETA + "[outputs]\nwanted = ['thesis_region', 'robustness']\n"))
+    assert sc.contact is None and not sc.needs_calibration()
+    with pytest.raises(ValueError, match="not found"):
+        load_scene(str(tmp_path / "nope.toml"))
+    with pytest.raises(ValueError, match="not valid TOML"):
+        load_scene(write(tmp_path, "[seta\n"))
