@@ -128,8 +128,19 @@ def opensees_elastica(ops, n, steps=2):
     ops.integrator("LoadControl", 1.0 / steps)
     ops.analysis("Static")
     if ops.analyze(steps) != 0:
-        raise RuntimeError(f"OpenSees did not converge with n = {n}")
+        return None
     return np.array([ops.nodeDisp(n + 1, 1), ops.nodeDisp(n + 1, 2)])
+
+
+def opensees_solve(ops, n):
+    """2 load steps, doubled until OpenSees converges (plain stepping fails for fine meshes, SCIKIT-FEM-NOTES)."""
+    steps = 2
+    while steps <= 256:
+        u = opensees_elastica(ops, n, steps)
+        if u is not None:
+            return u, steps
+        steps *= 2
+    raise RuntimeError(f"OpenSees did not converge with n = {n} even with {steps // 2} steps")
 
 
 def opensees_rows(repeats, ref):
@@ -138,9 +149,10 @@ def opensees_rows(repeats, ref):
         return []
     rows = []
     for n in (32, 64, 128, 256, 334, 512):
-        t, u = median_time(lambda: opensees_elastica(ops, n), repeats)
+        _, steps = opensees_solve(ops, n)  # find the number of steps first, then time that setting
+        t, u = median_time(lambda: opensees_elastica(ops, n, steps), repeats)
         err = float(np.linalg.norm(u - ref) / np.linalg.norm(ref))
-        rows.append(dict(problem="elastica", code="opensees", order=1, n=n, error=err, seconds=t))
+        rows.append(dict(problem="elastica", code="opensees", order=1, n=n, error=err, seconds=t, steps=steps))
     ops.wipe()
     return rows
 
