@@ -20,7 +20,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .beam import Constraints
-from .path import Problem, Settings, _follow_load, PathResult, _record
+from .errors import ConvergenceError
+from .path import PathResult, Problem, Settings, _follow_load, _record
 from .reference import chord_frame
 from .tipload import band_row_dot, make_model, root_dofs, tip_kinematics, tip_load_vector
 
@@ -213,16 +214,12 @@ def stiffness_path(seta, case: str, levels, *, order: int = 2, n_elements: int |
         sel = np.sort(lv[np.sign(lv) == sign] * sign) * sign  # from zero outward
         if sel.size == 0:
             continue
-        res = PathResult()
-        from .path import follow  # noqa: F401 - same module; _follow_load continues a PathResult
-
+        res = PathResult()  # one path from zero outward; _follow_load continues it level by level
         fac, v, _ = problem.tangent(np.zeros(model.n))
         _record(res, np.zeros(model.n), 0.0, v, fac, 0, 0.0, 0.0, "load")
         for level in sel:
             lam = level / scale
             if not _follow_load(problem, res, lam, steps):
-                from .errors import ConvergenceError
-
                 raise ConvergenceError(f"{case} path: load control stopped before level {level:g}", res.lam[-1] * scale)
             U, dv = res.U[-1], res.dU_dlam[-1]
             rows[level] = _path_row(model, seta, problem, case, lam, U, dv, F_unit, tip, root)
@@ -265,7 +262,7 @@ def _path_row(model, seta, problem, case, lam, U, dv, F_unit, tip, root) -> dict
     out = dict(dtheta=dth, tip_rotation=kin["tip_rotation"], chord_strain=chord_strain, M_g=M_g, M_c=M_c, M_F=M_F,
                secant_c=nan, secant_g=nan, tangent_c=nan, tangent_g=nan, det_sign=problem.cons.factorise(ab).det_sign)
     if case == "force":
-        out.update(secant=M_g / dth, tangent=dM_g / (dth_dlam * scale) * scale)
+        out.update(secant=M_g / dth, tangent=dM_g / dth_dlam)
     elif case == "moment":
         out.update(secant=load / dth, tangent=scale / dth_dlam)
     elif case == "tension":

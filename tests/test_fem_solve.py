@@ -126,3 +126,17 @@ def test_nonconvergence_raises_with_load_level():
 def test_bad_input(kwargs, word):
     with pytest.raises(ValueError, match=word):
         solve(SETA, **kwargs)
+
+
+@pytest.mark.parametrize("diameter, length", [(0.11e-6, 110e-6), (4.2e-6, 12.6e-6)], ids=["L/d=1000", "L/d=3"])
+def test_slender_and_thick_large_deflection_match_shooting(diameter, length):
+    # L/d = 1000: EA L^2/EI = 1.6e7 (the stiff, locking-prone limit); L/d = 3: shear is 6 % of the compliance
+    seta = Seta(shape="straight", length=length, diameter=diameter)
+    EI = seta.EI(0)[0]
+    P = 3.0 * EI / length**2  # P L^2/EI = 3: about 50 deg of tip rotation
+    sol = solve(seta, shear=P, steps=1, order=3, n_elements=16)
+    _, e_p = _e(seta.chord_angle)
+    ref = shoot(seta, P * e_p, guess=-0.8)
+    np.testing.assert_allclose(sol.tip_displacement, ref.tip_displacement, rtol=0, atol=1e-7 * length)
+    assert sol.tip_rotation == pytest.approx(-ref.tip_rotation, rel=1e-7)
+    assert sum(r.iterations for r in sol.log) <= 12  # one load step, Newton with the consistent tangent
