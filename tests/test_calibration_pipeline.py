@@ -1,0 +1,188 @@
+"""The main job (issue 4, items 1, 3, 4): only what the outputs need, the FE cache, `seta run` and `seta calibrate`."""
+import glob
+import json
+import os
+
+import numpy as np
+import pytest
+
+import fem.solver
+import fem.stiffnesses
+from calibration.cache import Cache, cache_key
+from calibration.cli import main
+from calibration.pipeline import compute, root_load_to_chord, run
+from calibration.scene import default_scene, load_scene
+from fem import Seta
+from reduced._base import SetaModel
+
+from test_calibration_scene import CONTACT, SETA
+
+FE = "[fe]\nelements = 16\nfit_levels = 3\n[region]\nn = 40\n[energy]\nn = [21, 17]\n"
+
+
+def scene_file(tmp_path, outputs, contact=True, name="scene.toml"):
+    text = SETA + (CONTACT if contact else "") + FE + f"[outputs]\nwanted = {outputs!r}\n"
+    p = tmp_path / name
+    p.write_text(text)
+    return str(p)
+
+
+@pytest.fixture()
+def fe_counter(monkeypatch):
+    """Counts the calls of fem.stiffness, fem.stiffness_path and fem.solve (the FE work)."""
+    calls = {"stiffness": 0, "stiffness_path": 0, "solve": 0}
+
+    def wrap(mod, name):
+        real = getattr(mod, name)
+
+        def counted(*a, **k):
+            calls[name] += 1
+            return real(*a, **k)
+
+        monkeypatch.setattr(mod, name, counted)
+
+    wrap(fem.stiffnesses, "stiffness")
+    wrap(fem.stiffnesses, "stiffness_path")
+    wrap(fem.solver, "solve")
+    return calls
+
+
+@pytest.fixture()
+def region_counter(monkeypatch):
+    calls = []
+    real = SetaModel.adhesion_region
+
+    def counted(self, *a, **k):
+        calls.append(type(self).__name__)
+        return real(self, *a, **k)
+
+    monkeypatch.setattr(SetaModel, "adhesion_region", counted)
+    return calls
+
+
+def test_stiffness_only_runs_no_region(tmp_path, fe_counter, region_counter):
+    res = compute(load_scene(scene_file(tmp_path, ["stiffness"])))
+    assert res.computed == ("stiffness",)
+    assert region_counter == [] and res.regions == {} and res.energy is None and res.fit is None
+    assert fe_counter == {"stiffness": 1, "stiffness_path": 0, "solve": 0}
+
+
+def test_thesis_region_only_runs_no_fe(tmp_path, fe_counter, region_counter):
+    res = compute(load_scene(scene_file(tmp_path, ["thesis_region", "robustness"], contact=False)))
+    assert res.computed == ("region:thesis", "robustness")
+    assert fe_counter == {"stiffness": 0, "stiffness_path": 0, "solve": 0}
+    assert region_counter == ["GeckoSeta"] and res.stiffness is None
+    # MODEL.md Fig. 3.6a parameters
+    m = res.models["thesis"]
+    assert (m.k_c, m.eta, m.k_t, m.lam) == pytest.approx((0.0375, 0.1, 5.0, 10.0))
+
+
+def test_second_run_reuses_the_fe_work(tmp_path, fe_counter):
+    path = scene_file(tmp_path, ["stiffness", "fit", "region", "robustness"])
+    cache = tmp_path / "cache"
+    r1, _ = run(load_scene(path), tmp_path / "a", cache_dir=cache)
+    assert fe_counter["stiffness"] == 1 and fe_counter["stiffness_path"] == 1 and r1.cache_hits == {}
+    r2, files = run(load_scene(path), tmp_path / "b", cache_dir=cache)
+    assert fe_counter["stiffness"] == 1 and fe_counter["stiffness_path"] == 1  # no new FE computation
+    assert r2.cache_hits == {"stiffness": 1, "guided_path": 1}
+    summary = json.loads(open(files["summary"]).read())
+    assert summary["reused_fe_work"] is True
+    # the cached results are the same numbers (JSON round trip of floats is exact)
+    assert r2.calibration == r1.calibration
+    np.testing.assert_array_equal(r2.stiffness.compliance, r1.stiffness.compliance)
+    assert (r2.fit.k1, r2.fit.k2, r2.fit.k3) == (r1.fit.k1, r1.fit.k2, r1.fit.k3)
+    # a changed seta is a different key: computed again
+    other = load_scene(path)
+    import dataclasses
+
+    other = dataclasses.replace(other, seta=dataclasses.replace(other.seta, modulus=2.0e9))
+    compute(other, cache=Cache(cache))
+    assert fe_counter["stiffness"] == 2
+
+
+def test_cache_key_depends_on_what_matters():
+    s = Seta()
+    k = cache_key("stiffness", seta=s, order=2, elements=16)
+    assert k == cache_key("stiffness", seta=Seta(), order=2, elements=16)
+    assert k != cache_key("stiffness", seta=s, order=2, elements=17)
+    assert k != cache_key("stiffness", seta=Seta(poisson=0.31), order=2, elements=16)
+    assert cache_key("stiffness", seta=Seta(modulus=lambda x: 1e9 + 0 * x), order=2, elements=16) is None
+
+
+def test_corrupt_cache_entry_is_a_miss(tmp_path, fe_counter):
+    path = scene_file(tmp_path, ["stiffness"])
+    run(load_scene(path), tmp_path / "a", cache_dir=tmp_path / "c")
+    for f in glob.glob(str(tmp_path / "c" / "*.json")):
+        open(f, "w").write("{not json")
+    res, _ = run(load_scene(path), tmp_path / "b", cache_dir=tmp_path / "c")
+    assert fe_counter["stiffness"] == 2 and res.cache_hits == {}
+
+
+def test_root_load_to_chord_matches_eq10_and_the_moment():
+    s = Seta()
+    T, P = root_load_to_chord(s, 0.3, 0.2, 2.0)
+    c, sn = np.cos(s.chord_angle), np.sin(s.chord_angle)
+    assert T == pytest.approx(2.0 * (0.3 * c + 0.2 * sn))  # Eq. 10's axial load
+    assert P == pytest.approx(2.0 * (0.2 * c - 0.3 * sn))  # MODEL.md: M_F / L0 = f_n cos - f_t sin
+
+
+def test_seta_run_default_scene(tmp_path, capsys):
+    """`seta run` with no scene: every output of issue 4 item 3, atomically written, numbers = `seta calibrate`."""
+    out = tmp_path / "seta-out"
+    assert main(["run", "--out", str(out), "--quiet"]) == 0
+    printed = capsys.readouterr().out
+    assert "region gecko" in printed and "report" in printed
+    for name in ("summary.json", "stiffness.csv", "stiffness.json", "regions.png", "energy.png", "energy.npz",
+                 "robustness.json", "fit.json", "fit.png", "vtk/seta.pvd", "report.md", "report.html",
+                 "region_gecko.csv", "region_thesis.json", "shapes.png"):
+        assert (out / name).is_file(), name
+    assert not glob.glob(str(out / "**" / ".tmp-*"), recursive=True)  # atomic writes leave no temporaries
+    summary = json.loads((out / "summary.json").read_text())
+    assert {"gecko", "spring", "spring_nl", "thesis"} <= set(summary["regions"])
+    assert summary["regions"]["gecko"]["robustness"] > 0
+    html = (out / "report.html").read_text()
+    assert html.count("data:image/png;base64,") >= 4  # figures embedded
+    # the .pvd series reads back: one .vtu per load step, with the displacement field
+    import meshio
+
+    vtus = sorted(glob.glob(str(out / "vtk" / "*.vtu")))
+    assert len(vtus) == summary["deformed_shapes"]["steps"]
+    last = meshio.read(vtus[-1])
+    assert last.points.shape[0] > 10 and np.abs(np.asarray(next(iter(last.point_data.values())))).max() > 0
+    # same numbers as `seta calibrate --json` (and the stiffness keys of `seta stiffness --json`)
+    assert main(["calibrate", "--json"]) == 0
+    cal = json.loads(capsys.readouterr().out)
+    assert cal["reduced"] == summary["reduced"]
+    assert cal["fit"]["k1"] == summary["fit"]["k1"]
+    for key in ("K_f", "K_m", "K_c", "K_g", "K_t", "beta_f", "beta_m", "eta", "compliance"):
+        assert cal[key] == summary["stiffness"][key]
+    scene = tmp_path / "default.toml"
+    from calibration.scene import default_scene_text
+
+    scene.write_text(default_scene_text())
+    assert main(["stiffness", str(scene), "--json", "--elements", "32"]) == 0
+    st = json.loads(capsys.readouterr().out)
+    assert set(st) - {"seconds"} == set(cal) - {"seconds", "reduced", "fit"}
+    assert st["K_c"] == pytest.approx(cal["K_c"], rel=1e-12)
+    # the region in the report is the one of the calibrated GeckoSeta
+    assert summary["regions"]["gecko"]["parameters"]["k_c"] == pytest.approx(cal["reduced"]["k_c"], rel=1e-15)
+    # the FE deformed shape and the reduced model agree roughly on the chord rotation at the shown load
+    d = summary["deformed_shapes"]
+    assert d["chord_rotation_deg"] == pytest.approx(d["reduced_chord_rotation_deg"], rel=0.25)
+
+
+def test_cli_errors(tmp_path, capsys):
+    assert main(["run", str(tmp_path / "missing.toml"), "--out", str(tmp_path / "o")]) == 2
+    assert "missing.toml" in capsys.readouterr().err
+    bad = tmp_path / "bad.toml"
+    bad.write_text(SETA + CONTACT + "[fe]\nwhat = 1\n")
+    assert main(["calibrate", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert "bad.toml" in err and "what" in err
+
+
+def test_progress_callback_sees_every_step(tmp_path):
+    seen = []
+    compute(load_scene(scene_file(tmp_path, ["stiffness", "region"])), progress=lambda *a: seen.append(a))
+    assert seen[0] == ("stiffness", 0, 5) and seen[-1] == ("region:spring_nl", 5, 5)  # stiffness, fit, 3 regions
+    assert default_scene().wants("vtk")
