@@ -115,21 +115,25 @@ def sampled_first_root(x, f_t, f_n, theta0, k_t, spring, n=64):
     r0, _ = residual(np.zeros_like(x), f_t, f_n, theta0, k_t, spring)
     q = load_factor(xs, ft, fn, theta0, k_t, spring)
     same = np.all(np.sign(r) == np.sign(r0)[:, None], axis=1)
-    rising = np.all(np.diff(q, axis=1) > 0, axis=1) & np.all(np.isfinite(q), axis=1)
+    with np.errstate(invalid="ignore"):  # inf - inf where no load factor exists; such rows fail anyway
+        rising = np.all(np.diff(q, axis=1) > 0, axis=1) & np.all(np.isfinite(q), axis=1)
     return same & rising
 
 
-def bracketed_root(fun, a, b, ra, max_iter=200):
+def bracketed_root(fun, a, b, ra, max_iter=200, x0=None):
     """Newton with bisection safeguard for roots of ``fun`` bracketed by ``[a, b]`` (any order).
 
     ``fun(x, idx)`` returns ``(R, dR)`` for the entries ``idx``; ``ra`` is ``R(a)``. Raises
     :class:`ReducedModelError` if the bracket does not close (it always does unless ``fun`` is not
-    continuous).
+    continuous). ``x0`` is an optional first iterate (the midpoint where it lies outside the bracket).
     """
     a = np.array(a, dtype=float)
     b = np.array(b, dtype=float)
     sa = np.sign(ra)
     x = 0.5 * (a + b)
+    if x0 is not None:
+        inside = (x0 - a) * (x0 - b) < 0
+        x = np.where(inside, x0, x)
     out = x.copy()
     act = np.arange(x.size)
     for _ in range(max_iter):
@@ -191,13 +195,17 @@ def radial_branch(spring, theta0: float, f_t, f_n, k_t: float, step: float = 0.0
         doubt = doubt[~ok2]
     # 3. no sign change at xb (an even number of roots in between): the first sign change on samples
     nobr = np.flatnonzero((r0 != 0) & ~np.isfinite(b))
+    # ... unless R is certified monotone up to the edge: then there is no root at all (inadmissible)
+    whole = certified(np.minimum(0, xb[nobr]), np.maximum(0, xb[nobr]), f_t[nobr], f_n[nobr], theta0, k_t, spring)
+    none = nobr[whole & (np.abs(xb[nobr]) >= np.abs(edge[nobr]))]
+    nobr = nobr[~np.isin(nobr, none)]
     if nobr.size:
         got = _sampled_bracket(nobr, xb, a, b, spring, theta0, f_t, f_n, k_t)
         _solve_brackets(got, a, b, dtheta, spring, theta0, f_t, f_n, k_t)
         ok3 = sampled_first_root(dtheta[got], f_t[got], f_n[got], theta0, k_t, spring)
         doubt = np.union1d(doubt, got[~ok3])
     # 4. march where no bracket was found or the root is in doubt
-    marched = np.union1d(np.flatnonzero((r0 != 0) & ~np.isfinite(b)), doubt)
+    marched = np.union1d(np.setdiff1d(np.flatnonzero((r0 != 0) & ~np.isfinite(b)), none), doubt)
     if marched.size:
         dtheta[marched] = np.nan
         a[marched] = 0.0
@@ -232,13 +240,15 @@ def _solve_brackets(idx, a, b, out, spring, theta0, f_t, f_n, k_t):
     """Refine the brackets ``[a, b]`` of the entries ``idx`` into ``out`` (in place)."""
     if idx.size == 0:
         return
-    ra, _ = residual(a[idx], f_t[idx], f_n[idx], theta0, k_t, spring)
+    ra, dra = residual(a[idx], f_t[idx], f_n[idx], theta0, k_t, spring)
 
     def fun(x, sub):
         j = idx[sub]
         return residual(x, f_t[j], f_n[j], theta0, k_t, spring)
 
-    out[idx] = bracketed_root(fun, a[idx], b[idx], ra)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x0 = a[idx] - ra / dra  # one Newton step from the bracket's start
+    out[idx] = bracketed_root(fun, a[idx], b[idx], ra, x0=x0)
 
 
 def _march(idx, a, b, d, spring, theta0, f_t, f_n, k_t, step, x_range,

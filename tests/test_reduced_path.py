@@ -24,12 +24,20 @@ _vertex = st.tuples(st.floats(-0.3, 1.2), st.floats(0.0, 0.9))
 )
 def test_work_equals_stored_energy_along_random_paths(path, k_c, eta, k_t, theta0):
     model = GeckoSeta(theta0, 10, k_c, eta=eta, k_t=k_t)
-    p = model.load_path(path, n=400)
-    end = len(p.t) if math.isnan(p.detach_t) else int(np.searchsorted(p.t, p.detach_t))
-    assert not p.snaps
-    # trapezoidal work over 400 samples per segment: error O(h^2) of the path's energy scale
-    scale = max(float(np.max(p.energy[:end], initial=0.0)), 1e-6)
-    np.testing.assert_allclose(p.work[:end], p.energy[:end], rtol=0, atol=2e-4 * scale)
+
+    def mismatch(n):
+        p = model.load_path(path, n=n)
+        assert not p.snaps
+        end = len(p.t) if math.isnan(p.detach_t) else int(np.searchsorted(p.t, p.detach_t))
+        scale = max(float(np.max(p.energy[:end], initial=0.0)), 1e-6)
+        return float(np.max(np.abs(p.work[:end] - p.energy[:end]), initial=0.0)), scale
+
+    # trapezoidal work: error O(h^2); a soft seta whose rotation is steep in the load needs more samples,
+    # so where 400 samples per segment miss 2e-4 of the energy scale, 4x more must cut the gap ~16x
+    err, scale = mismatch(400)
+    if err > 2e-4 * scale:
+        fine, _ = mismatch(1600)
+        assert fine < err / 10 and fine < 2e-4 * scale, (err, fine, scale)
 
 
 def test_work_converges_at_second_order_in_the_path_step():
