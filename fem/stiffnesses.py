@@ -58,11 +58,11 @@ class Stiffness:
         """MODEL.md scales: ``k = K / (L0 sigma_ad w b)``, ``k_t = K_t L0 / (sigma_ad w b)``, ``lam = L0 / w``."""
         F = contact.sigma_ad * contact.pad_width * contact.pad_depth
         L0 = self.chord_length
-        return {
+        return {k: float(v) for k, v in {
             "k_f": self.K_f / (L0 * F), "k_m": self.K_m / (L0 * F), "k_c": self.K_c / (L0 * F),
             "k_g": self.K_g / (L0 * F), "k_t": self.K_t * L0 / F, "eta": self.eta,
             "lam": L0 / contact.pad_width, "theta0_deg": math.degrees(self.theta0),
-        }
+        }.items()}
 
     def as_dict(self, contact=None) -> dict:
         """JSON-ready dictionary (the ``seta stiffness --json`` object)."""

@@ -179,3 +179,28 @@ def test_force_path_matches_shooting_reference():
     assert p.tip_rotation[0] == pytest.approx(-ref.tip_rotation, rel=1e-7)
     # the support moment on the beam is minus the moment the beam transmits into the root section
     assert p.M_g[0] == pytest.approx(-ref.root_moment, rel=1e-7)
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+
+@settings(max_examples=15, deadline=None)
+@given(
+    arc=st.floats(-150.0, 150.0), theta0=st.floats(1.0, 89.0), d_root=st.floats(1e-6, 6e-6),
+    taper=st.floats(0.4, 1.5), e_ratio=st.floats(0.1, 10.0), length=st.floats(20e-6, 200e-6),
+)
+def test_properties_of_random_arcs(arc, theta0, d_root, taper, e_ratio, length):
+    # for any arc: Maxwell-Betti symmetry, the guided solve equals the two-spring formulas, eta = 1/(beta_m - 1),
+    # a positive definite compliance, and agreement with the unit-load integrals
+    seta = Seta(arc_angle=math.radians(arc), chord_angle=math.radians(theta0), length=length,
+                diameter=(d_root, taper * d_root), modulus=(1.6e9, 1.6e9 * e_ratio))
+    k = stiffness(seta, order=4, n_elements=12)
+    assert k.symmetry_error < 1e-8
+    assert k.K_c_direct == pytest.approx(k.K_c, rel=1e-7)
+    assert k.K_g_direct == pytest.approx(k.K_g, rel=1e-7)
+    assert k.eta == pytest.approx(1.0 / (k.beta_m - 1.0), rel=1e-7)
+    assert np.all(np.linalg.eigvalsh(k.compliance / np.sqrt(np.outer(np.diag(k.compliance), np.diag(k.compliance)))) > 0)
+    ref = _reference(seta)
+    for name in FIVE:
+        assert getattr(k, name) == pytest.approx(ref[name], rel=1e-5), name
