@@ -1,0 +1,332 @@
+"""Parameter sweeps: maps of eta, k_c, k_t, region area and robustness over geometry and material parameters.
+
+A scene asks for a sweep with one sub-table per swept parameter (a grid over all of them)::
+
+    [sweep.arc_angle_deg]
+    values = [20.0, 40.0, 60.0]          # or: start = 20.0, stop = 80.0, n = 7
+    [sweep.taper]
+    start = 0.3
+    stop = 1.0
+    n = 4
+
+Each grid point is a calibration of the scene's seta with the swept values (see :data:`PARAMETERS`). Points run on
+all local cores (a process pool), or on a Dask distributed cluster given its scheduler address. Every finished
+point is written at once, atomically, to ``OUT/points/<key>.json`` (key: the hash of the point's inputs); a rerun
+of an interrupted sweep loads those and computes only the rest.
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import os
+from dataclasses import dataclass, field
+
+import numpy as np
+
+#: swept parameter -> (meaning, unit, allowed range)
+PARAMETERS = {
+    "length": ("seta arc length", "m", (1e-7, 1e-2)),
+    "arc_angle_deg": ("tangent turn root -> tip", "deg", (-300.0, 300.0)),
+    "theta0_deg": ("canting (chord) angle theta0", "deg", (1.0, 90.0)),
+    "taper": ("tip / root diameter (root diameter held)", "-", (0.05, 20.0)),
+    "diameter": ("root diameter (taper held)", "m", (1e-8, 1e-3)),
+    "modulus": ("root modulus (modulus ratio held)", "Pa", (1e5, 1e12)),
+    "modulus_ratio": ("tip / root modulus (modulus gradient; root modulus held)", "-", (0.01, 100.0)),
+    "pad_width": ("pad width w", "m", (1e-8, 1e-3)),
+}
+#: quantities mapped by a sweep
+METRICS = ("eta", "k_c", "k_g", "k_t", "lam", "area", "robustness")
+
+
+def _pair(p):
+    return p if isinstance(p, tuple) else (p, p)
+
+
+def modified(seta, contact, name: str, value: float):
+    """``(seta, contact)`` with the parameter ``name`` (one of :data:`PARAMETERS`) set to ``value``."""
+    if name not in PARAMETERS:
+        raise ValueError(f"parameter {name!r}: must be one of {', '.join(PARAMETERS)}")
+    lo, hi = PARAMETERS[name][2]
+    if not (math.isfinite(value) and lo <= value <= hi):
+        raise ValueError(f"{name} = {value!r} {PARAMETERS[name][1]}: must be in [{lo:g}, {hi:g}]")
+    rep = dataclasses.replace
+    if name == "length":
+        return rep(seta, length=value), contact
+    if name == "arc_angle_deg":
+        if seta.shape != "arc":
+            raise ValueError(f"arc_angle_deg needs shape = \"arc\" (shape = {seta.shape!r})")
+        return rep(seta, arc_angle=math.radians(value)), contact
+    if name == "theta0_deg":
+        return rep(seta, chord_angle=math.radians(value)), contact
+    if name == "pad_width":
+        return seta, rep(contact, pad_width=value)
+    if name in ("modulus", "modulus_ratio"):
+        if callable(seta.modulus):
+            raise ValueError(f"{name}: the seta's modulus is a callable profile; give it as a number or [root, tip]")
+        root, tip = _pair(seta.modulus)
+        new = (value, value * tip / root) if name == "modulus" else (root, root * value)
+        return rep(seta, modulus=new), contact
+    if seta.section != "circle" or callable(seta.diameter):
+        raise ValueError(f"{name}: needs section = \"circle\" with a diameter given as a number or [root, tip]")
+    root, tip = _pair(seta.diameter)
+    new = (value, value * tip / root) if name == "diameter" else (root, root * value)
+    return rep(seta, diameter=new), contact
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """Swept parameters and their values (a full grid, first parameter varying slowest)."""
+
+    names: tuple
+    values: tuple  # tuple of 1-D tuples
+
+    def points(self) -> list[dict]:
+        """Every grid point as ``{name: value}``."""
+        grids = np.meshgrid(*[np.asarray(v) for v in self.values], indexing="ij")
+        return [{n: float(g.flat[i]) for n, g in zip(self.names, grids)} for i in range(grids[0].size)]
+
+    @property
+    def shape(self) -> tuple:
+        return tuple(len(v) for v in self.values)
+
+
+def sweep_spec(scene) -> SweepSpec:
+    """Parse the scene's ``[sweep]`` table (see the module docstring); errors name the key and the file."""
+    from .scene import get_number
+
+    table = scene.sweep
+    where = f"{scene.source}: [sweep]"
+    if not table:
+        raise ValueError(f"{where}: no swept parameter; give one or more of {', '.join(PARAMETERS)}")
+    names, values = [], []
+    for name, sub in table.items():
+        w = f"{where}.{name}"
+        if name not in PARAMETERS:
+            raise ValueError(f"{where}: unknown parameter {name!r}; allowed: {', '.join(PARAMETERS)}")
+        if not isinstance(sub, dict):
+            raise ValueError(f"{w}: must be a table with values = [...] or start, stop, n")
+        extra = sorted(set(sub) - {"values", "start", "stop", "n"})
+        if extra:
+            raise ValueError(f"{w}: unknown key(s) {', '.join(map(repr, extra))}; allowed: values, start, stop, n")
+        lo, hi = PARAMETERS[name][2]
+        if "values" in sub:
+            if set(sub) != {"values"}:
+                raise ValueError(f"{w}: give either values or start, stop, n, not both")
+            v = sub["values"]
+            if not (isinstance(v, list) and v and all(isinstance(x, (int, float)) and not isinstance(x, bool)
+                                                      for x in v)):
+                raise ValueError(f"{w}: key 'values' = {v!r}: must be a non-empty list of numbers")
+            vals = tuple(float(x) for x in v)
+        else:
+            a = get_number(sub, "start", w, lo=lo, hi=hi)
+            b = get_number(sub, "stop", w, lo=lo, hi=hi)
+            n = get_number(sub, "n", w, lo=1, hi=1000, integer=True)
+            vals = tuple(float(x) for x in np.linspace(a, b, n))
+        for x in vals:
+            if not (math.isfinite(x) and lo <= x <= hi):
+                raise ValueError(f"{w}: value {x!r} {PARAMETERS[name][1]}: must be in [{lo:g}, {hi:g}]")
+        names.append(name)
+        values.append(vals)
+    spec = SweepSpec(tuple(names), tuple(values))
+    if math.prod(spec.shape) > 100000:
+        raise ValueError(f"{where}: {math.prod(spec.shape)} grid points: at most 100000")
+    seta, contact = scene.seta, scene.contact
+    if contact is None:
+        raise ValueError(f"{scene.source}: a sweep needs a [contact] table")
+    for name, vals in zip(names, values):  # fail now on a parameter the seta cannot take
+        modified(seta, contact, name, vals[0])
+    return spec
+
+
+def evaluate_point(seta, contact, order: int, elements, region_n: int, f_n_min: float) -> dict:
+    """Calibrate one seta and measure its two-spring region: the sweep's unit of work (a pure function).
+
+    Returns the :data:`METRICS` (dimensionless) and ``beta_f``, ``beta_m``, or ``{"error": message}`` when the
+    seta has no two-spring equivalent or the FE solve fails."""
+    from fem import stiffness
+    from fem.errors import ConvergenceError
+
+    from .calibrate import calibrate
+
+    try:
+        cal = calibrate(stiffness(seta, order=order, n_elements=elements), contact)
+        region = cal.gecko().adhesion_region(n=region_n, f_n_min=f_n_min)
+        rob = float(region.robustness)
+    except (ValueError, ConvergenceError) as exc:
+        return {"error": f"{type(exc).__name__}: {exc}"}
+    return {"eta": cal.eta, "k_c": cal.k_c, "k_g": cal.k_g, "k_t": cal.k_t, "lam": cal.lam, "area": float(region.area),
+            "robustness": rob, "beta_f": cal.beta_f, "beta_m": cal.beta_m}
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """A finished sweep: ``points`` (one dict per grid point: the swept values and the metrics, or an error),
+    ``maps`` (metric -> array of ``spec.shape``, NaN where a point failed) and the files written."""
+
+    spec: SweepSpec
+    points: tuple
+    maps: dict
+    n_points: int
+    n_resumed: int
+    n_computed: int
+    n_failed: int
+    files: dict = field(default_factory=dict)
+
+
+def _jobs(scene, spec):
+    from .cache import cache_key
+
+    jobs = []
+    for p in spec.points():
+        seta, contact = scene.seta, scene.contact
+        for name, v in p.items():
+            seta, contact = modified(seta, contact, name, v)
+        args = (seta, contact, scene.fe.order, scene.fe.elements, scene.region_n, scene.f_n_min)
+        key = cache_key("sweep_point", seta=seta, contact=contact, order=scene.fe.order, elements=scene.fe.elements,
+                        region_n=scene.region_n, f_n_min=scene.f_n_min)
+        jobs.append((p, key, args))
+    return jobs
+
+
+def _load(path: str, key: str):
+    try:
+        with open(path, encoding="utf-8") as fh:
+            doc = json.load(fh)
+        return doc if doc.get("key") == key else None
+    except (OSError, ValueError):
+        return None
+
+
+def run_sweep(scene, out_dir, *, workers: int | None = None, scheduler: str | None = None, progress=None) -> SweepResult:
+    """Run (or resume) the scene's sweep into ``out_dir``.
+
+    Parameters
+    ----------
+    scene : calibration.scene.Scene
+        With a ``[sweep]`` table.
+    out_dir : path
+        ``points/`` (one JSON per finished point), ``sweep.json``, ``sweep.csv`` and ``sweep.png`` go here.
+    workers : int or None
+        Local processes (default: all cores, ``os.cpu_count()``); 1 runs in this process.
+    scheduler : str or None
+        Address of a Dask distributed scheduler (needs the optional ``distributed`` package).
+    progress : callable or None
+        ``progress("sweep", done, total)`` after each point.
+    """
+    from reduced._io import write_text
+
+    if scene.sweep is None:
+        raise ValueError(f"{scene.source}: no [sweep] table")
+    if workers is not None and not (isinstance(workers, int) and workers >= 1):
+        raise ValueError(f"workers = {workers!r}: must be an integer >= 1")
+    spec = sweep_spec(scene)
+    jobs = _jobs(scene, spec)
+    pdir = os.path.join(str(out_dir), "points")
+    os.makedirs(pdir, exist_ok=True)
+    results: dict[int, dict] = {}
+    todo = []
+    for i, (p, key, args) in enumerate(jobs):
+        doc = _load(os.path.join(pdir, f"{key[:32]}.json"), key) if key else None
+        if doc is not None:
+            results[i] = doc["result"]
+        else:
+            todo.append(i)
+    n_resumed = len(results)
+    total = len(jobs)
+
+    def done(i, result):
+        p, key, _ = jobs[i]
+        results[i] = result
+        if key:
+            write_text(os.path.join(pdir, f"{key[:32]}.json"),
+                       json.dumps({"key": key, "parameters": p, "result": result}))
+        if progress is not None:
+            progress("sweep", len(results), total)
+
+    if todo:
+        if scheduler is not None:
+            _run_dask(scheduler, jobs, todo, done)
+        else:
+            _run_local(workers or os.cpu_count() or 1, jobs, todo, done)
+    return _finish(scene, spec, jobs, results, n_resumed, len(todo), out_dir)
+
+
+def _run_local(workers: int, jobs, todo, done) -> None:
+    if workers == 1 or len(todo) == 1:
+        for i in todo:
+            done(i, evaluate_point(*jobs[i][2]))
+        return
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    with ProcessPoolExecutor(max_workers=min(workers, len(todo))) as pool:
+        futures = {pool.submit(evaluate_point, *jobs[i][2]): i for i in todo}
+        for fut in as_completed(futures):
+            done(futures[fut], fut.result())
+
+
+def _run_dask(address: str, jobs, todo, done) -> None:
+    try:
+        from distributed import Client, as_completed
+    except ImportError as exc:
+        raise ValueError(f"--scheduler {address!r} needs the optional package 'distributed' (pip install "
+                         "'seta[dask]' or pip install distributed)") from exc
+    with Client(address) as client:
+        futures = {client.submit(evaluate_point, *jobs[i][2], pure=False): i for i in todo}
+        for fut in as_completed(futures):
+            done(futures[fut], fut.result())
+
+
+def _finish(scene, spec, jobs, results, n_resumed, n_computed, out_dir) -> SweepResult:
+    from reduced._io import write_text
+
+    points = []
+    maps = {m: np.full(spec.shape, np.nan) for m in METRICS}
+    for i, (p, _, _) in enumerate(jobs):
+        r = results[i]
+        points.append({**p, **r})
+        idx = np.unravel_index(i, spec.shape)
+        for m in METRICS:
+            if m in r:
+                maps[m][idx] = r[m]
+    n_failed = sum("error" in r for r in results.values())
+    files = {}
+    doc = {"scene": scene.source, "parameters": list(spec.names), "values": [list(v) for v in spec.values],
+           "metrics": list(METRICS), "points": points, "n_failed": n_failed}
+    files["json"] = write_text(os.path.join(str(out_dir), "sweep.json"), json.dumps(doc, indent=1))
+    cols = list(spec.names) + list(METRICS) + ["error"]
+    lines = [",".join(cols)] + [",".join("" if p.get(c) is None else (json.dumps(p[c]) if c == "error" else repr(p[c]))
+                                         for c in cols) for p in points]
+    files["csv"] = write_text(os.path.join(str(out_dir), "sweep.csv"), "\n".join(lines) + "\n")
+    if len(spec.names) <= 2:
+        files["figure"] = sweep_figure(spec, maps, os.path.join(str(out_dir), "sweep.png"), scene.source)
+    return SweepResult(spec, tuple(points), maps, len(jobs), n_resumed, n_computed, n_failed, files)
+
+
+def sweep_figure(spec: SweepSpec, maps: dict, path: str, title: str = "") -> str:
+    """Lines (one swept parameter) or colour maps (two) of eta, k_c, k_t, area and robustness."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    from reduced.figures._draw import save
+
+    shown = ("eta", "k_c", "k_t", "area", "robustness")
+    fig, axes = plt.subplots(1, len(shown), figsize=(3.2 * len(shown), 3.0), dpi=110)
+    unit = lambda n: f"{n} ({PARAMETERS[n][1]})"  # noqa: E731
+    x = np.asarray(spec.values[0])
+    for ax, m in zip(axes, shown):
+        if len(spec.names) == 1:
+            ax.plot(x, maps[m], "o-")
+            ax.set_xlabel(unit(spec.names[0]))
+        else:
+            y = np.asarray(spec.values[1])
+            mesh = ax.pcolormesh(y, x, maps[m], shading="nearest", cmap="viridis")
+            fig.colorbar(mesh, ax=ax)
+            ax.set_xlabel(unit(spec.names[1]))
+            ax.set_ylabel(unit(spec.names[0]))
+        ax.set_title(m, fontsize=9)
+    fig.suptitle(f"Sweep: {title}", fontsize=9)
+    fig.tight_layout()
+    return save(fig, path)

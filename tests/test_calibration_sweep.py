@@ -1,0 +1,147 @@
+"""Sweeps (issue 4, item 5): maps over geometry, local pool = serial, resume after interruption, Dask."""
+import json
+import math
+import os
+
+import numpy as np
+import pytest
+
+import calibration.sweep as sweep_mod
+from calibration.cli import main
+from calibration.scene import load_scene
+from calibration.sweep import modified, run_sweep, sweep_spec
+from fem import Contact, Seta
+
+from test_calibration_scene import CONTACT, SETA
+
+SWEEP = SETA + CONTACT + """
+[fe]
+elements = 12
+[region]
+n = 30
+[sweep.taper]
+values = [0.4, 1.0]
+[sweep.arc_angle_deg]
+start = 0.0
+stop = 60.0
+n = 3
+"""
+
+
+@pytest.fixture()
+def scene(tmp_path):
+    p = tmp_path / "sweep.toml"
+    p.write_text(SWEEP)
+    return load_scene(str(p))
+
+
+def test_grid_and_maps(scene, tmp_path):
+    res = run_sweep(scene, tmp_path / "out", workers=1)
+    assert res.n_points == 6 and res.n_computed == 6 and res.n_failed == 0
+    assert res.maps["eta"].shape == (2, 3)
+    # a uniform circular arc has eta = 1 whatever its arc angle (MODEL.md: beta_m = 2 for any uniform arc)
+    np.testing.assert_allclose(res.maps["eta"][1], 1.0, rtol=1e-6)
+    # tapering toward the tip moves the compliance to the tip: eta < 1 (MODEL.md: eta = 0.1 needs beta_m = 11)
+    assert np.all(res.maps["eta"][0] < 0.5)
+    # a straight seta is stiffest in tension; curvature makes K_t bending-dominated
+    assert np.all(np.diff(res.maps["k_t"][1]) < 0)
+    for f in res.files.values():
+        assert os.path.isfile(f)
+    doc = json.loads(open(res.files["json"]).read())
+    assert len(doc["points"]) == 6 and doc["parameters"] == ["taper", "arc_angle_deg"]
+
+
+def test_pool_matches_serial(scene, tmp_path):
+    a = run_sweep(scene, tmp_path / "serial", workers=1)
+    b = run_sweep(scene, tmp_path / "pool", workers=2)
+    for m in ("eta", "k_c", "k_t", "area", "robustness"):
+        np.testing.assert_array_equal(a.maps[m], b.maps[m])
+
+
+class Interrupted(BaseException):
+    """Stands for the session stopping (like KeyboardInterrupt, which pytest itself intercepts)."""
+
+
+def test_interrupted_sweep_resumes(scene, tmp_path, monkeypatch):
+    real = sweep_mod.evaluate_point
+    calls = []
+
+    def interrupted(*args):
+        if len(calls) == 4:
+            raise Interrupted  # the session stops half-way
+        calls.append(1)
+        return real(*args)
+
+    monkeypatch.setattr(sweep_mod, "evaluate_point", interrupted)
+    with pytest.raises(Interrupted):
+        run_sweep(scene, tmp_path / "out", workers=1)
+    assert len(os.listdir(tmp_path / "out" / "points")) == 4  # every finished point was written
+    assert not (tmp_path / "out" / "sweep.json").exists()
+    calls.clear()
+    res = run_sweep(scene, tmp_path / "out", workers=1)
+    assert res.n_resumed == 4 and res.n_computed == 2 and len(calls) == 2
+    monkeypatch.setattr(sweep_mod, "evaluate_point", real)
+    ref = run_sweep(scene, tmp_path / "fresh", workers=1)
+    np.testing.assert_array_equal(res.maps["k_c"], ref.maps["k_c"])
+
+
+def test_modified_parameters():
+    s, c = Seta(), Contact()
+    s2, _ = modified(s, c, "taper", 0.5)
+    assert s2.diameter == (4.2e-6, 2.1e-6)
+    s3, _ = modified(s, c, "modulus_ratio", 2.0)
+    assert s3.modulus == (1.6e9, 3.2e9)
+    s4, _ = modified(s, c, "theta0_deg", 30.0)
+    assert math.isclose(s4.chord_angle, math.radians(30))
+    _, c2 = modified(s, c, "pad_width", 5e-6)
+    assert c2.pad_width == 5e-6
+    with pytest.raises(ValueError, match="taper"):
+        modified(s, c, "taper", -1.0)
+    with pytest.raises(ValueError, match="colour"):
+        modified(s, c, "colour", 1.0)
+
+
+@pytest.mark.parametrize("table, key", [
+    ("[sweep.colour]\nvalues = [1]\n", "colour"),
+    ("[sweep.taper]\nvalues = []\n", "values"),
+    ("[sweep.taper]\nstart = 0.2\nstop = 1.0\n", "'n'"),
+    ("[sweep.taper]\nvalues = [0.5]\nstep = 1\n", "step"),
+    ("[sweep.taper]\nvalues = [-0.5]\n", "-0.5"),
+])
+def test_bad_sweep_tables(tmp_path, table, key):
+    p = tmp_path / "bad.toml"
+    p.write_text(SETA + CONTACT + table)
+    with pytest.raises(ValueError, match=key) as err:
+        load_scene(str(p))
+    assert "bad.toml" in str(err.value)
+
+
+def test_sweep_cli(tmp_path, capsys):
+    p = tmp_path / "sweep.toml"
+    p.write_text(SWEEP)
+    assert main(["sweep", str(p), "--out", str(tmp_path / "o"), "--quiet", "--workers", "1"]) == 0
+    assert "6 points" in capsys.readouterr().out
+    assert (tmp_path / "o" / "sweep.png").is_file()
+
+
+def test_dask_local_cluster(scene, tmp_path):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl:
+        res = run_sweep(scene, tmp_path / "dask", scheduler=cl.scheduler_address)
+    ref = run_sweep(scene, tmp_path / "local", workers=1)
+    np.testing.assert_array_equal(res.maps["eta"], ref.maps["eta"])
+
+
+def test_scheduler_without_distributed_is_a_clear_error(scene, tmp_path, monkeypatch):
+    import builtins
+
+    real_import = builtins.__import__
+
+    def no_distributed(name, *a, **k):
+        if name == "distributed":
+            raise ImportError("No module named 'distributed'")
+        return real_import(name, *a, **k)
+
+    monkeypatch.setattr(builtins, "__import__", no_distributed)
+    with pytest.raises(ValueError, match="distributed"):
+        run_sweep(scene, tmp_path / "x", scheduler="tcp://127.0.0.1:1")
