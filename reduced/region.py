@@ -14,7 +14,7 @@ At a normal load ``f_n < 1`` the pad carries at most ``|m_c| = m* = (1 - f_n) / 
 * **Nonlinear spring** (Eq. 5): the candidates are the real roots of the cubic ``g(dtheta) = +-m*`` (each a
   closed-form load) together with the loads where radial loading ends exactly at a fold (the fold locus
   ``f_t = -sin(theta) g - cos(theta) g'``, ``f_n = cos(theta) g - sin(theta) g'``, solved for ``dtheta`` at each
-  ``f_n`` by bracketing and bisection). Between consecutive candidates the stuck state is constant; it is
+  ``f_n`` by bracketing on a grid and bisection). Between consecutive candidates the stuck state is constant; it is
   evaluated on the branch from zero, so a region that a snap cuts into several intervals is reported as such.
 """
 from __future__ import annotations
@@ -217,18 +217,25 @@ def _cubic_candidates(spring, theta0, lam, f_n):
     return out
 
 
-def _fold_locus(spring, theta0, f_n, n_grid=4000):
-    """Per ``f_n``, the tangential loads at which the state reached from zero sits exactly on a fold."""
+def _fold_locus(spring, theta0, f_n, n_grid=4000, n_bisect=60):
+    """Per ``f_n``, the tangential loads at which the state reached from zero sits exactly on a fold:
+    ``R = 0`` and ``dR/dx = 0`` at ``s = 1`` give ``f_t = -sin(theta) g - cos(theta) g'`` and
+    ``f_n = cos(theta) g - sin(theta) g'``; the rotation is bracketed on ``n_grid`` points and bisected."""
+    def locus(x):
+        th = theta0 + x
+        g, dg = spring.moment(x), spring.tangent(x)
+        return np.cos(th) * g - np.sin(th) * dg, -np.sin(th) * g - np.cos(th) * dg
+
     x = np.linspace(-theta0, math.pi - theta0, n_grid)[1:-1]
-    th = theta0 + x
-    g, dg = spring.moment(x), spring.tangent(x)
-    fn_x = np.cos(th) * g - np.sin(th) * dg
-    ft_x = -np.sin(th) * g - np.cos(th) * dg
-    out = []
-    for fn in f_n:
-        r = fn_x - fn
-        j = np.flatnonzero(np.sign(r[1:]) != np.sign(r[:-1]))
-        # linear interpolation inside the grid cell, then the load at that rotation
-        t = r[j] / (r[j] - r[j + 1])
-        out.append(ft_x[j] + t * (ft_x[j + 1] - ft_x[j]))
-    return out
+    fn_x, _ = locus(x)
+    r = fn_x[None, :] - f_n[:, None]
+    level, j = np.nonzero(np.sign(r[:, 1:]) != np.sign(r[:, :-1]))
+    lo, hi = x[j], x[j + 1]
+    target = f_n[level]
+    s_lo = np.sign(r[level, j])
+    for _ in range(n_bisect):
+        mid = 0.5 * (lo + hi)
+        below = np.sign(locus(mid)[0] - target) == s_lo
+        lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
+    ft = locus(0.5 * (lo + hi))[1]
+    return [ft[level == i] for i in range(f_n.size)]
