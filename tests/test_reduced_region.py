@@ -196,3 +196,21 @@ def test_linear_programme_and_cell_search_agree_on_a_convex_region(monkeypatch):
     search = rb.largest_inscribed_circle(*args)
     assert search[0] == pytest.approx(lp[0], abs=1e-7)
     np.testing.assert_allclose(search[1], lp[1], atol=1e-4)
+
+
+def test_fold_locus_loads_are_folds():
+    """At the fold-locus loads the state has R = 0 and dR/d dtheta = 0 (Fig. 3.4a spring)."""
+    from reduced.branch import residual
+    from reduced.region import _fold_locus
+
+    model = SpringSeta(TH0, LAM, (0.0375, 1.0, 1.0))
+    sp = model._spring
+    f_n = np.array([0.0, 0.2, 0.5])
+    loci = _fold_locus(sp, TH0, f_n)
+    assert all(len(ft) >= 1 for ft in loci)
+    x = np.linspace(-TH0, math.pi - TH0, 200001)[1:-1]
+    for fn, fts in zip(f_n, loci):
+        for ft in fts:
+            r, dr = residual(x, ft, fn, TH0, math.inf, sp)
+            k = np.argmin(np.abs(r) + np.abs(dr))
+            assert abs(r[k]) < 1e-4 and abs(dr[k]) < 1e-4  # double root, to the scan's resolution
