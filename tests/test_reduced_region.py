@@ -205,9 +205,9 @@ def test_fold_locus_loads_are_folds():
 
     model = SpringSeta(TH0, LAM, (0.0375, 1.0, 1.0))
     sp = model._spring
-    f_n = np.array([0.0, 0.2, 0.5])
+    f_n = np.array([-0.3, -0.1, 0.0])
     loci = _fold_locus(sp, TH0, f_n)
-    assert all(len(ft) >= 1 for ft in loci)
+    assert [len(ft) for ft in loci] == [1, 1, 2]
     x = np.linspace(-TH0, math.pi - TH0, 200001)[1:-1]
     for fn, fts in zip(f_n, loci):
         for ft in fts:
