@@ -1,0 +1,245 @@
+"""Inverse design (the thesis left it open): the geometry, within bounds, that reaches target reduced parameters.
+
+A scene asks for it with::
+
+    [design]
+    objective = "targets"          # or "robustness" (maximise the two-spring region's robustness)
+    tolerance = 0.01               # feasible iff every |achieved / target - 1| <= tolerance
+    starts = 4                     # multi-start: number of starting points
+    [design.targets]               # any of eta, k_c, k_g, k_t (dimensionless, > 0)
+    eta = 0.1
+    k_c = 0.0375
+    [design.bounds]                # any of calibration.sweep.PARAMETERS: [low, high]
+    taper = [0.05, 1.0]
+    modulus = [0.5e9, 5e9]
+
+"targets" solves the bounded nonlinear least-squares problem ``min sum_i log(achieved_i / target_i)^2`` over
+the bounded parameters (scaled to [0, 1], logarithmically where a bound spans more than a factor 10), from
+``starts`` points of a Halton sequence; the best solution is reported with its error, the bounds it presses
+against and whether the targets are feasible. Each evaluation is one linear FE calibration (the scene's mesh).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .sweep import PARAMETERS, modified
+
+TARGETS = ("eta", "k_c", "k_g", "k_t")
+OBJECTIVES = ("targets", "robustness")
+
+
+@dataclass(frozen=True)
+class DesignSpec:
+    """Parsed ``[design]``: objective, targets ``{name: value}``, bounds ``{name: (lo, hi)}``, tolerance, starts."""
+
+    objective: str
+    targets: dict
+    bounds: dict
+    tolerance: float = 0.01
+    starts: int = 4
+
+    def __post_init__(self):
+        if self.objective not in OBJECTIVES:
+            raise ValueError(f"objective = {self.objective!r}: must be one of {', '.join(OBJECTIVES)}")
+        if not self.bounds:
+            raise ValueError("bounds: give at least one parameter to design, from " + ", ".join(PARAMETERS))
+        for k, (lo, hi) in self.bounds.items():
+            if k not in PARAMETERS:
+                raise ValueError(f"bounds: unknown parameter {k!r}; allowed: {', '.join(PARAMETERS)}")
+            a, b = PARAMETERS[k][2]
+            if not (a <= lo < hi <= b):
+                raise ValueError(f"bounds: {k} = [{lo!r}, {hi!r}]: need {a:g} <= low < high <= {b:g}")
+        for k, v in self.targets.items():
+            if k not in TARGETS:
+                raise ValueError(f"targets: unknown target {k!r}; allowed: {', '.join(TARGETS)}")
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(f"targets: {k} = {v!r}: must be finite and > 0")
+        if self.objective == "targets" and not self.targets:
+            raise ValueError("objective = 'targets' needs a [design.targets] table")
+        if not (0 < self.tolerance < 1):
+            raise ValueError(f"tolerance = {self.tolerance!r}: must be in (0, 1)")
+        if not (isinstance(self.starts, int) and 1 <= self.starts <= 64):
+            raise ValueError(f"starts = {self.starts!r}: must be an integer in [1, 64]")
+
+
+def design_spec(scene) -> DesignSpec:
+    """Parse the scene's ``[design]`` table; errors name the key and the file."""
+    from .scene import get_number
+
+    t = scene.design
+    where = f"{scene.source}: [design]"
+    extra = sorted(set(t) - {"objective", "targets", "bounds", "tolerance", "starts"})
+    if extra:
+        raise ValueError(f"{where}: unknown key(s) {', '.join(map(repr, extra))}; allowed: objective, targets, bounds, "
+                         "tolerance, starts")
+    objective = t.get("objective", "targets")
+    targets, bounds = {}, {}
+    for name, store in (("targets", targets), ("bounds", bounds)):
+        sub = t.get(name, {})
+        if not isinstance(sub, dict):
+            raise ValueError(f"{where}: key {name!r} must be a table")
+        for k, v in sub.items():
+            if name == "targets":
+                store[k] = get_number(sub, k, f"{where}.targets")
+            else:
+                if not (isinstance(v, list) and len(v) == 2 and all(
+                        isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)):
+                    raise ValueError(f"{where}.bounds: key {k!r} = {v!r}: must be [low, high]")
+                store[k] = (float(v[0]), float(v[1]))
+    if scene.contact is None:
+        raise ValueError(f"{scene.source}: a design needs a [contact] table")
+    try:
+        spec = DesignSpec(objective=objective if isinstance(objective, str) else repr(objective), targets=targets,
+                          bounds=bounds, tolerance=get_number(t, "tolerance", where, 0.01),
+                          starts=get_number(t, "starts", where, 4, integer=True, lo=1, hi=64))
+    except ValueError as exc:
+        raise ValueError(f"{where}: {exc}") from exc
+    for k, (lo, _) in bounds.items():
+        modified(scene.seta, scene.contact, k, lo)  # a parameter the seta cannot take fails now
+    return spec
+
+
+@dataclass(frozen=True)
+class DesignResult:
+    """Outcome of :func:`design`: the parameters found, what they achieve, and how close to the targets.
+
+    ``rel_errors``: ``achieved / target - 1`` per target; ``feasible``: all within the tolerance;
+    ``active_bounds``: parameters at (within 1e-6 of) a bound; ``evaluations``: FE calibrations run."""
+
+    parameters: dict
+    achieved: dict
+    targets: dict
+    rel_errors: dict
+    feasible: bool
+    active_bounds: dict
+    evaluations: int
+    objective: str
+    message: str
+    history: tuple = field(default=(), repr=False)
+
+    def as_dict(self) -> dict:
+        return {"objective": self.objective, "parameters": self.parameters, "achieved": self.achieved,
+                "targets": self.targets, "rel_errors": self.rel_errors, "feasible": self.feasible,
+                "active_bounds": self.active_bounds, "evaluations": self.evaluations, "message": self.message}
+
+
+class _Problem:
+    """Maps the unit cube to parameter values and evaluates the calibration (counting evaluations)."""
+
+    def __init__(self, scene, spec: DesignSpec, robustness: bool):
+        self.scene, self.spec, self.robustness = scene, spec, robustness
+        self.names = tuple(spec.bounds)
+        lo = np.array([spec.bounds[n][0] for n in self.names])
+        hi = np.array([spec.bounds[n][1] for n in self.names])
+        self.log = (lo > 0) & (hi / np.where(lo > 0, lo, 1) > 10)
+        self.lo = np.where(self.log, np.log(np.where(lo > 0, lo, 1)), lo)
+        self.hi = np.where(self.log, np.log(np.where(hi > 0, hi, 1)), hi)
+        self.evaluations = 0
+        self.history: list = []
+
+    def values(self, u) -> dict:
+        x = self.lo + np.clip(u, 0, 1) * (self.hi - self.lo)
+        x = np.where(self.log, np.exp(x), x)
+        return {n: float(v) for n, v in zip(self.names, x)}
+
+    def evaluate(self, u) -> dict:
+        from fem import stiffness
+
+        from .calibrate import calibrate
+
+        seta, contact = self.scene.seta, self.scene.contact
+        p = self.values(u)
+        for n, v in p.items():
+            seta, contact = modified(seta, contact, n, v)
+        self.evaluations += 1
+        cal = calibrate(stiffness(seta, order=self.scene.fe.order, n_elements=self.scene.fe.elements), contact)
+        out = {"eta": cal.eta, "k_c": cal.k_c, "k_g": cal.k_g, "k_t": cal.k_t, "lam": cal.lam, "beta_m": cal.beta_m}
+        if self.robustness:
+            region = cal.gecko().adhesion_region(n=self.scene.region_n, f_n_min=self.scene.f_n_min)
+            out["area"], out["robustness"] = float(region.area), float(region.robustness)
+        self.history.append((p, out))
+        return out
+
+
+def _halton(n: int, d: int) -> np.ndarray:
+    """First ``n`` points of the ``d``-dimensional Halton sequence in [0, 1)^d (bases 2, 3, 5, ...), the first
+    point replaced by the cube's centre."""
+    primes = [2, 3, 5, 7, 11, 13, 17, 19, 23, 29][:d]
+    pts = np.empty((n, d))
+    for j, b in enumerate(primes):
+        for i in range(n):
+            f, r, k = 1.0, 0.0, i + 1
+            while k > 0:
+                f /= b
+                r += f * (k % b)
+                k //= b
+            pts[i, j] = r
+    pts[0] = 0.5
+    return pts
+
+
+def design(scene, spec: DesignSpec | None = None) -> DesignResult:
+    """Solve the inverse design of ``scene`` (its ``[design]`` table, or ``spec``).
+
+    Raises
+    ------
+    ValueError
+        Bad specification (naming the key), or every start failing to calibrate.
+    """
+    from scipy.optimize import least_squares, minimize
+
+    spec = spec if spec is not None else design_spec(scene)
+    robust = spec.objective == "robustness"
+    prob = _Problem(scene, spec, robust)
+    names = tuple(spec.targets)
+    target = np.array([spec.targets[n] for n in names])
+    best, best_cost = None, math.inf
+    failures = []
+    for u0 in _halton(spec.starts, len(prob.names)):
+        try:
+            if robust:
+                r = minimize(lambda u: -prob.evaluate(u)["robustness"], u0, method="L-BFGS-B",
+                             bounds=[(0, 1)] * len(u0), options={"maxiter": 60, "eps": 1e-4})
+                cost = float(r.fun)
+            else:
+                r = least_squares(lambda u: np.log([prob.evaluate(u)[n] for n in names] / target), u0,
+                                  bounds=(0, 1), method="trf", xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=200)
+                cost = float(2 * r.cost)
+        except ValueError as exc:  # a start whose geometry has no two-spring equivalent
+            failures.append(str(exc))
+            continue
+        if cost < best_cost:
+            best, best_cost = r.x, cost
+    if best is None:
+        raise ValueError(f"design: every start failed to calibrate; first error: {failures[0]}")
+    achieved = prob.evaluate(best)
+    params = prob.values(best)
+    rel = {n: achieved[n] / spec.targets[n] - 1.0 for n in names}
+    feasible = all(abs(v) <= spec.tolerance for v in rel.values()) if not robust else True
+    active = {}
+    for n, ub in zip(prob.names, np.clip(best, 0, 1)):
+        if ub < 1e-6:
+            active[n] = "low"
+        elif ub > 1 - 1e-6:
+            active[n] = "high"
+    if robust:
+        msg = f"maximum robustness {achieved['robustness']:.6g} found (local optimiser, {spec.starts} starts)"
+    elif feasible:
+        msg = f"targets reached within {spec.tolerance:g} relative"
+    else:
+        worst = max(rel, key=lambda n: abs(rel[n]))
+        msg = (f"targets NOT feasible within the bounds: closest point misses {worst} by {rel[worst]:+.3%}"
+               + (f"; pressing against {active}" if active else ""))
+    return DesignResult(parameters=params, achieved=achieved, targets=dict(spec.targets), rel_errors=rel,
+                        feasible=feasible, active_bounds=active, evaluations=prob.evaluations,
+                        objective=spec.objective, message=msg, history=tuple(prob.history))
+
+
+def design_from_scene(scene) -> DesignResult:
+    """:func:`design` of a scene that has a ``[design]`` table."""
+    if scene.design is None:
+        raise ValueError(f"{scene.source}: no [design] table")
+    return design(scene)

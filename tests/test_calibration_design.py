@@ -1,0 +1,89 @@
+"""Inverse design (issue 4, item 6): round trip to a known geometry, infeasible targets, robustness, bad input."""
+import json
+
+import pytest
+
+from calibration.calibrate import calibrate
+from calibration.cli import main
+from calibration.design import DesignSpec, design
+from calibration.scene import load_scene
+from calibration.sweep import modified
+from fem import stiffness
+
+from test_calibration_scene import CONTACT, SETA
+
+FE = "[fe]\nelements = 12\n[region]\nn = 40\n"
+
+
+@pytest.fixture()
+def scene(tmp_path):
+    p = tmp_path / "design.toml"
+    p.write_text(SETA + CONTACT + FE)
+    return load_scene(str(p))
+
+
+def known(scene, **params):
+    seta, contact = scene.seta, scene.contact
+    for k, v in params.items():
+        seta, contact = modified(seta, contact, k, v)
+    return calibrate(stiffness(seta, order=scene.fe.order, n_elements=scene.fe.elements), contact)
+
+
+def test_round_trip_recovers_a_known_geometry(scene):
+    """Design for the (eta, k_c) of taper 0.5, modulus 2.3 GPa and get that geometry back.
+
+    eta depends on the taper only (a uniform modulus scales K_c and K_g alike), k_c on both: the map
+    (taper, modulus) -> (eta, k_c) is one-to-one, so the round trip is well posed."""
+    truth = {"taper": 0.5, "modulus": 2.3e9}
+    cal = known(scene, **truth)
+    spec = DesignSpec("targets", {"eta": cal.eta, "k_c": cal.k_c},
+                      {"taper": (0.1, 1.0), "modulus": (0.5e9, 20e9)}, tolerance=1e-6, starts=2)
+    res = design(scene, spec)
+    assert res.feasible and res.active_bounds == {}
+    assert res.parameters["taper"] == pytest.approx(truth["taper"], rel=1e-6)
+    assert res.parameters["modulus"] == pytest.approx(truth["modulus"], rel=1e-6)
+    assert max(abs(v) for v in res.rel_errors.values()) < 1e-6
+    assert res.evaluations > 2
+
+
+def test_infeasible_target_is_reported(scene):
+    # eta = 0.1 needs taper ~0.17 (beta_m = 11, MODEL.md); a taper of at least 0.6 cannot reach it
+    spec = DesignSpec("targets", {"eta": 0.1}, {"taper": (0.6, 1.0)}, tolerance=1e-3, starts=2)
+    res = design(scene, spec)
+    assert not res.feasible and res.active_bounds == {"taper": "low"}
+    assert res.rel_errors["eta"] > 0.5 and "NOT feasible" in res.message
+    # the closest point is the bound itself
+    assert res.achieved["eta"] == pytest.approx(known(scene, taper=0.6).eta, rel=1e-9)
+
+
+def test_robustness_objective_improves_on_the_starts(scene):
+    spec = DesignSpec("robustness", {}, {"taper": (0.2, 1.0)}, starts=2)
+    res = design(scene, spec)
+    start_values = [out["robustness"] for _, out in res.history[:1]]
+    assert res.achieved["robustness"] >= max(start_values)
+    assert res.achieved["robustness"] == pytest.approx(max(out["robustness"] for _, out in res.history), rel=1e-9)
+
+
+@pytest.mark.parametrize("table, key", [
+    ("[design]\ncolour = 1\n", "colour"),
+    ("[design]\n[design.targets]\nfoo = 1.0\n[design.bounds]\ntaper = [0.1, 1.0]\n", "foo"),
+    ("[design]\n[design.targets]\neta = 0.1\n[design.bounds]\ntaper = [1.0, 0.1]\n", "taper"),
+    ("[design]\n[design.targets]\neta = 0.1\n", "bounds"),
+    ("[design]\nobjective = 'fastest'\n[design.bounds]\ntaper = [0.1, 1.0]\n", "objective"),
+])
+def test_bad_design_tables(tmp_path, table, key):
+    p = tmp_path / "bad.toml"
+    p.write_text(SETA + CONTACT + table)
+    with pytest.raises(ValueError, match=key) as err:
+        load_scene(str(p))
+    assert "bad.toml" in str(err.value)
+
+
+def test_design_cli(tmp_path, capsys):
+    p = tmp_path / "d.toml"
+    p.write_text(SETA + CONTACT + FE + "[design]\nstarts = 1\n[design.targets]\neta = 0.2\n"
+                 "[design.bounds]\ntaper = [0.1, 1.0]\n")
+    assert main(["design", str(p), "--json", "--out", str(tmp_path / "o")]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["feasible"] and abs(d["rel_errors"]["eta"]) < 0.01
+    assert json.loads((tmp_path / "o" / "design.json").read_text())["parameters"] == d["parameters"]
