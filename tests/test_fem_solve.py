@@ -97,15 +97,16 @@ def test_states_fields_are_consistent():
     st = sol.states[-1]
     n = st.s.size
     assert st.position.shape == (2, n) and st.bending_moment.shape == (n,)
-    # tip loads only: the axial force at the tip is the tip force along the deformed tangent
+    # tip loads only: the axial force is the tip force along the deformed section normal t(psi)
     e_c, e_p = _e(SETA.chord_angle)
     F = 1e-6 * e_c + 3e-6 * e_p
-    t = np.array([math.cos(st.section_angle[-1]), math.sin(st.section_angle[-1])])
-    assert st.axial_force[-1] == pytest.approx(F @ t, rel=1e-3)
+    t = np.vstack([np.cos(st.section_angle), np.sin(st.section_angle)])
+    # Gauss-point values extrapolated to the output points (P2, 128 elements): measured 2e-5
+    assert np.abs(st.axial_force - F @ t).max() < 1e-4 * np.abs(F).max()
     # and the bending moment along s is the moment of the tip force (equilibrium), to the element accuracy
     d = st.position[:, -1:] - st.position
     M_eq = d[0] * F[1] - d[1] * F[0]
-    assert np.abs(st.bending_moment - M_eq).max() < 1e-4 * np.abs(M_eq).max()
+    assert np.abs(st.bending_moment - M_eq).max() < 1e-4 * np.abs(M_eq).max()  # measured 1.4e-5
     A, I, h = SETA.area(st.s), SETA.inertia(st.s), SETA.thickness(st.s)
     np.testing.assert_allclose(st.fibre_stress_top, st.axial_force / A - st.bending_moment * h / (2 * I))
 
