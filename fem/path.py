@@ -369,6 +369,8 @@ def _follow_arc(problem, result, lam_end, dl0, max_steps, stop, psi, dl_max):
         dU_p = dlam_p * v
         try:
             Un, lamn, it, res = problem.arc_corrector(U + dU_p, lam + dlam_p, dU_p, dlam_p, psi)
+            if np.abs(Un - U - dU_p).max() > JUMP * np.abs(dU_p).max():
+                raise _Failed("the corrector left the neighbourhood of the predictor")
             fac, vn, _ = problem.tangent(Un)
         except (_Failed, np.linalg.LinAlgError):
             dl *= 0.5
@@ -383,6 +385,8 @@ def _follow_arc(problem, result, lam_end, dl0, max_steps, stop, psi, dl_max):
             Ui = U + a * (Un - U)
             try:
                 Uf, itf, resf = problem.newton(Ui, lam_end)
+                if np.abs(Uf - Ui).max() > JUMP * np.abs(Un - U).max():
+                    raise _Failed("the final correction left the path")  # landed on another branch
                 facf, vf, _ = problem.tangent(Uf)
             except (_Failed, np.linalg.LinAlgError):
                 dl *= 0.5
