@@ -142,7 +142,7 @@ class _Problem:
 
     def values(self, u) -> dict:
         x = self.lo + np.clip(u, 0, 1) * (self.hi - self.lo)
-        x = np.where(self.log, np.exp(x), x)
+        x[self.log] = np.exp(x[self.log])  # only the log-scaled ones: exp of a raw 1e9 would overflow
         return {n: float(v) for n, v in zip(self.names, x)}
 
     def evaluate(self, u) -> dict:
