@@ -193,6 +193,14 @@ def _fmt(v, spec=".4g") -> str:
     return "-" if v is None else format(v, spec)
 
 
+def _par(v) -> str:
+    if isinstance(v, float):
+        return _fmt(v)
+    if isinstance(v, (list, tuple)):
+        return "(" + ", ".join(_par(x) for x in v) + ")"
+    return "inf" if v is None else str(v)
+
+
 def report_markdown(doc: dict, *, embed: bool = False, out_dir: str = ".") -> str:
     """One-page Markdown report from :func:`summary` (figures linked, or embedded as data URIs)."""
     def img(key, alt):
@@ -233,8 +241,7 @@ def report_markdown(doc: dict, *, embed: bool = False, out_dir: str = ".") -> st
     if "regions" in doc:
         L += ["## Adhesion regions", "", "| model | parameters | area | robustness |", "|---|---|---|---|"]
         for name, r in doc["regions"].items():
-            par = ", ".join(f"{k} = {_fmt(v) if isinstance(v, float) else v}" for k, v in r["parameters"].items()
-                            if k not in ("model", "theta0"))
+            par = ", ".join(f"{k} = {_par(v)}" for k, v in r["parameters"].items() if k not in ("model", "theta0"))
             L.append(f"| {name} ({r['parameters']['model']}) | {par} | {r['area']:.4g} | "
                      f"{_fmt(r.get('robustness'))} |")
         L += ["", "Loads in units of sigma_ad w b; f_t > 0 pulls the root toward the gecko, f_n > 0 off the surface; "
