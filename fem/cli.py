@@ -43,6 +43,8 @@ def run_stiffness(args) -> int:
     from .scene import load_scene_tables
     from .stiffnesses import stiffness
 
+    import skfem  # noqa: F401 - imported before timing: ``seconds`` excludes imports
+
     seta, contact = load_scene_tables(args.scene)
     if args.order < 1 or args.order > 8:
         raise ValueError(f"--order = {args.order}: must be in [1, 8]")

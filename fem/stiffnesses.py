@@ -107,6 +107,8 @@ def stiffness(seta, *, order: int = 2, n_elements: int | None = None) -> Stiffne
     n_elements : int or None
         ``None``: :data:`fem.tipload.DEFAULT_ELEMENTS` (about 1e-8 relative).
     """
+    import skfem  # noqa: F401 - imported before the clock starts: ``seconds`` excludes imports
+
     t0 = time.perf_counter()
     model = make_model(seta, order, n_elements)
     L, F0, M0 = model.L, model.F0, model.M0

@@ -129,15 +129,21 @@ def test_bad_input(kwargs, word):
         solve(SETA, **kwargs)
 
 
-@pytest.mark.parametrize("diameter, length", [(0.11e-6, 110e-6), (4.2e-6, 12.6e-6)], ids=["L/d=1000", "L/d=3"])
-def test_slender_and_thick_large_deflection_match_shooting(diameter, length):
-    # L/d = 1000: EA L^2/EI = 1.6e7 (the stiff, locking-prone limit); L/d = 3: shear is 6 % of the compliance
-    seta = Seta(shape="straight", length=length, diameter=diameter)
-    EI = seta.EI(0)[0]
+@pytest.mark.parametrize(
+    "diameter, length, modulus",
+    [(0.11e-6, 110e-6, 1.6e9), (4.2e-6, 12.6e-6, 1.6e9), (4.2e-6, 110e-6, lambda s: 1.6e9 * 1000.0 ** (-s / 110e-6))],
+    ids=["L/d=1000", "L/d=3", "E-1000x"],
+)
+def test_slender_thick_graded_large_deflection_match_shooting(diameter, length, modulus):
+    # L/d = 1000: EA L^2/EI = 1.6e7 (the stiff, locking-prone limit); L/d = 3: shear is 6 % of the compliance;
+    # E falling 1000x from root to tip
+    seta = Seta(shape="straight", length=length, diameter=diameter, modulus=modulus)
+    s = np.linspace(0, length, 2001)
+    EI = 1.0 / np.mean(1.0 / seta.EI(s))  # harmonic mean: the cantilever's effective bending stiffness
     P = 3.0 * EI / length**2  # P L^2/EI = 3: about 50 deg of tip rotation
     sol = solve(seta, shear=P, steps=1, order=3, n_elements=16)
     _, e_p = _e(seta.chord_angle)
-    ref = shoot(seta, P * e_p, guess=-0.8)
+    ref = shoot(seta, P * e_p, guess=-sol.tip_rotation)  # the same branch; shooting makes it exact
     np.testing.assert_allclose(sol.tip_displacement, ref.tip_displacement, rtol=0, atol=1e-7 * length)
     assert sol.tip_rotation == pytest.approx(-ref.tip_rotation, rel=1e-7)
     assert sum(r.iterations for r in sol.log) <= 12  # one load step, Newton with the consistent tangent

@@ -88,3 +88,10 @@ def test_auto_switches_to_arc_length_at_a_limit_point():
     with pytest.raises(ConvergenceError) as info:
         follow(problem, target, steps=10, method="load")
     assert info.value.load_factor * model.F0 == pytest.approx(8.97, rel=1e-2)
+
+
+def test_default_seta_stiffness_example():
+    import fem_seta_stiffness as ex
+
+    assert ex.err < 1e-6  # P3, 12 elements against the unit-load integrals
+    assert ex.result.eta == pytest.approx(1.0 / (ex.result.beta_m - 1.0), rel=1e-9)

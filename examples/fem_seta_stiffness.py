@@ -1,0 +1,24 @@
+"""Stiffnesses of the MODEL.md default seta (tapered 60 deg arc, theta0 = 45 deg) and their check.
+
+Reference: the unit-load (Castigliano) integrals of the same curved, tapered beam with axial, shear and
+bending terms (:func:`fem.reference.unit_load_compliance`, adaptive quadrature to 1e-13), turned into
+``K_f, K_m, K_c, K_g, K_t`` by the MODEL.md definitions.  ``err``: the largest relative error of the five
+(P3, 12 elements).  Run as a script for the table and a PNG of the seta under a guided-tip load.
+"""
+from fem import Contact, Seta, solve, stiffness
+from fem.reference import unit_load_compliance
+from fem.stiffnesses import compliance_to_stiffness
+
+FIVE = ("K_f", "K_m", "K_c", "K_g", "K_t")
+seta = Seta()
+result = stiffness(seta, order=3, n_elements=12)
+reference = compliance_to_stiffness(unit_load_compliance(seta), seta.chord_length)
+err = max(abs(getattr(result, k) / reference[k] - 1.0) for k in FIVE)
+
+if __name__ == "__main__":
+    for k in FIVE + ("beta_f", "beta_m", "eta"):
+        print(f"{k:7s} {getattr(result, k):.8e}  reference {reference[k]:.8e}")
+    print("dimensionless", result.dimensionless(Contact()))
+    print("max relative error", err, "computed in", result.seconds, "s")
+    P = 0.5 * (result.K_c + result.K_g) / seta.chord_length  # about 0.5 rad of chord rotation
+    solve(seta, shear=P, tip="guided", steps=4).plot("fem_seta_stiffness.png")
