@@ -1,0 +1,69 @@
+"""Benchmarks of the calibration pipeline (medians over repeated runs; ratios against a baseline of the same run).
+
+1. The main job's computation on the default scene: cold (no cache) against warm (FE results from the cache).
+2. A 16-point sweep: one process (baseline) against all cores.
+
+``python bench/bench_calibration.py [--repeat N]``; prints a Markdown table.
+"""
+import argparse
+import dataclasses
+import os
+import statistics
+import tempfile
+import time
+
+
+def median_time(fn, repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--repeat", type=int, default=5)
+    args = ap.parse_args()
+    from calibration.cache import Cache
+    from calibration.pipeline import compute
+    from calibration.scene import default_scene, parse_scene
+    from calibration.sweep import run_sweep
+
+    scene = default_scene()
+    compute(scene)  # warm-up: imports, first-call costs
+    with tempfile.TemporaryDirectory() as tmp:
+        cold = median_time(lambda: compute(scene, cache=Cache(None)), args.repeat)
+        compute(scene, cache=Cache(tmp))
+        warm = median_time(lambda: compute(scene, cache=Cache(tmp)), args.repeat)
+        fe_only = dataclasses.replace(scene, outputs=("stiffness", "fit"))
+        fe_cold = median_time(lambda: compute(fe_only, cache=Cache(None)), args.repeat)
+        fe_warm = median_time(lambda: compute(fe_only, cache=Cache(tmp)), args.repeat)
+    import tomllib
+
+    from calibration.scene import default_scene_text
+
+    text = default_scene_text() + "\n[sweep.taper]\nstart = 0.2\nstop = 1.0\nn = 4\n" \
+                                  "[sweep.arc_angle_deg]\nstart = 0.0\nstop = 90.0\nn = 4\n"
+    sweep_scene = parse_scene(tomllib.loads(text), "bench")
+    cores = os.cpu_count() or 1
+
+    def sweep(workers):
+        with tempfile.TemporaryDirectory() as tmp:
+            run_sweep(sweep_scene, tmp, workers=workers)
+
+    serial = median_time(lambda: sweep(1), args.repeat)
+    pooled = median_time(lambda: sweep(cores), args.repeat)
+    print(f"| case (median of {args.repeat}) | time (s) | ratio to baseline |")
+    print("|---|---|---|")
+    print(f"| default scene, all outputs, no cache (baseline) | {cold:.3f} | 1 |")
+    print(f"| default scene, all outputs, warm cache | {warm:.3f} | {warm / cold:.2f} |")
+    print(f"| stiffness + Eq. 5 fit only, no cache (baseline) | {fe_cold:.4f} | 1 |")
+    print(f"| stiffness + Eq. 5 fit only, warm cache | {fe_warm:.4f} | {fe_warm / fe_cold:.2f} |")
+    print(f"| 16-point sweep, 1 process (baseline) | {serial:.3f} | 1 |")
+    print(f"| 16-point sweep, {cores} processes | {pooled:.3f} | {pooled / serial:.2f} |")
+
+
+if __name__ == "__main__":
+    main()
