@@ -42,7 +42,7 @@ class Event:
     """A sign change of the tangent determinant between two converged states."""
 
     kind: str  # "limit point" | "bifurcation"
-    load_factor: float  # estimate (linear interpolation of the load factor at the crossing; max for a limit point)
+    load_factor: float  # estimate: extremum of a parabola through three states (limit point), midpoint (bifurcation)
     between: tuple  # (lam_before, lam_after)
     step: int
 
@@ -69,8 +69,9 @@ class Settings:
 
     Parameters
     ----------
-    rtol : float
-        Residual tolerance relative to the force scale (applied loads or reactions).
+    rtol, atol : float
+        Residual tolerance relative to the force scale (applied loads or internal forces), and absolute
+        (internal units, forces in ``EI(0)/L^2``).
     utol : float
         Converged also when the Newton correction is below ``utol`` times the state (max norms).
     max_iter : int
@@ -256,7 +257,7 @@ def _classify(result: PathResult, k: int) -> Event:
 
 
 def follow(problem: Problem, lam_end: float | None = 1.0, steps: int = 1, method: str = "auto",
-           max_steps: int = 2000, stop=None, arc_length: float | None = None, U0=None) -> PathResult:
+           max_steps: int = 2000, stop=None, arc_length: float | None = None) -> PathResult:
     """Follow the equilibrium path from the unloaded state.
 
     Parameters
@@ -273,6 +274,13 @@ def follow(problem: Problem, lam_end: float | None = 1.0, steps: int = 1, method
         Ends the path (arc-length) after the state where it returns True.
     arc_length : float or None
         Initial arc length (internal units) for the arc-length method; default from the first load step.
+    max_steps : int
+        Most converged states along the path (arc-length); more raises ConvergenceError.
+
+    Raises
+    ------
+    ConvergenceError
+        The path could not be followed to ``lam_end`` (carries the last converged load factor).
     """
     if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 1:
         raise ValueError(f"steps = {steps!r}: must be an integer >= 1")
@@ -282,7 +290,7 @@ def follow(problem: Problem, lam_end: float | None = 1.0, steps: int = 1, method
         raise ValueError("lam_end = None needs method = 'arc'")
     m = problem.model
     result = PathResult()
-    U = np.zeros(m.n) if U0 is None else U0.copy()
+    U = np.zeros(m.n)
     fac, v, _ = problem.tangent(U)
     _record(result, U, 0.0, v, fac, 0, 0.0, 0.0, "load")
     if method in ("load", "auto"):
@@ -390,6 +398,8 @@ def _follow_arc(problem, result, lam_end, dl0, max_steps, stop, psi, dl_max):
                 facf, vf, _ = problem.tangent(Uf)
             except (_Failed, np.linalg.LinAlgError):
                 dl *= 0.5
+                if dl < s.min_step * dl0:
+                    raise ConvergenceError(f"could not land on the target load factor {lam_end:g}", lam) from None
                 continue
             _record(result, Uf, lam_end, vf, facf, itf, resf, dl * a, "arc")
             return
