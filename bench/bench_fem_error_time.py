@@ -215,6 +215,7 @@ def plot(rows):
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
 
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
     for ax, prob, title in ((axes[0], "stiffness", "five stiffnesses, tapered arc"),
@@ -227,6 +228,7 @@ def plot(rows):
         if sel:
             ax.loglog([r["seconds"] for r in sel], [r["error"] for r in sel], "s--k", label="OpenSeesPy corotational")
         ax.axhline(1e-6, color="grey", lw=0.8)
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())  # decade labels only (no overlap)
         ax.set_xlabel("wall time (s)")
         ax.set_ylabel("relative error")
         ax.set_title(title)

@@ -14,7 +14,8 @@ import numpy as np
 from .beam import BeamModel, chord_angle_of
 from .reference import chord_frame
 
-#: default elements per order: about 1e-8 relative on the tapered default seta's stiffnesses (P1: ~3e-7)
+#: default elements per order: about 1e-8 relative on the tapered default seta's stiffnesses (P1: ~6e-6;
+#: bench/bench_fem_error_time.py measures the error of every order and mesh)
 DEFAULT_ELEMENTS = {1: 1000, 2: 128, 3: 24, 4: 12}
 
 
