@@ -145,3 +145,16 @@ def test_scheduler_without_distributed_is_a_clear_error(scene, tmp_path, monkeyp
     monkeypatch.setattr(builtins, "__import__", no_distributed)
     with pytest.raises(ValueError, match="distributed"):
         run_sweep(scene, tmp_path / "x", scheduler="tcp://127.0.0.1:1")
+
+
+def test_open_region_is_flagged():
+    """A strongly tapered seta has k_c so small that the pad would detach only after the chord rotated by
+    1/(6 lam k_c) > theta0 (Eq. 3 with m_c = k_c dtheta): the seta lies flat first and the region is open at f_n = 0."""
+    from calibration.sweep import evaluate_point
+
+    seta, contact = modified(Seta(), Contact(1e6, 10.5e-6, 4.2e-6), "taper", 0.2)
+    r = evaluate_point(seta, contact, 2, 12, 40, -0.5)
+    assert r["closed_at_f_n_0"] == 0.0 and r["detach_rotation_deg"] > 45.0
+    assert r["detach_rotation_deg"] == pytest.approx(math.degrees(1 / (6 * r["lam"] * r["k_c"])))
+    ok = evaluate_point(*modified(Seta(), Contact(1e6, 10.5e-6, 4.2e-6), "taper", 0.6), 2, 12, 40, -0.5)
+    assert ok["closed_at_f_n_0"] == 1.0 and ok["detach_rotation_deg"] < 45.0
