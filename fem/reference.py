@@ -164,3 +164,66 @@ def shoot(seta, force, moment: float = 0.0, guess: float | None = None, rtol: fl
     u_tip = -root - (r0[:, 1] - r0[:, 0])
     m_root = moment - (root[0] * F[1] - root[1] * F[0])
     return ShootingResult(u_tip, float(phi), float(m_root), root)
+
+
+def _trig_integrals(a: float) -> dict:
+    """Closed-form integrals over [0, a] of the products of (1, cos w, sin w)."""
+    c, s = math.cos(a), math.sin(a)
+    return {
+        ("1", "1"): a, ("1", "c"): s, ("1", "s"): 1.0 - c,
+        ("c", "c"): 0.5 * (a + s * c), ("s", "s"): 0.5 * (a - s * c), ("c", "s"): 0.5 * s * s,
+    }
+
+
+def uniform_arc_compliance(radius: float, angle: float, EA: float, GA: float, EI: float) -> np.ndarray:
+    """Chord-frame tip compliance of a uniform circular arc in closed form (Castigliano with N, V and M terms).
+
+    Parameters
+    ----------
+    radius : float
+        Centreline radius ``R`` (m).
+    angle : float
+        Angle ``a`` the tangent turns from root to tip (rad), 0 < a < 2 pi.
+    EA, GA, EI : float
+        Uniform axial (N), effective shear (N) and bending (N m^2) stiffness.
+
+    Returns
+    -------
+    (3, 3) ndarray
+        Same convention as :func:`unit_load_compliance` for ``Seta(shape="arc", arc_angle=a)``.
+
+    Notes
+    -----
+    The arc is written mirrored (counter-clockwise, root at angle 0, tip at ``a`` about the centre); the
+    seta's clockwise arc is its mirror image, so the seta's clockwise "raising" force and moment are this
+    frame's counter-clockwise ones and the matrix is the same.  With ``w`` the polar angle, ``t = (-sin w,
+    cos w)``, ``n = (-cos w, -sin w)``, ``r = R (cos w, sin w)``, each unit load gives
+    ``N = F.t``, ``V = F.n``, ``M = M0 + (r_tip - r) x F``, all linear in ``(1, cos w, sin w)``, and
+    ``C_ij = R int_0^a (N_i N_j / EA + V_i V_j / GA + M_i M_j / EI) dw`` follows from the six elementary
+    integrals of :func:`_trig_integrals`.
+    """
+    if not (0.0 < angle < 2.0 * math.pi):
+        raise ValueError(f"angle = {angle!r}: must be in (0, 2 pi)")
+    R = radius
+    rt = R * np.array([math.cos(angle), math.sin(angle)])
+    e_c = (rt - np.array([R, 0.0])) / (2.0 * R * math.sin(0.5 * angle))
+    e_p = np.array([-e_c[1], e_c[0]])  # counter-clockwise normal: the mirror of the seta's raising direction
+    loads = [(e_c, 0.0), (e_p, 0.0), (np.zeros(2), 1.0)]
+    # coefficients on (1, cos w, sin w) of N, V, M for each unit load
+    coef = []
+    for F, M0 in loads:
+        N = np.array([0.0, F[1], -F[0]])  # F.t = -F0 sin w + F1 cos w
+        V = np.array([0.0, -F[0], -F[1]])  # F.n = -F0 cos w - F1 sin w
+        # (rt - R(cos w, sin w)) x F = (rt0 F1 - rt1 F0) - R F1 cos w + R F0 sin w
+        Mc = np.array([M0 + rt[0] * F[1] - rt[1] * F[0], -R * F[1], R * F[0]])
+        coef.append((N, V, Mc))
+    I = _trig_integrals(angle)
+    keys = ("1", "c", "s")
+    G = np.array([[I.get((a, b), I.get((b, a))) for b in keys] for a in keys])  # Gram matrix of the basis
+    C = np.zeros((3, 3))
+    for i in range(3):
+        for j in range(3):
+            Ni, Vi, Mi = coef[i]
+            Nj, Vj, Mj = coef[j]
+            C[i, j] = R * (Ni @ G @ Nj / EA + Vi @ G @ Vj / GA + Mi @ G @ Mj / EI)
+    return C

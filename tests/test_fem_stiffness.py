@@ -204,3 +204,19 @@ def test_properties_of_random_arcs(arc, theta0, d_root, taper, e_ratio, length):
     ref = _reference(seta)
     for name in FIVE:
         assert getattr(k, name) == pytest.approx(ref[name], rel=1e-5), name
+
+
+@pytest.mark.parametrize("deg", [10.0, 60.0, 120.0, 215.0])
+def test_uniform_arc_against_closed_form_castigliano(deg):
+    # closed-form Castigliano (N, V, M terms; fem.reference.uniform_arc_compliance), independent of quadrature
+    from fem.reference import uniform_arc_compliance
+
+    seta = Seta(diameter=4.2e-6, arc_angle=math.radians(deg))
+    R = seta.length / seta.arc_angle
+    C = uniform_arc_compliance(R, seta.arc_angle, seta.EA(0)[0], seta.GA(0)[0], seta.EI(0)[0])
+    np.testing.assert_allclose(C, unit_load_compliance(seta), rtol=1e-11)  # the two references agree
+    k = stiffness(seta, order=3, n_elements=24)
+    ref = compliance_to_stiffness(C, seta.chord_length)
+    for name in FIVE + ("beta_f", "beta_m"):
+        assert getattr(k, name) == pytest.approx(ref[name], rel=1e-8), name
+    np.testing.assert_allclose(k.compliance, C, rtol=1e-8)
