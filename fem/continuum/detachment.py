@@ -202,7 +202,7 @@ _MODELS: dict = {}
 
 def _chunk(setup: ContinuumSetup, directions, t_max, rtol):
     """Rays of one worker, continued from ray to ray (the model is built once per process)."""
-    key = id(setup), repr(setup)
+    key = repr(setup)
     model = _MODELS.get(key)
     if model is None:
         model = _MODELS.setdefault(key, ContinuumModel(setup))

@@ -1,0 +1,23 @@
+"""``seta detachment`` through the argparse entry (registered directly here)."""
+import argparse
+import json
+
+from fem.continuum.cli import add_parsers
+
+
+def test_detachment_command(tmp_path, capsys):
+    scene = tmp_path / "s.toml"
+    scene.write_text(
+        '[seta]\nshape = "arc"\nlength = 110e-6\nchord_angle_deg = 45.0\narc_angle_deg = 60.0\n'
+        'section = "rectangle"\ndepth = 4.2e-6\nheight = 4.2e-6\nmodulus = 1.6e9\npoisson = 0.3\n'
+        '[contact]\nsigma_ad = 1e6\npad_width = 11e-6\npad_depth = 4.2e-6\n'
+        '[continuum]\nmesh = [12, 2, 2]\n')
+    parser = argparse.ArgumentParser()
+    add_parsers(parser.add_subparsers(dest="command"))
+    csv = tmp_path / "r.csv"
+    args = parser.parse_args(["detachment", str(scene), "--rays", "6", "--workers", "1", "--json",
+                              "--csv", str(csv)])
+    assert args.func(args) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert len(out["f_t"]) == 6 and set(out["status"]) <= {"detached", "open", "failed"}
+    assert csv.read_text().count("\n") == 7
