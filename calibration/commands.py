@@ -164,7 +164,9 @@ def run_design(args) -> int:
 
         from reduced._io import write_text
 
-        d["file"] = write_text(os.path.join(args.out, "design.json"), json.dumps(d, indent=2))
+        from .report import json_text
+
+        d["file"] = write_text(os.path.join(args.out, "design.json"), json_text(d))
     if args.json:
         print(json.dumps(d, indent=2))
         return 0

@@ -24,8 +24,18 @@ _STYLE = {
 }
 
 
-def _finite(x):
-    return None if x is None or not math.isfinite(float(x)) else float(x)
+def json_text(obj, indent: int | None = 2) -> str:
+    """Strict JSON (RFC 8259) of ``obj``: NaN and infinities become ``null``."""
+    def clean(v):
+        if isinstance(v, float):
+            return v if math.isfinite(v) else None
+        if isinstance(v, dict):
+            return {k: clean(x) for k, x in v.items()}
+        if isinstance(v, (list, tuple)):
+            return [clean(x) for x in v]
+        return v
+
+    return json.dumps(clean(obj), indent=indent, allow_nan=False)
 
 
 def stiffness_dict(stiff, contact) -> dict:
@@ -152,11 +162,10 @@ def write_outputs(res, out_dir) -> dict:
     p = lambda name: os.path.join(str(out_dir), name)  # noqa: E731
     files: dict = {}
     if sc.wants("stiffness") and res.stiffness is not None:
-        files["stiffness_json"] = write_text(p("stiffness.json"), json.dumps(stiffness_dict(res.stiffness, sc.contact),
-                                                                              indent=2))
+        files["stiffness_json"] = write_text(p("stiffness.json"), json_text(stiffness_dict(res.stiffness, sc.contact)))
         files["stiffness_table"] = write_text(p("stiffness.csv"), stiffness_csv(res.stiffness, sc.contact))
     if sc.wants("fit") and res.fit is not None:
-        files["fit_json"] = write_text(p("fit.json"), json.dumps(res.fit.as_dict(), indent=1))
+        files["fit_json"] = write_text(p("fit.json"), json_text(res.fit.as_dict(), indent=1))
         files["fit_figure"] = fit_figure(res.fit, p("fit.png"))
     show = {k: r for k, r in res.regions.items() if (k == "thesis" and sc.wants("thesis_region"))
             or (k != "thesis" and sc.wants("region"))}
@@ -169,7 +178,7 @@ def write_outputs(res, out_dir) -> dict:
     if sc.wants("robustness") and res.regions:
         rob = {k: {"robustness": float(r.robustness), "center": [float(x) for x in r.robustness_center]}
                for k, r in show.items()}
-        files["robustness"] = write_text(p("robustness.json"), json.dumps(rob, indent=2))
+        files["robustness"] = write_text(p("robustness.json"), json_text(rob))
     if res.energy is not None:
         e = res.energy
         files["energy_figure"] = energy_figure(e, res.regions["gecko"], "Stored energy, calibrated two-spring seta "
@@ -185,7 +194,7 @@ def write_outputs(res, out_dir) -> dict:
         files["report_md"] = write_text(p("report.md"), report_markdown(doc, embed=False, out_dir=str(out_dir)))
         files["report_html"] = write_text(p("report.html"), report_html(doc, str(out_dir)))
         doc["files"]["report_md"], doc["files"]["report_html"] = "report.md", "report.html"
-    files["summary"] = write_text(p("summary.json"), json.dumps(doc, indent=2))
+    files["summary"] = write_text(p("summary.json"), json_text(doc))
     return files
 
 

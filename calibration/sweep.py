@@ -293,13 +293,15 @@ def _finish(scene, spec, jobs, results, n_resumed, n_computed, out_dir) -> Sweep
         points.append({**p, **r})
         idx = np.unravel_index(i, spec.shape)
         for m in METRICS:
-            if m in r:
+            if r.get(m) is not None:
                 maps[m][idx] = r[m]
     n_failed = sum("error" in r for r in results.values())
     files = {}
     doc = {"scene": scene.source, "parameters": list(spec.names), "values": [list(v) for v in spec.values],
            "metrics": list(METRICS), "points": points, "n_failed": n_failed}
-    files["json"] = write_text(os.path.join(str(out_dir), "sweep.json"), json.dumps(doc, indent=1))
+    from .report import json_text
+
+    files["json"] = write_text(os.path.join(str(out_dir), "sweep.json"), json_text(doc, indent=1))
     cols = list(spec.names) + list(METRICS) + ["error"]
     lines = [",".join(cols)] + [",".join("" if p.get(c) is None else (json.dumps(p[c]) if c == "error" else repr(p[c]))
                                          for c in cols) for p in points]

@@ -137,7 +137,10 @@ def test_seta_run_default_scene(tmp_path, capsys):
                  "region_gecko.csv", "region_thesis.json", "shapes.png"):
         assert (out / name).is_file(), name
     assert not glob.glob(str(out / "**" / ".tmp-*"), recursive=True)  # atomic writes leave no temporaries
-    summary = json.loads((out / "summary.json").read_text())
+    def strict(c):
+        raise AssertionError(f"summary.json is not strict JSON: {c}")
+
+    summary = json.loads((out / "summary.json").read_text(), parse_constant=strict)
     assert {"gecko", "spring", "spring_nl", "thesis"} <= set(summary["regions"])
     assert summary["regions"]["gecko"]["robustness"] > 0
     html = (out / "report.html").read_text()
@@ -186,3 +189,10 @@ def test_progress_callback_sees_every_step(tmp_path):
     compute(load_scene(scene_file(tmp_path, ["stiffness", "region"])), progress=lambda *a: seen.append(a))
     assert seen[0] == ("stiffness", 0, 5) and seen[-1] == ("region:spring_nl", 5, 5)  # stiffness, fit, 3 regions
     assert default_scene().wants("vtk")
+
+
+def test_json_text_is_strict():
+    from calibration.report import json_text
+
+    assert json.loads(json_text({"a": float("nan"), "b": [1.0, float("inf")], "c": "x"})) == \
+        {"a": None, "b": [1.0, None], "c": "x"}
