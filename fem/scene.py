@@ -137,7 +137,10 @@ def load_scene_tables(path, *, require_contact: bool = True) -> tuple[Seta, Cont
 
     ``require_contact=False`` returns ``None`` for a missing ``[contact]`` table (``seta solve`` needs none).
     """
-    import tomllib
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # Python 3.10: the tomli backport (a dependency in pyproject.toml)
+        import tomli as tomllib
 
     source = str(path)
     try:
