@@ -12,7 +12,7 @@ import importlib
 import sys
 
 #: modules that define ``add_parsers(subparsers)``; missing ones are skipped
-_COMMAND_MODULES = ("calibration.commands", "fem.cli", "reduced.cli")
+_COMMAND_MODULES = ("calibration.commands", "fem.cli", "fem.continuum.cli", "reduced.cli")
 
 
 def build_parser() -> argparse.ArgumentParser:
