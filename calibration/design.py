@@ -5,6 +5,8 @@ A scene asks for it with::
     [design]
     objective = "targets"          # or "robustness" (maximise the two-spring region's robustness)
     tolerance = 0.01               # feasible iff every |achieved / target - 1| <= tolerance
+    max_detach_energy = 0.01       # "robustness" only: keep a low-energy detachment path (see below)
+    low_force = 0.5                # ... among the boundary loads with |f| <= low_force
     starts = 4                     # multi-start: number of starting points
     [design.targets]               # any of eta, k_c, k_g, k_t (dimensionless, > 0)
     eta = 0.1
@@ -17,6 +19,13 @@ A scene asks for it with::
 the bounded parameters (scaled to [0, 1], logarithmically where a bound spans more than a factor 10), from
 ``starts`` points of a Halton sequence; the best solution is reported with its error, the bounds it presses
 against and whether the targets are feasible. Each evaluation is one linear FE calibration (the scene's mesh).
+
+"robustness" maximises the radius of the largest circle in the calibrated two-spring region (Fig. 3.2b) by L-BFGS-B
+from each start. With ``max_detach_energy`` it keeps a low-energy detachment path (thesis Sec. 3.4, Fig. 3.7, "Case
+2": the gecko walking needs a low-force, low-energy way to unstick): the *detachment energy* is the least stored
+energy ``U / (sigma_ad w b L0)`` over the region's boundary loads with ``|f| <= low_force`` (our reading of the
+thesis, which gives no formula), and designs above the limit are penalised by ``10 (U / U_max - 1)``; the result
+says whether the limit holds.
 """
 from __future__ import annotations
 
@@ -25,7 +34,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .sweep import PARAMETERS, modified
+from .sweep import PARAMETERS, modified, region_closed
 
 TARGETS = ("eta", "k_c", "k_g", "k_t")
 OBJECTIVES = ("targets", "robustness")
@@ -40,6 +49,8 @@ class DesignSpec:
     bounds: dict
     tolerance: float = 0.01
     starts: int = 4
+    max_detach_energy: float | None = None
+    low_force: float = 0.5
 
     def __post_init__(self):
         if self.objective not in OBJECTIVES:
@@ -63,6 +74,11 @@ class DesignSpec:
             raise ValueError(f"tolerance = {self.tolerance!r}: must be in (0, 1)")
         if not (isinstance(self.starts, int) and 1 <= self.starts <= 64):
             raise ValueError(f"starts = {self.starts!r}: must be an integer in [1, 64]")
+        if self.max_detach_energy is not None and not (self.max_detach_energy > 0 and self.objective == "robustness"):
+            raise ValueError(f"max_detach_energy = {self.max_detach_energy!r}: must be > 0, with objective = "
+                             "'robustness'")
+        if not (0 < self.low_force <= 2):
+            raise ValueError(f"low_force = {self.low_force!r}: must be in (0, 2]")
 
 
 def design_spec(scene) -> DesignSpec:
@@ -71,7 +87,8 @@ def design_spec(scene) -> DesignSpec:
 
     t = scene.design
     where = f"{scene.source}: [design]"
-    extra = sorted(set(t) - {"objective", "targets", "bounds", "tolerance", "starts"})
+    extra = sorted(set(t) - {"objective", "targets", "bounds", "tolerance", "starts", "max_detach_energy",
+                             "low_force"})
     if extra:
         raise ValueError(f"{where}: unknown key(s) {', '.join(map(repr, extra))}; allowed: objective, targets, bounds, "
                          "tolerance, starts")
@@ -94,7 +111,10 @@ def design_spec(scene) -> DesignSpec:
     try:
         spec = DesignSpec(objective=objective if isinstance(objective, str) else repr(objective), targets=targets,
                           bounds=bounds, tolerance=get_number(t, "tolerance", where, 0.01),
-                          starts=get_number(t, "starts", where, 4, integer=True, lo=1, hi=64))
+                          starts=get_number(t, "starts", where, 4, integer=True, lo=1, hi=64),
+                          max_detach_energy=(get_number(t, "max_detach_energy", where) if "max_detach_energy" in t
+                                             else None),
+                          low_force=get_number(t, "low_force", where, 0.5))
     except ValueError as exc:
         raise ValueError(f"{where}: {exc}") from exc
     for k, (lo, _) in bounds.items():
@@ -158,10 +178,24 @@ class _Problem:
         cal = calibrate(stiffness(seta, order=self.scene.fe.order, n_elements=self.scene.fe.elements), contact)
         out = {"eta": cal.eta, "k_c": cal.k_c, "k_g": cal.k_g, "k_t": cal.k_t, "lam": cal.lam, "beta_m": cal.beta_m}
         if self.robustness:
-            region = cal.gecko().adhesion_region(n=self.scene.region_n, f_n_min=self.scene.f_n_min)
+            model = cal.gecko()
+            region = model.adhesion_region(n=self.scene.region_n, f_n_min=self.scene.f_n_min)
             out["area"], out["robustness"] = float(region.area), float(region.robustness)
+            out["detach_energy"] = detach_energy(model, region, self.spec.low_force)
+            out["closed"] = region_closed(region)
         self.history.append((p, out))
         return out
+
+
+def detach_energy(model, region, low_force: float) -> float:
+    """Least stored energy ``U / (sigma_ad w b L0)`` over the region's boundary loads with ``|f| <= low_force``
+    (``inf`` if there is none): the cost of the cheapest low-force detachment (module docstring)."""
+    poly = region.polygon()[:-1]
+    near = poly[np.hypot(poly[:, 0], poly[:, 1]) <= low_force]
+    if near.size == 0:
+        return math.inf
+    u = model.equilibrium(near[:, 0], near[:, 1]).energy
+    return float(np.nanmin(u)) if np.isfinite(u).any() else math.inf
 
 
 def _halton(n: int, d: int) -> np.ndarray:
@@ -179,6 +213,18 @@ def _halton(n: int, d: int) -> np.ndarray:
             pts[i, j] = r
     pts[0] = 0.5
     return pts
+
+
+def _robust_cost(out: dict, spec: DesignSpec) -> float:
+    """-robustness, plus the penalty ``10 (U / U_max - 1)`` where the detachment energy exceeds its limit;
+    +1 for a region open at some ``0 <= f_n < 1`` (its robustness is not meaningful, :func:`region_closed`)."""
+    if not out["closed"]:
+        return 1.0
+    cost = -out["robustness"]
+    if spec.max_detach_energy is not None:
+        excess = out["detach_energy"] / spec.max_detach_energy - 1.0
+        cost += 10.0 * min(max(excess, 0.0), 1e3)
+    return cost
 
 
 def design(scene, spec: DesignSpec | None = None) -> DesignResult:
@@ -201,7 +247,7 @@ def design(scene, spec: DesignSpec | None = None) -> DesignResult:
     for u0 in _halton(spec.starts, len(prob.names)):
         try:
             if robust:
-                r = minimize(lambda u: -prob.evaluate(u)["robustness"], u0, method="L-BFGS-B",
+                r = minimize(lambda u: _robust_cost(prob.evaluate(u), spec), u0, method="L-BFGS-B",
                              bounds=[(0, 1)] * len(u0), options={"maxiter": 60, "eps": 1e-4})
                 cost = float(r.fun)
             else:
@@ -218,7 +264,12 @@ def design(scene, spec: DesignSpec | None = None) -> DesignResult:
     achieved = prob.evaluate(best)
     params = prob.values(best)
     rel = {n: achieved[n] / spec.targets[n] - 1.0 for n in names}
-    feasible = all(abs(v) <= spec.tolerance for v in rel.values()) if not robust else True
+    if robust:
+        # the penalty lands on the limit from above: accept it within the relative tolerance
+        feasible = achieved["closed"] and (spec.max_detach_energy is None
+                                           or achieved["detach_energy"] <= spec.max_detach_energy * (1 + spec.tolerance))
+    else:
+        feasible = all(abs(v) <= spec.tolerance for v in rel.values())
     active = {}
     for n, ub in zip(prob.names, np.clip(best, 0, 1)):
         if ub < 1e-6:
@@ -227,6 +278,11 @@ def design(scene, spec: DesignSpec | None = None) -> DesignResult:
             active[n] = "high"
     if robust:
         msg = f"maximum robustness {achieved['robustness']:.6g} found (local optimiser, {spec.starts} starts)"
+        if not achieved["closed"]:
+            msg = "no design with a closed adhesion region found within the bounds"
+        if spec.max_detach_energy is not None:
+            msg += (f"; detachment energy {achieved['detach_energy']:.4g} "
+                    f"{'within' if feasible else 'EXCEEDS'} the limit {spec.max_detach_energy:.4g}")
     elif feasible:
         msg = f"targets reached within {spec.tolerance:g} relative"
     else:

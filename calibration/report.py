@@ -47,6 +47,8 @@ def summary(res) -> dict:
     """JSON-ready summary of :class:`calibration.pipeline.Results` (the numbers of the report)."""
     from reduced.export import model_parameters
 
+    from .sweep import region_closed
+
     sc = res.scene
     doc: dict = {"scene": sc.source, "outputs": list(sc.outputs), "computed": list(res.computed),
                  "fe_calls": dict(res.fe_calls), "cache_hits": dict(res.cache_hits),
@@ -62,7 +64,8 @@ def summary(res) -> dict:
     if res.regions:
         doc["regions"] = {}
         for name, r in res.regions.items():
-            d = {"parameters": model_parameters(r.model), "area": float(r.area), "method": r.method}
+            d = {"parameters": model_parameters(r.model), "area": float(r.area), "method": r.method,
+                 "closed": region_closed(r)}
             if sc.wants("robustness"):
                 d["robustness"] = float(r.robustness)
                 d["robustness_center"] = [float(x) for x in r.robustness_center]

@@ -36,7 +36,7 @@ PARAMETERS = {
     "pad_width": ("pad width w", "m", (1e-8, 1e-3)),
 }
 #: quantities mapped by a sweep
-METRICS = ("eta", "k_c", "k_g", "k_t", "lam", "area", "robustness", "closed_at_f_n_0", "detach_rotation_deg")
+METRICS = ("eta", "k_c", "k_g", "k_t", "lam", "area", "robustness", "closed", "detach_rotation_deg")
 
 
 def _pair(p):
@@ -139,6 +139,16 @@ def sweep_spec(scene) -> SweepSpec:
     return spec
 
 
+def region_closed(region) -> bool:
+    """True if both boundary points exist at every sampled ``0 <= f_n < 1``.
+
+    False where the pad would need a chord rotation outside ``0 < theta < pi`` to detach (the seta lies flat first,
+    e.g. when ``1/(6 lam k_c)``, the rotation at the ``f_n = 0`` boundary, exceeds ``theta0``): the region is open
+    there, its sampled area is a lower bound and its robustness is not meaningful."""
+    pos = (region.f_n >= 0) & (region.f_n < 1)
+    return bool(np.all(np.isfinite(region.f_t_min[pos]) & np.isfinite(region.f_t_max[pos])))
+
+
 def evaluate_point(seta, contact, order: int, elements, region_n: int, f_n_min: float) -> dict:
     """Calibrate one seta and measure its two-spring region: the sweep's unit of work (a pure function).
 
@@ -155,12 +165,9 @@ def evaluate_point(seta, contact, order: int, elements, region_n: int, f_n_min: 
         rob = float(region.robustness)
     except (ValueError, ConvergenceError) as exc:
         return {"error": f"{type(exc).__name__}: {exc}"}
-    i0 = int(np.argmin(np.abs(region.f_n)))  # f_n = 0 is always a sample (reduced.region)
     return {"eta": cal.eta, "k_c": cal.k_c, "k_g": cal.k_g, "k_t": cal.k_t, "lam": cal.lam, "area": float(region.area),
             "robustness": rob, "beta_f": cal.beta_f, "beta_m": cal.beta_m,
-            # 1 if both boundary points exist at f_n = 0; 0 where the pad would need a chord rotation outside
-            # 0 < theta < pi to detach (the seta lies flat first): the region is open there, its area a lower bound
-            "closed_at_f_n_0": float(np.isfinite(region.f_t_min[i0]) and np.isfinite(region.f_t_max[i0])),
+            "closed": float(region_closed(region)),
             # chord rotation at the f_n = 0 boundary, m_c = k_c dtheta = 1/(6 lam) (Eq. 3, 8)
             "detach_rotation_deg": math.degrees(1.0 / (6.0 * cal.lam * cal.k_c))}
 

@@ -1,5 +1,6 @@
 """Inverse design (issue 4, item 6): round trip to a known geometry, infeasible targets, robustness, bad input."""
 import json
+import math
 
 import pytest
 
@@ -59,9 +60,23 @@ def test_infeasible_target_is_reported(scene):
 def test_robustness_objective_improves_on_the_starts(scene):
     spec = DesignSpec("robustness", {}, {"taper": (0.2, 1.0)}, starts=2)
     res = design(scene, spec)
-    start_values = [out["robustness"] for _, out in res.history[:1]]
-    assert res.achieved["robustness"] >= max(start_values)
-    assert res.achieved["robustness"] == pytest.approx(max(out["robustness"] for _, out in res.history), rel=1e-9)
+    assert res.feasible and res.achieved["closed"]
+    valid = [out["robustness"] for _, out in res.history if out["closed"]]
+    # the best closed region met, to the optimiser's tolerance (finite-difference probes can land a hair higher)
+    assert res.achieved["robustness"] == pytest.approx(max(valid), rel=1e-5)
+    assert res.achieved["robustness"] > valid[0]  # better than the first start (the box centre)
+    # a circle of that radius fits in the region: pi r^2 <= area
+    assert math.pi * res.achieved["robustness"] ** 2 <= res.achieved["area"]
+
+
+def test_low_energy_detachment_limit_trades_robustness(scene):
+    free = design(scene, DesignSpec("robustness", {}, {"taper": (0.2, 1.0)}, starts=1))
+    limit = 0.5 * free.achieved["detach_energy"]
+    held = design(scene, DesignSpec("robustness", {}, {"taper": (0.2, 1.0)}, starts=1, max_detach_energy=limit))
+    assert held.feasible and held.achieved["detach_energy"] <= limit * 1.01
+    assert held.achieved["robustness"] < free.achieved["robustness"]
+    with pytest.raises(ValueError, match="max_detach_energy"):
+        DesignSpec("targets", {"eta": 0.1}, {"taper": (0.2, 1.0)}, max_detach_energy=0.1)
 
 
 @pytest.mark.parametrize("table, key", [

@@ -154,7 +154,7 @@ def test_open_region_is_flagged():
 
     seta, contact = modified(Seta(), Contact(1e6, 10.5e-6, 4.2e-6), "taper", 0.2)
     r = evaluate_point(seta, contact, 2, 12, 40, -0.5)
-    assert r["closed_at_f_n_0"] == 0.0 and r["detach_rotation_deg"] > 45.0
+    assert r["closed"] == 0.0 and r["detach_rotation_deg"] > 45.0
     assert r["detach_rotation_deg"] == pytest.approx(math.degrees(1 / (6 * r["lam"] * r["k_c"])))
     ok = evaluate_point(*modified(Seta(), Contact(1e6, 10.5e-6, 4.2e-6), "taper", 0.6), 2, 12, 40, -0.5)
-    assert ok["closed_at_f_n_0"] == 1.0 and ok["detach_rotation_deg"] < 45.0
+    assert ok["closed"] == 1.0 and ok["detach_rotation_deg"] < 45.0
