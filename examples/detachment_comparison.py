@@ -73,8 +73,10 @@ def main(out: Path, n_rays: int = 48) -> None:
             note = ", ".join(f"{k} {v}" for k, v in m.items() if k.startswith("rays_") and v)
             lines.append(f"| {name} | {r.name} | {r.seconds:.3g} | {m['area']:.4f} | {m['area_ratio']:.3f} | "
                          f"{m['iou']:.3f} | {m['max_distance']:.4f} | {note} |")
-            ax_t.loglog([max(r.seconds, 1e-4)], [max(1 - m["iou"], 1e-4)],
-                        markers.get(r.name, "x"), color={0: "C0", 1: "C1", 2: "C2"}[list(SETAE).index(name)])
+            if r is not rows[-1]:  # the reference itself has no error
+                ax_t.loglog([max(r.seconds, 1e-4)], [max(1 - m["iou"], 1e-4)], markers.get(r.name, "x"),
+                            color=f"C{list(SETAE).index(name)}",
+                            label=name if r is rows[0] else None)
         ax.set_title(f"{name}\nk_c = {info['k_c']:.3f}, eta = {info['eta']:.2f}, k_t = {info['k_t']:.2f}, "
                      f"lam = {info['lam']:.2f}", fontsize=9)
         ax.set_xlabel("f_t")
@@ -84,7 +86,8 @@ def main(out: Path, n_rays: int = 48) -> None:
     _atomic_savefig(fig, out / "detachment_comparison.png")
     ax_t.set_xlabel("wall time (s)")
     ax_t.set_ylabel("1 - IoU against the finest 2-D region")
-    ax_t.set_title("error against run time (colour: seta; marker: model; x: 2-D meshes)")
+    ax_t.set_title("o rigid, s single spring, v two-spring, ^ + extension, D 1-D beam + pad, x 2-D", fontsize=8)
+    ax_t.legend(fontsize=8)
     _atomic_savefig(fig_t, out / "detachment_error_vs_time.png")
     md = out / "detachment_error_vs_time.md"
     tmp = md.with_name(f".{md.name}.tmp")
