@@ -136,11 +136,13 @@ def shapes_figure(solution, path: str) -> str:
     """Deformed centrelines of every load step (matplotlib; the .pvd holds the full fields)."""
     from reduced.figures._draw import new_axes, save
 
-    fig, ax = new_axes("Deformed shapes, guided tip, shear pull to detachment (root clamped)")
+    fig, ax = new_axes("Deformed shapes, pad held flat at the origin, shear pull to detachment (blue: unloaded)")
     n = len(solution.states)
     for i, st in enumerate(solution.states):
-        ax.plot(st.position[0] * 1e6, st.position[1] * 1e6, color=(i / max(n - 1, 1), 0.2, 1 - i / max(n - 1, 1)),
-                lw=1.2)
+        # the FE model clamps the root; drawn with the tip (the last node) at the origin, as on the surface
+        x, y = st.position[0] - st.position[0, -1], st.position[1] - st.position[1, -1]
+        ax.plot(x * 1e6, y * 1e6, color=(i / max(n - 1, 1), 0.2, 1 - i / max(n - 1, 1)), lw=1.2)
+    ax.axhline(0, color="0.5", lw=0.8)
     ax.set_aspect("equal")
     ax.set_xlabel("x (um, along the surface)")
     ax.set_ylabel("y (um, normal)")

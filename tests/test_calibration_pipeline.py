@@ -196,3 +196,15 @@ def test_json_text_is_strict():
 
     assert json.loads(json_text({"a": float("nan"), "b": [1.0, float("inf")], "c": "x"})) == \
         {"a": None, "b": [1.0, None], "c": "x"}
+
+
+def test_imports_stay_light():
+    """STYLE.md 11: the CLI and the pipeline import no matplotlib, pyvista or meshio until they draw or write VTK."""
+    import subprocess
+    import sys
+
+    code = ("import sys, calibration.cli, calibration.commands, calibration.pipeline, calibration.sweep, "
+            "calibration.design, calibration.report; calibration.cli.build_parser(); "
+            "print(sorted(m for m in ('matplotlib', 'pyvista', 'meshio') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"
