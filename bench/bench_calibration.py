@@ -28,7 +28,7 @@ def main() -> None:
     args = ap.parse_args()
     from calibration.cache import Cache
     from calibration.pipeline import compute
-    from calibration.scene import default_scene, parse_scene
+    from calibration.scene import default_scene
     from calibration.sweep import run_sweep
 
     scene = default_scene()
@@ -40,13 +40,11 @@ def main() -> None:
         fe_only = dataclasses.replace(scene, outputs=("stiffness", "fit"))
         fe_cold = median_time(lambda: compute(fe_only, cache=Cache(None)), args.repeat)
         fe_warm = median_time(lambda: compute(fe_only, cache=Cache(tmp)), args.repeat)
-    import tomllib
-
-    from calibration.scene import default_scene_text
+    from calibration.scene import default_scene_text, parse_scene_text
 
     text = default_scene_text() + "\n[sweep.taper]\nstart = 0.2\nstop = 1.0\nn = 4\n" \
                                   "[sweep.arc_angle_deg]\nstart = 0.0\nstop = 90.0\nn = 4\n"
-    sweep_scene = parse_scene(tomllib.loads(text), "bench")
+    sweep_scene = parse_scene_text(text, "bench")
     cores = os.cpu_count() or 1
 
     def sweep(workers):

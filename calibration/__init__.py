@@ -14,7 +14,7 @@ Everything ``seta run / calibrate / sweep / design`` does is one of these calls 
 from __future__ import annotations
 
 _LAZY = {
-    "load_scene": "calibration.scene", "default_scene": "calibration.scene", "parse_scene": "calibration.scene",
+    "load_scene": "calibration.scene", "default_scene": "calibration.scene", "parse_scene": "calibration.scene", "parse_scene_text": "calibration.scene",
     "Scene": "calibration.scene",
     "fit_eq5": "calibration.calibrate", "Calibration": "calibration.calibrate",
     "Eq5Fit": "calibration.calibrate",

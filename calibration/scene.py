@@ -257,9 +257,27 @@ def parse_scene(data: dict, source: str = "<scene>") -> Scene:
     return scene
 
 
+def _tomllib():
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # Python 3.10: the tomli backport (a dependency in pyproject.toml)
+        import tomli as tomllib
+    return tomllib
+
+
+def parse_scene_text(text: str, source: str = "<scene>") -> Scene:
+    """Parse and validate scene TOML given as a string (``source`` names it in messages)."""
+    tomllib = _tomllib()
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError(f"{source}: not valid TOML: {exc}") from exc
+    return parse_scene(data, source)
+
+
 def load_scene(path) -> Scene:
     """Read and validate a scene TOML file (see the module docstring)."""
-    import tomllib
+    tomllib = _tomllib()
 
     source = str(path)
     try:
@@ -281,6 +299,4 @@ def default_scene_text() -> str:
 
 def default_scene() -> Scene:
     """The embedded default scene (what ``seta run`` runs with no argument)."""
-    import tomllib
-
-    return parse_scene(tomllib.loads(default_scene_text()), "default_scene.toml (embedded)")
+    return parse_scene_text(default_scene_text(), "default_scene.toml (embedded)")

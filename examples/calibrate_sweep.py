@@ -5,7 +5,7 @@ what ``tests/test_calibration_examples.py`` runs at small size.
 """
 import sys
 
-from calibration.scene import parse_scene
+from calibration.scene import parse_scene_text
 from calibration.sweep import run_sweep
 
 SCENE = """
@@ -39,10 +39,8 @@ n = {n_arc}
 
 def sweep(out, n_taper: int = 6, n_arc: int = 4, region_n: int = 100, workers=None):
     """Run the taper x arc-angle sweep into ``out``; returns the :class:`calibration.sweep.SweepResult`."""
-    import tomllib
-
     text = SCENE.format(n_taper=n_taper, n_arc=n_arc, region_n=region_n)
-    return run_sweep(parse_scene(tomllib.loads(text), "calibrate_sweep.py"), out, workers=workers)
+    return run_sweep(parse_scene_text(text, "calibrate_sweep.py"), out, workers=workers)
 
 
 if __name__ == "__main__":
