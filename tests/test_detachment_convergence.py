@@ -72,3 +72,16 @@ def test_ray_directions_are_unit_and_ordered():
     np.testing.assert_allclose(np.hypot(d[:, 0], d[:, 1]), 1.0)
     ang = np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
     assert np.all(np.diff(ang) > 0)
+
+
+def test_parallel_region_equals_serial():
+    """Two worker processes give the same boundary points as one (continuation stays within a chunk,
+    so the two runs may differ only within the bracket tolerance)."""
+    from fem.continuum.detachment import adhesion_region
+
+    setup = ContinuumSetup(ArcStrip(arc_angle=0.5), mesh=MeshSpec(12, 1, 1))
+    d = ray_directions(6, aspect=1.0)
+    serial = adhesion_region(setup, d, workers=1, rtol=1e-6)
+    parallel = adhesion_region(setup, d, workers=2, rtol=1e-6)
+    assert parallel.statuses == serial.statuses
+    np.testing.assert_allclose(parallel.polygon(), serial.polygon(), rtol=1e-5)

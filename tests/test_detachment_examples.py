@@ -1,5 +1,6 @@
 """The detachment examples are importable and their helpers run on small meshes."""
 import numpy as np
+import pytest
 
 
 def test_comparison_example_helpers():
@@ -26,3 +27,16 @@ def test_vtk_example_writes_a_series(tmp_path):
 
     pvd = ex.series(tmp_path, n_steps=2, mesh=MeshSpec(12, 2, 2))
     assert pvd.exists() and len(list(tmp_path.glob("ray_*.vtu"))) == 2
+
+
+def test_pairs_compare_the_three_levels():
+    import detachment_comparison as ex
+    from calibration.model_error import HierarchyRow
+
+    sq = np.array([[0.0, -0.5], [1.0, -0.5], [1.0, 0.5], [0.0, 0.5]])
+    rows = [HierarchyRow("two-spring + extension", sq, 0.0), HierarchyRow("1-D beam + pad", sq + [0.5, 0], 1.0),
+            HierarchyRow("2-D", sq, 2.0)]
+    out = ex.pairs(rows)
+    assert [(a, b) for a, b, _ in out] == [("two-spring + extension", "1-D beam + pad"),
+                                           ("1-D beam + pad", "2-D"), ("two-spring + extension", "2-D")]
+    assert out[0][2]["iou"] == pytest.approx(1 / 3, rel=1e-6) and out[2][2]["iou"] == pytest.approx(1.0)
