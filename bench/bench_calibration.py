@@ -1,7 +1,7 @@
 """Benchmarks of the calibration pipeline (medians over repeated runs; ratios against a baseline of the same run).
 
 1. The main job's computation on the default scene: cold (no cache) against warm (FE results from the cache).
-2. A 16-point sweep: one process (baseline) against all cores.
+2. A 36-point sweep: one process (baseline) against all cores.
 
 ``python bench/bench_calibration.py [--repeat N]``; prints a Markdown table.
 """
@@ -42,8 +42,9 @@ def main() -> None:
         fe_warm = median_time(lambda: compute(fe_only, cache=Cache(tmp)), args.repeat)
     from calibration.scene import default_scene_text, parse_scene_text
 
-    text = default_scene_text() + "\n[sweep.taper]\nstart = 0.2\nstop = 1.0\nn = 4\n" \
-                                  "[sweep.arc_angle_deg]\nstart = 0.0\nstop = 90.0\nn = 4\n"
+    # 36 points on a fine mesh (P2 x 128) with 400 normal-load samples per region: ~50 ms of work per point
+    text = default_scene_text().replace("elements = 32", "elements = 128").replace("n = 200", "n = 400") + \
+        "\n[sweep.taper]\nstart = 0.3\nstop = 1.0\nn = 6\n[sweep.arc_angle_deg]\nstart = 0.0\nstop = 90.0\nn = 6\n"
     sweep_scene = parse_scene_text(text, "bench")
     cores = os.cpu_count() or 1
 
@@ -59,8 +60,8 @@ def main() -> None:
     print(f"| default scene, all outputs, warm cache | {warm:.3f} | {warm / cold:.2f} |")
     print(f"| stiffness + Eq. 5 fit only, no cache (baseline) | {fe_cold:.4f} | 1 |")
     print(f"| stiffness + Eq. 5 fit only, warm cache | {fe_warm:.4f} | {fe_warm / fe_cold:.2f} |")
-    print(f"| 16-point sweep, 1 process (baseline) | {serial:.3f} | 1 |")
-    print(f"| 16-point sweep, {cores} processes | {pooled:.3f} | {pooled / serial:.2f} |")
+    print(f"| 36-point sweep, 1 process (baseline) | {serial:.3f} | 1 |")
+    print(f"| 36-point sweep, {cores} processes | {pooled:.3f} | {pooled / serial:.2f} |")
 
 
 if __name__ == "__main__":

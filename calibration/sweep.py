@@ -272,8 +272,12 @@ def _run_local(workers: int, jobs, todo, done) -> None:
         return
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
-    with ProcessPoolExecutor(max_workers=min(workers, len(todo))) as pool:
-        futures = {pool.submit(evaluate_point, *jobs[i][2]): i for i in todo}
+    # the first point here: its one-off costs (imports, first-call set-up, ~0.1 s) are then inherited by the
+    # forked workers instead of being paid again in each
+    done(todo[0], evaluate_point(*jobs[todo[0]][2]))
+    rest = todo[1:]
+    with ProcessPoolExecutor(max_workers=min(workers, len(rest))) as pool:
+        futures = {pool.submit(evaluate_point, *jobs[i][2]): i for i in rest}
         for fut in as_completed(futures):
             done(futures[fut], fut.result())
 
