@@ -23,7 +23,7 @@ class Results:
 
     ``regions``: name -> :class:`reduced.AdhesionRegion` for "gecko", "spring", "spring_nl" (calibrated) and
     "thesis"; ``models``: name -> the reduced model; ``solution``: the guided-tip FE solve (deformed shapes);
-    ``vtk_load``: its root load ``(f_t, f_n)``; ``computed``: the steps run, in order;
+    ``vtk_load``: its root load ``(f_t, f_n)`` (``solution`` is a :class:`Shapes`); ``computed``: the steps run, in order;
     ``fe_calls``: FE computations actually run (cache misses); ``seconds``: wall time per step."""
 
     scene: object
@@ -73,6 +73,52 @@ def fe_guided_path(scene, stiff, cache: Cache, counter: dict | None = None):
 
     return cached(cache, "guided_path", StiffnessPath, compute, levels=tuple(float(x) for x in levels),
                   **_fe_inputs(scene))
+
+
+@dataclass(frozen=True)
+class Shapes:
+    """The deformed shapes of a guided-tip FE solve, as the cache keeps them: ``states`` (:class:`fem.solver.State`,
+    one per load step) and the final ``chord_rotation`` (rad) and ``chord_strain``."""
+
+    states: tuple
+    chord_rotation: float
+    chord_strain: float
+    seta: object = field(repr=False, compare=False, default=None)
+
+    def write_vtk(self, directory) -> str:
+        """One ``.vtu`` per load step and a ``.pvd`` series in ``directory`` (fem.vtk); returns the ``.pvd`` path."""
+        from fem.vtk import write_series
+
+        return write_series(self.states, self.seta, directory)
+
+
+def fe_shapes(scene, T: float, P: float, cache: Cache, counter: dict | None = None) -> Shapes:
+    """Guided-tip large-deflection solve (:func:`fem.solve`) under chord-frame tip loads ``T``, ``P`` (N), through
+    the cache (the states are stored, so a cached run writes the same .vtu files)."""
+    from fem.solver import State
+
+    from .cache import _plain, _unplain, cache_key
+
+    inputs = dict(T=float(T), P=float(P), steps=10, **_fe_inputs(scene))
+    key = cache_key("shapes", **inputs)
+    doc = cache.get("shapes", key)
+    if doc is not None:
+        try:
+            states = tuple(State(**_unplain(st)) for st in doc["states"])
+            return Shapes(states, doc["chord_rotation"], doc["chord_strain"], scene.seta)
+        except (TypeError, KeyError, ValueError):
+            pass  # an entry of an older layout: recompute
+    from fem import solve
+
+    if counter is not None:
+        counter["solve"] = counter.get("solve", 0) + 1
+    sol = solve(scene.seta, tension=T, shear=P, tip="guided", steps=10, order=scene.fe.order,
+                n_elements=scene.fe.elements)
+    out = Shapes(tuple(sol.states), float(sol.chord_rotation), float(sol.chord_strain), scene.seta)
+    cache.put("shapes", key, {"states": [{f: _plain(getattr(st, f)) for f in st.__dataclass_fields__}
+                                         for st in out.states],
+                              "chord_rotation": out.chord_rotation, "chord_strain": out.chord_strain})
+    return out
 
 
 def root_load_to_chord(seta, f_t: float, f_n: float, force_scale: float) -> tuple[float, float]:
@@ -146,13 +192,9 @@ def compute(scene, *, cache: Cache | None = None, progress=None) -> Results:
             (a, b), (c, d), (nt, nn) = scene.energy_f_t, scene.energy_f_n, scene.energy_n
             out["energy"] = out["models"]["gecko"].energy_map(np.linspace(a, b, nt), np.linspace(c, d, nn))
         elif name == "vtk":
-            from fem import solve
-
             f_t, f_n = _vtk_load(out["regions"]["gecko"])
             T, P = root_load_to_chord(scene.seta, f_t, f_n, scene.contact.force_scale)
-            counter["solve"] = counter.get("solve", 0) + 1
-            out["solution"] = solve(scene.seta, tension=T, shear=P, tip="guided", steps=10, order=scene.fe.order,
-                                    n_elements=scene.fe.elements)
+            out["solution"] = fe_shapes(scene, T, P, cache, counter)
             out["vtk_load"] = (f_t, f_n)
         elif name == "robustness":
             for r in out["regions"].values():

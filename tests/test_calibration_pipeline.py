@@ -78,13 +78,16 @@ def test_thesis_region_only_runs_no_fe(tmp_path, fe_counter, region_counter):
 
 
 def test_second_run_reuses_the_fe_work(tmp_path, fe_counter):
-    path = scene_file(tmp_path, ["stiffness", "fit", "region", "robustness"])
+    path = scene_file(tmp_path, ["stiffness", "fit", "region", "robustness", "vtk"])
     cache = tmp_path / "cache"
     r1, _ = run(load_scene(path), tmp_path / "a", cache_dir=cache)
-    assert fe_counter["stiffness"] == 1 and fe_counter["stiffness_path"] == 1 and r1.cache_hits == {}
+    assert fe_counter == {"stiffness": 1, "stiffness_path": 1, "solve": 1} and r1.cache_hits == {}
     r2, files = run(load_scene(path), tmp_path / "b", cache_dir=cache)
-    assert fe_counter["stiffness"] == 1 and fe_counter["stiffness_path"] == 1  # no new FE computation
-    assert r2.cache_hits == {"stiffness": 1, "guided_path": 1}
+    assert fe_counter == {"stiffness": 1, "stiffness_path": 1, "solve": 1}  # no new FE computation
+    assert r2.cache_hits == {"stiffness": 1, "guided_path": 1, "shapes": 1} and r2.fe_calls == {}
+    # the deformed shapes written from the cache are the same files
+    for name in sorted(os.listdir(tmp_path / "a" / "vtk")):
+        assert (tmp_path / "a" / "vtk" / name).read_bytes() == (tmp_path / "b" / "vtk" / name).read_bytes(), name
     summary = json.loads(open(files["summary"]).read())
     assert summary["reused_fe_work"] is True
     # the cached results are the same numbers (JSON round trip of floats is exact)
