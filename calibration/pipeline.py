@@ -158,8 +158,9 @@ def compute(scene, *, cache: Cache | None = None, progress=None) -> Results:
     hits0 = dict(cache.hits)
     want = scene.wants
     calibrated = [m for m in scene.calibrated]
-    need_region = want("region") or want("vtk") or want("energy")
-    region_models = calibrated if want("region") else (["gecko"] if need_region else [])
+    region_models = list(calibrated) if want("region") else []
+    if (want("vtk") or want("energy")) and "gecko" not in region_models:
+        region_models.insert(0, "gecko")  # the energy map and the shown load need the two-spring region
     need_fit = want("fit") or ("spring_nl" in region_models)
     need_cal = want("stiffness") or need_fit or bool(region_models)
     steps = ([("stiffness", None)] if need_cal else []) + ([("fit", None)] if need_fit else []) + \

@@ -173,7 +173,7 @@ def write_outputs(res, out_dir) -> dict:
         files["fit_json"] = write_text(p("fit.json"), json_text(res.fit.as_dict(), indent=1))
         files["fit_figure"] = fit_figure(res.fit, p("fit.png"))
     show = {k: r for k, r in res.regions.items() if (k == "thesis" and sc.wants("thesis_region"))
-            or (k != "thesis" and sc.wants("region"))}
+            or (k in sc.calibrated and sc.wants("region"))}
     for name, r in show.items():
         files[f"region_{name}_csv"] = write_text(p(f"region_{name}.csv"), region_csv(r))
         files[f"region_{name}_json"] = write_text(p(f"region_{name}.json"),

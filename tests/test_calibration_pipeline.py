@@ -211,3 +211,11 @@ def test_imports_stay_light():
             "print(sorted(m for m in ('matplotlib', 'pyvista', 'meshio') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
+
+
+def test_energy_without_gecko_in_calibrated_models(tmp_path):
+    text = SETA + CONTACT + FE + "[models]\ncalibrated = ['spring']\n[outputs]\nwanted = ['region', 'energy']\n"
+    (tmp_path / "s.toml").write_text(text)
+    res, files = run(load_scene(str(tmp_path / "s.toml")), tmp_path / "o")
+    assert res.computed == ("stiffness", "region:gecko", "region:spring", "energy")
+    assert "region_spring_csv" in files and "region_gecko_csv" not in files and "energy_figure" in files
