@@ -1,6 +1,5 @@
 """St Venant–Kirchhoff plane-stress kernel: tangent consistency, frame indifference, patch test."""
 import numpy as np
-import pytest
 
 from fem.continuum.hyperelastic import (cauchy_stress, deformation_gradient, plane_stress_matrix,
                                         svk_element_arrays, von_mises_plane_stress)

@@ -9,7 +9,6 @@ and the pad thickness, which lengthens the lever arm of F_t by t_p (the 2-D pad'
 """
 import dataclasses
 
-import numpy as np
 import pytest
 
 from calibration.model_error import BeamPad

@@ -30,8 +30,6 @@ def run_detachment(args) -> int:
     import os
     import tomllib
 
-    import numpy as np
-
     from calibration.model_error import ray_targets, reduced_models, reduced_polygon
     from fem.scene import load_scene_tables
 

@@ -205,6 +205,7 @@ def _chunk(setup: ContinuumSetup, directions, t_max, rtol):
     key = repr(setup)
     model = _MODELS.get(key)
     if model is None:
+        _MODELS.clear()  # keep one model per process: a sweep over setups must not pile them up
         model = _MODELS.setdefault(key, ContinuumModel(setup))
     out, guess = [], None
     for d in directions:

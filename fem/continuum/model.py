@@ -15,7 +15,6 @@ Units: any consistent set; the defaults are in µm, MPa and µN (so ``k_n`` is i
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import cached_property
 
 import numpy as np
 
@@ -309,6 +308,7 @@ class ContinuumModel:
 
         z = z0.copy()
         history = []
+        sign = 0  # sign of det of the last factorised tangent
         for it in range(1, self.setup.max_iter + 1):
             rz, Kz = self._reduced(z, load)
             norm = float(np.linalg.norm(rz))
@@ -438,7 +438,3 @@ class ContinuumModel:
         w = self.weights / self.weights.sum(axis=1, keepdims=True)
         avg = np.einsum("veq,eq->ve", sig, w)
         return avg, np.einsum("eq,eq->e", von_mises_plane_stress(sig), w)
-
-    @cached_property
-    def vertex_count(self) -> int:
-        return self.geometry.mesh.p.shape[1]
