@@ -85,3 +85,19 @@ def test_parallel_region_equals_serial():
     parallel = adhesion_region(setup, d, workers=2, rtol=1e-6)
     assert parallel.statuses == serial.statuses
     np.testing.assert_allclose(parallel.polygon(), serial.polygon(), rtol=1e-5)
+
+
+def test_soft_interface_flattens_the_traction_toward_eq2():
+    """As k_n falls the pad becomes rigid relative to the interface and the traction tends to
+    Eq. 2's straight line; the departure from the line falls with k_n (roughly like k_n, the
+    beam-on-foundation parameter k_n w^4 / (E t_p^3))."""
+    dev = []
+    for k_n in (50.0, 5.0, 0.5):
+        m = ContinuumModel(ContinuumSetup(ArcStrip(arc_angle=0.5), contact=PadContact(sigma_ad=1e-3),
+                                          interface=Interface(k_n, 0.4 * k_n), mesh=MeshSpec(20, 2, 2)))
+        s = m.solve(0.02, 0.01)
+        x, sig = m.traction(s)
+        line = np.polyval(np.polyfit(x, sig, 1), x)
+        dev.append(np.abs(sig - line).max() / np.abs(sig).max())
+    assert dev[0] > 3 * dev[1] > 9 * dev[2]
+    assert dev[2] < 0.02
