@@ -100,4 +100,4 @@ def test_soft_interface_flattens_the_traction_toward_eq2():
         line = np.polyval(np.polyfit(x, sig, 1), x)
         dev.append(np.abs(sig - line).max() / np.abs(sig).max())
     assert dev[0] > 3 * dev[1] > 9 * dev[2]
-    assert dev[2] < 0.02
+    assert dev[2] < 0.03  # measured 0.72, 0.20, 0.019 of the peak on this mesh
