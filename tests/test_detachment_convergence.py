@@ -27,7 +27,7 @@ def test_detachment_load_converges_at_better_than_first_order():
 
 
 def test_stiff_interface_peak_grows_while_the_averaged_measure_converges():
-    """k_n = 5e5 MPa/µm (1e4 x default) under a 3 µm pad: the edge layer E t_p / k_n ~ 0.01 µm.
+    """k_n = 5e5 MPa/µm (1e4 x default) under a 3 µm pad: the edge layer E / k_n ~ 0.003 µm.
 
     The nodal peak at the distal pad edge keeps growing as the mesh grades into that layer
     (0.55, 0.72, 1.15 sigma_ad on these meshes; unbounded as k_n -> inf), while the traction

@@ -14,7 +14,7 @@ Detachment measures (see ``docs/detachment.md``): the biquadratic displacement h
 quadratic trace along the pad, so ``sigma_n(x)`` is known exactly between the nodes.
 
 * ``"peak"``: the maximum of ``sigma_n(x)`` over the pad. For a stiff interface the traction
-  concentrates at the pad edges in a layer of width about ``E t_p / k_n``; once the mesh resolves it
+  concentrates at the pad edges in a layer of width about ``E / k_n``; once the mesh resolves it
   the peak converges, but as ``k_n -> inf`` it grows without bound (the bonded-punch singularity).
 * ``"averaged"`` (default): the maximum over the pad of the mean of ``sigma_n`` over a window of
   length ``ell`` (default ``w / 20``, the spatula spacing: a seta carries 100–1000 spatulae,
