@@ -46,11 +46,13 @@ class Interface:
     β-keratin, ``E`` = 1.6 GPa, covering an area fraction ``phi`` ~ 0.1 of the pad acts as
     ``k_n = phi E / l_s`` ~ 53 MPa/µm, rounded to 50; ``k_s = k_n / (2 (1 + nu))`` with nu = 0.3
     (stalks sheared as a continuum; their bending would make ``k_s`` lower still). At the
-    adhesive stress ``sigma_ad`` = 2 MPa the layer opens by 40 nm. The interface is **compliant**
-    compared with the pad: the pad's own normal compliance is ``t_p / E`` = 1.1 µm / 1600 MPa
-    = 6.9e-4 µm/MPa against ``1 / k_n`` = 2e-2 µm/MPa, 29 times more; the pad's bending length
-    ``(E t_p^3 / (3 k_n))^(1/4)`` = 1.9 µm is a sixth of the pad width, so the traction departs from
-    Eq. 2's linear law near the strip's attachment, which is what this model quantifies.
+    adhesive stress ``sigma_ad`` = 2 MPa the layer opens by 40 nm. The interface is compliant
+    through the thickness: ``1 / k_n`` = 2e-2 µm/MPa is 29 times the pad's own normal compliance
+    ``t_p / E`` = 1.1 µm / 1600 MPa = 6.9e-4 µm/MPa. It is *not* compliant compared with the pad's
+    bending: the pad's bending length on the layer, ``(E t_p^3 / (3 k_n))^(1/4)`` = 1.9 µm, is a sixth of
+    the pad width, so a thin pad does not stay flat and the traction departs from Eq. 2's linear law
+    around the strip's attachment. That departure is what this model quantifies, and it depends on the
+    assumed ``t_p`` and ``k_n``.
     """
 
     k_n: float = 50.0
