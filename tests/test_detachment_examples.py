@@ -40,3 +40,10 @@ def test_pairs_compare_the_three_levels():
     assert [(a, b) for a, b, _ in out] == [("two-spring + extension", "1-D beam + pad"),
                                            ("1-D beam + pad", "2-D"), ("two-spring + extension", "2-D")]
     assert out[0][2]["iou"] == pytest.approx(1 / 3, rel=1e-6) and out[2][2]["iou"] == pytest.approx(1.0)
+
+
+def test_pad_sensitivity_cases_include_the_default():
+    import detachment_pad_sensitivity as ex
+    from fem.continuum import Interface, PadContact
+
+    assert (PadContact().pad_thickness, Interface().k_n) in ex.cases()
