@@ -243,3 +243,19 @@ def hierarchy(seta, contact, meshes, n_rays: int = 48, f_n_min: float = -0.5, wo
     info = {k: float(v) for k, v in dims.items()}
     info.update(n_rays=n_rays, f_n_min=f_n_min, workers=workers)
     return rows, info
+
+
+def markdown_table(rows, info: dict | None = None) -> str:
+    """The error-against-run-time table of :func:`hierarchy`'s rows, as markdown (for reports)."""
+    lines = ["| model | wall time (s) | area | area ratio | IoU | largest boundary distance |",
+             "|---|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        m = r.metrics
+        lines.append(f"| {r.name} | {r.seconds:.3g} | {m['area']:.4f} | {m['area_ratio']:.3f} | {m['iou']:.3f} | "
+                     f"{m['max_distance']:.4f} |")
+    if info:
+        lines.append("")
+        lines.append(f"Reference: {rows[-1].name}; window f_n >= {info.get('f_n_min')}; "
+                     f"k_c = {info.get('k_c', float('nan')):.4g}, eta = {info.get('eta', float('nan')):.3g}, "
+                     f"k_t = {info.get('k_t', float('nan')):.4g}, lam = {info.get('lam', float('nan')):.4g}.")
+    return "\n".join(lines)

@@ -55,3 +55,14 @@ def test_beam_pad_matches_two_spring_for_a_straight_beam_at_small_load():
     expected = f_n + 6 * lam * abs(float(np.asarray(gecko.m_c)))
     # the beam keeps shear and axial compliance and the load's small geometric stiffening: 1e-3
     assert BeamPad(seta, contact).criterion(f_t, f_n) == pytest.approx(expected, rel=1e-3)
+
+
+def test_markdown_table_lists_every_row():
+    from calibration.model_error import HierarchyRow, markdown_table
+
+    sq = _square(0.0, -0.5, 1.0)
+    rows = [HierarchyRow("a", sq, 0.5), HierarchyRow("b", sq, 1.0)]
+    for r in rows:
+        r.metrics.update(compare_regions(r.polygon, sq))
+    text = markdown_table(rows, {"f_n_min": -0.5, "k_c": 0.1, "eta": 1.0, "k_t": 5.0, "lam": 10.0})
+    assert text.count("\n| a |") + text.count("\n| b |") == 2 and "Reference: b" in text
