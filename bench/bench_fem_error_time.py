@@ -8,7 +8,7 @@ Two problems (issue 3, item 6):
 2. the elastica ``P L^2/EI = 5`` at the seta's slenderness (``EA L^2/EI = 1.097e4``, shear-rigid), against the
    shooting solution of the same extensible beam (``fem.reference.shoot``); the time is the whole ``fem.solve``
    call.  OpenSeesPy (``elasticBeamColumn`` + ``geomTransf Corotational``, ``NewtonLineSearch``, 2 load
-   steps, the settings SCIKIT-FEM-NOTES found fastest) solves the same problem; its time includes building
+   steps, the fastest settings found here) solves the same problem; its time includes building
    the model.
 
 Times are medians over ``--repeats`` runs in this process.  Writes ``docs/bench/fem_error_time.{md,json,png}``.
@@ -97,7 +97,7 @@ def _load_opensees():
     if spec is None:
         return None
     libdir = os.path.join(os.path.dirname(spec.origin), "lib")
-    # the wheel's module has no RPATH to its bundled BLAS/LAPACK (SCIKIT-FEM-NOTES): preload them
+    # the wheel's module has no RPATH to its bundled BLAS/LAPACK: preload them
     for name in ("libquadmath.so.0", "libgfortran.so.4", "libgomp.so.1", "libblas.so.3", "liblapack.so.3"):
         for path in glob.glob(os.path.join(libdir, name)):
             ctypes.CDLL(path, mode=ctypes.RTLD_GLOBAL)
@@ -133,7 +133,7 @@ def opensees_elastica(ops, n, steps=2):
 
 
 def opensees_solve(ops, n):
-    """2 load steps, doubled until OpenSees converges (plain stepping fails for fine meshes, SCIKIT-FEM-NOTES)."""
+    """2 load steps, doubled until OpenSees converges (plain stepping fails for fine meshes)."""
     steps = 2
     while steps <= 256:
         u = opensees_elastica(ops, n, steps)

@@ -20,7 +20,7 @@ import numpy as np
 
 @functools.lru_cache(maxsize=1)
 def code_version() -> str:
-    """The installed package version and a digest of the ``fem`` package sources."""
+    """The installed package version and a digest of the ``fem`` package sources (``fem.continuum`` included)."""
     try:
         from importlib.metadata import version
 
@@ -31,8 +31,8 @@ def code_version() -> str:
 
     h = hashlib.sha256()
     root = Path(fem.__file__).parent
-    for p in sorted(root.glob("*.py")):
-        h.update(p.name.encode())
+    for p in sorted(root.rglob("*.py")):
+        h.update(str(p.relative_to(root)).encode())
         h.update(p.read_bytes())
     return f"{v}+fem.{h.hexdigest()[:16]}"
 

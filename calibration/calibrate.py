@@ -1,10 +1,10 @@
-"""FE stiffnesses -> reduced-model parameters (MODEL.md, "Stiffnesses from the curved beam"; thesis Sec. 3.4.1).
+"""FE stiffnesses -> reduced-model parameters (docs/model.md, "Stiffnesses from the curved beam"; thesis Sec. 3.4.1).
 
 * Two springs (Eq. 6-10): ``k_c``, ``k_g`` from the guided-tip mapping of ``K_f, K_m, beta_f, beta_m``
   (computed by :func:`fem.stiffness`), ``eta = k_c / k_g``, ``k_t = K_t L0 / (sigma_ad w b)``, ``lam = L0 / w``,
   ``theta0`` the chord angle.
 * Single-spring equivalent (Eq. 4 with the physical sign): the pad is bonded and held flat, so the one spring
-  that resists the chord rotation is the guided-tip stiffness ``k = k_c + k_g`` (MODEL.md: ``(k_c + k_g) dtheta = M_F``).
+  that resists the chord rotation is the guided-tip stiffness ``k = k_c + k_g`` (docs/model.md: ``(k_c + k_g) dtheta = M_F``).
 * Nonlinear spring (Eq. 5): ``k_nl(dtheta) dtheta = m_F`` with ``k_nl = k1 + k2 x + k3 x^2``, ``x = dtheta/theta0``,
   least-squares fitted (``k1, k3 >= 0``) to the FE large-deflection guided-tip moment–rotation curve
   (:func:`fem.stiffness_path`, case "guided"); the fit error is part of the result.
@@ -19,7 +19,7 @@ import numpy as np
 
 @dataclass(frozen=True)
 class Calibration:
-    """Dimensionless reduced parameters of one seta (MODEL.md scales; angles in rad).
+    """Dimensionless reduced parameters of one seta (docs/model.md scales; angles in rad).
 
     ``k_single = k_c + k_g`` is the single-spring equivalent; ``couplings`` are the chord-frame compliance
     couplings ``C_ij / sqrt(C_ii C_jj)`` the reduced model neglects (from :class:`fem.Stiffness`)."""

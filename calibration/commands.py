@@ -89,6 +89,11 @@ def run_main(args) -> int:
     for name, r in res.regions.items():
         rob = f", robustness {r.robustness:.4g}" if scene.wants("robustness") else ""
         print(f"  region {name:9s}: area {r.area:.4g}{rob}")
+    if res.model_error is not None:
+        ref = res.model_error.rows[-1].name
+        for r in res.model_error.rows[:-1]:
+            print(f"  vs {ref}: {r.name:24s} IoU {r.metrics['iou']:.3f}, largest boundary distance "
+                  f"{r.metrics['max_distance']:.4f}, {r.seconds:.3g} s")
     if res.cache_hits:
         print(f"  reused cached FE work: {res.cache_hits}")
     if "report_md" in files:

@@ -23,7 +23,8 @@ class Results:
 
     ``regions``: name -> :class:`reduced.AdhesionRegion` for "gecko", "spring", "spring_nl" (calibrated) and
     "thesis"; ``models``: name -> the reduced model; ``solution``: the guided-tip FE solve (deformed shapes);
-    ``vtk_load``: its root load ``(f_t, f_n)`` (``solution`` is a :class:`Shapes`); ``computed``: the steps run, in order;
+    ``vtk_load``: its root load ``(f_t, f_n)`` (``solution`` is a :class:`Shapes`); ``model_error``: a
+    :class:`ModelError` (the reduced model against the 1-D beam + pad and the 2-D continuum); ``computed``: the steps run, in order;
     ``fe_calls``: FE computations actually run (cache misses); ``seconds``: wall time per step."""
 
     scene: object
@@ -34,6 +35,7 @@ class Results:
     models: dict = field(default_factory=dict)
     regions: dict = field(default_factory=dict)
     energy: object = None
+    model_error: object = None
     solution: object = None
     vtk_load: tuple | None = None
     computed: tuple = ()
@@ -121,11 +123,50 @@ def fe_shapes(scene, T: float, P: float, cache: Cache, counter: dict | None = No
     return out
 
 
+@dataclass(frozen=True)
+class ModelError:
+    """The model hierarchy's regions, wall times and errors (:func:`calibration.model_error.hierarchy`):
+    ``rows`` are its :class:`~calibration.model_error.HierarchyRow` s, ``info`` its settings; ``cached`` is True
+    when they came from the cache (the wall times are then those of the run that computed them)."""
+
+    rows: tuple
+    info: dict
+    cached: bool = False
+
+
+def fe_model_error(scene, cache: Cache, counter: dict | None = None) -> ModelError:
+    """The model-error study of the scene's seta (rectangle section), through the cache."""
+    from fem.continuum import MeshSpec
+
+    from .cache import cache_key
+    from .model_error import HierarchyRow, hierarchy
+
+    me = scene.model_error
+    inputs = dict(seta=scene.seta, contact=scene.contact, meshes=me.meshes, rays=me.rays, beam=me.beam,
+                  f_n_min=scene.f_n_min)
+    key = cache_key("model_error", **inputs)
+    doc = cache.get("model_error", key)
+    if doc is not None:
+        try:
+            rows = tuple(HierarchyRow(r["name"], np.asarray(r["polygon"], float).reshape(-1, 2), r["seconds"],
+                                      r["metrics"]) for r in doc["rows"])
+            return ModelError(rows, doc["info"], cached=True)
+        except (TypeError, KeyError, ValueError):
+            pass  # an entry of an older layout: recompute
+    if counter is not None:
+        counter["model_error"] = counter.get("model_error", 0) + 1
+    rows, info = hierarchy(scene.seta, scene.contact, [MeshSpec(*m) for m in me.meshes], n_rays=me.rays,
+                           f_n_min=scene.f_n_min, workers=me.workers, with_beam=me.beam)
+    cache.put("model_error", key, {"rows": [{"name": r.name, "polygon": r.polygon.tolist(), "seconds": r.seconds,
+                                             "metrics": r.metrics} for r in rows], "info": info})
+    return ModelError(tuple(rows), info)
+
+
 def root_load_to_chord(seta, f_t: float, f_n: float, force_scale: float) -> tuple[float, float]:
     """Chord-frame tip loads ``(T, P)`` (N) of the FE model equivalent to the root load ``(f_t, f_n)``.
 
     The FE seta is clamped at the root; pulling the root by ``(-F_t, F_n)`` with the tip held is the same as
-    pushing the tip by ``(F_t, -F_n)`` with the root held (MODEL.md sign conventions), so
+    pushing the tip by ``(F_t, -F_n)`` with the root held (docs/model.md sign conventions), so
     ``T = F_t cos theta0 + F_n sin theta0`` (Eq. 10's axial load) and ``P = F_n cos theta0 - F_t sin theta0``."""
     from fem.reference import chord_frame
 
@@ -169,6 +210,8 @@ def compute(scene, *, cache: Cache | None = None, progress=None) -> Results:
         ([("energy", None)] if want("energy") else []) + ([("vtk", None)] if want("vtk") else [])
     if want("robustness"):
         steps.append(("robustness", None))
+    if want("model_error"):
+        steps.append(("model_error", None))
     total = len(steps)
     out: dict = dict(models={}, regions={}, seconds={})
     counter: dict = {}
@@ -197,6 +240,8 @@ def compute(scene, *, cache: Cache | None = None, progress=None) -> Results:
             T, P = root_load_to_chord(scene.seta, f_t, f_n, scene.contact.force_scale)
             out["solution"] = fe_shapes(scene, T, P, cache, counter)
             out["vtk_load"] = (f_t, f_n)
+        elif name == "model_error":
+            out["model_error"] = fe_model_error(scene, cache, counter)
         elif name == "robustness":
             for r in out["regions"].values():
                 r.robustness  # noqa: B018 - lazy property: computed here so that its time is counted

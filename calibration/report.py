@@ -78,11 +78,41 @@ def summary(res) -> dict:
         if "gecko" in res.models:
             e = res.models["gecko"].equilibrium(*res.vtk_load)
             doc["deformed_shapes"]["reduced_chord_rotation_deg"] = math.degrees(float(e.dtheta))
+    if res.model_error is not None:
+        me = res.model_error
+        doc["model_error"] = {"reference": me.rows[-1].name, "from_cache": me.cached, "info": dict(me.info),
+                              "rows": [{"model": r.name, "seconds": float(r.seconds), **r.metrics} for r in me.rows]}
     return doc
 
 
+def model_error_figure(me, path: str) -> str:
+    """The hierarchy's regions overlaid (left) and each model's boundary error against its wall time (right)."""
+    from reduced.figures._draw import new_axes, region_axes, save
+
+    fig, ax = new_axes(f"Adhesion regions over the model hierarchy (reference: {me.rows[-1].name})")
+    fig.set_size_inches(12.0, 5.0)
+    ax.set_position([0.07, 0.12, 0.40, 0.78])
+    ax2 = fig.add_axes([0.57, 0.12, 0.40, 0.78])
+    lo_t = min(float(np.min(r.polygon[:, 0])) for r in me.rows)
+    hi_t = max(float(np.max(r.polygon[:, 0])) for r in me.rows)
+    region_axes(ax, (lo_t - 0.05, hi_t + 0.05), (me.info.get("f_n_min", -0.5), 1.05))
+    for k, r in enumerate(me.rows):
+        closed = np.vstack([r.polygon, r.polygon[:1]])
+        ax.plot(closed[:, 0], closed[:, 1], color=f"C{k % 10}", lw=2.4 if k == len(me.rows) - 1 else 1.2,
+                label=r.name)
+    ax.legend(fontsize=7, loc="lower right")
+    for k, r in enumerate(me.rows[:-1]):  # the colours of the left panel's legend
+        ax2.loglog(max(r.seconds, 1e-5), max(r.metrics["max_distance"], 1e-6), "o", ms=7, color=f"C{k % 10}",
+                   label=r.name)
+    ax2.legend(fontsize=7, loc="best")
+    ax2.set_xlabel("wall time (s)")
+    ax2.set_ylabel("largest boundary distance to the reference (dimensionless load)")
+    ax2.grid(True, which="both", alpha=0.3)
+    return save(fig, path)
+
+
 def stiffness_csv(stiff, contact) -> str:
-    """The stiffness table: name, value, unit, dimensionless value (MODEL.md scales)."""
+    """The stiffness table: name, value, unit, dimensionless value (docs/model.md scales)."""
     d = stiff.dimensionless(contact)
     rows = ["name,value,unit,dimensionless"]
     for name, unit, dn in (("K_f", "N m/rad", "k_f"), ("K_m", "N m/rad", "k_m"), ("K_c", "N m/rad", "k_c"),
@@ -193,6 +223,12 @@ def write_outputs(res, out_dir) -> dict:
     if res.solution is not None:
         files["vtk_series"] = res.solution.write_vtk(p("vtk"))
         files["shapes_figure"] = shapes_figure(res.solution, p("shapes.png"))
+    if res.model_error is not None:
+        from .model_error import markdown_table
+
+        files["model_error_table"] = write_text(p("model_error.md"), markdown_table(res.model_error.rows,
+                                                                                     res.model_error.info) + "\n")
+        files["model_error_figure"] = model_error_figure(res.model_error, p("model_error.png"))
     doc = summary(res)
     doc["files"] = {k: os.path.relpath(v, str(out_dir)) for k, v in files.items()}
     if sc.wants("report"):
@@ -271,6 +307,19 @@ def report_markdown(doc: dict, *, embed: bool = False, out_dir: str = ".") -> st
               f"rotation {v['chord_rotation_deg']:.3g} deg (reduced two-spring model: "
               f"{_fmt(v.get('reduced_chord_rotation_deg'), '.3g')} deg). ParaView series: "
               f"`{doc['files'].get('vtk_series', '-')}`.", "", img("shapes_figure", "deformed shapes")]
+    if "model_error" in doc:
+        m = doc["model_error"]
+        L += ["## How wrong the reduced model is: error against run time", "",
+              f"Each model's adhesion region against the reference ({m['reference']}): area ratio, intersection over "
+              "union and the largest distance between the boundaries (loads in units of sigma_ad w b), and the wall "
+              "time it took" + (" (from the cache: the times of the run that computed them)" if m["from_cache"]
+                                else "") + ".", "",
+              "| model | wall time (s) | area | area ratio | IoU | largest boundary distance |",
+              "|---|---|---|---|---|---|"]
+        for r in m["rows"]:
+            L.append(f"| {r['model']} | {r['seconds']:.3g} | {r['area']:.4f} | {r['area_ratio']:.3f} | "
+                     f"{r['iou']:.3f} | {r['max_distance']:.4f} |")
+        L += ["", img("model_error_figure", "model error against run time")]
     L += ["## Run", "", f"Steps computed: {', '.join(doc['computed'])}. FE computations run: "
           f"{doc['fe_calls'] or 'none'}; cache hits: {doc['cache_hits'] or 'none'}.", ""]
     return "\n".join(L)

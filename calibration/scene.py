@@ -6,13 +6,15 @@ name the key and the file)::
     [seta]      # fem.scene: shape, length, arc_angle_deg, chord_angle_deg, section, diameter, modulus, ...
     [contact]   # fem.scene: sigma_ad, pad_width, pad_depth (required when an output needs the calibration)
     [models]    # calibrated = ["gecko", "spring", "spring_nl"] ; thesis = true/false
-    [thesis]    # the thesis-parameter reduced model: theta0_deg, lam, k_c, eta, k_t (MODEL.md, Fig. 3.6)
+    [thesis]    # the thesis-parameter reduced model: theta0_deg, lam, k_c, eta, k_t (docs/model.md, Fig. 3.6)
     [outputs]   # wanted = ["stiffness", "fit", "region", "thesis_region", "energy", "robustness", "vtk", "report"]
     [fe]        # order, elements (the beam mesh), fit_levels, fit_max_rotation_deg (Eq. 5 fit)
     [region]    # n, f_n_min
     [energy]    # f_t = [lo, hi], f_n = [lo, hi], n = [n_t, n_n]
     [sweep]     # see calibration.sweep
     [design]    # see calibration.design
+    [model_error]  # meshes = [[n_along, n_across, n_pad], ...] coarse -> fine, rays, beam, workers
+                   # (output "model_error": the reduced model against the 1-D beam + pad and the 2-D model)
 """
 from __future__ import annotations
 
@@ -25,11 +27,12 @@ from fem import Contact, Seta
 from fem.scene import contact_from_table, seta_from_table
 
 #: outputs a scene can ask for (``[outputs] wanted``)
-OUTPUTS = ("stiffness", "fit", "region", "thesis_region", "energy", "robustness", "vtk", "report")
+OUTPUTS = ("stiffness", "fit", "region", "thesis_region", "energy", "robustness", "vtk", "report", "model_error")
 #: calibrated reduced models (``[models] calibrated``)
 MODELS = ("gecko", "spring", "spring_nl")
 
-_TABLES = {"seta", "contact", "models", "thesis", "outputs", "fe", "region", "energy", "sweep", "design"}
+_TABLES = {"seta", "contact", "models", "thesis", "outputs", "fe", "region", "energy", "sweep", "design",
+           "model_error"}
 
 
 def _is_num(v: Any) -> bool:
@@ -92,7 +95,7 @@ def _names(table: dict, key: str, where: str, allowed: tuple, default: tuple) ->
 
 @dataclass(frozen=True)
 class ThesisParameters:
-    """The reduced model with the thesis's parameters (MODEL.md, "Parameters used by the thesis figures").
+    """The reduced model with the thesis's parameters (docs/model.md, "Parameters used by the thesis figures").
 
     ``theta0`` in rad; ``k_c``, ``eta``, ``k_t`` dimensionless (Fig. 3.6: 45 deg, lam 10, 0.0375, 0.1, 5)."""
 
@@ -134,6 +137,29 @@ class FESettings:
 
 
 @dataclass(frozen=True)
+class ModelErrorSettings:
+    """The model-error study (``calibration.model_error.hierarchy``): 2-D meshes ``(n_along, n_across, n_pad)``
+    from coarse to fine (the last is the reference), boundary rays, whether to include the 1-D beam + pad, and
+    worker processes. Defaults: three meshes up to the one converged to about 1 % (docs/detachment.md)."""
+
+    meshes: tuple = ((20, 2, 2), (40, 4, 4), (60, 6, 6))
+    rays: int = 48
+    beam: bool = True
+    workers: int = 2
+
+    def __post_init__(self):
+        if not self.meshes:
+            raise ValueError("meshes = (): give at least one 2-D mesh")
+        for m in self.meshes:
+            if not (len(m) == 3 and all(isinstance(v, int) and v >= 1 for v in m) and m[0] >= 4):
+                raise ValueError(f"mesh {m!r}: must be [n_along >= 4, n_across >= 1, n_pad >= 1] integers")
+        if not (isinstance(self.rays, int) and 4 <= self.rays <= 1000):
+            raise ValueError(f"rays = {self.rays!r}: must be an integer in [4, 1000]")
+        if not (isinstance(self.workers, int) and 1 <= self.workers <= 256):
+            raise ValueError(f"workers = {self.workers!r}: must be an integer in [1, 256]")
+
+
+@dataclass(frozen=True)
 class Scene:
     """A parsed scene (see the module docstring). ``source`` names the file in messages and reports."""
 
@@ -150,6 +176,7 @@ class Scene:
     energy_n: tuple = (121, 81)
     sweep: dict | None = None
     design: dict | None = None
+    model_error: ModelErrorSettings = field(default_factory=ModelErrorSettings)
     source: str = "<scene>"
 
     def __post_init__(self):
@@ -164,6 +191,13 @@ class Scene:
         if self.needs_calibration() and self.contact is None:
             raise ValueError(f"{self.source}: no [contact] table, but the outputs "
                              f"{[o for o in self.outputs if o not in ('thesis_region', 'robustness', 'report')]!r} need one")
+
+        if "model_error" in self.outputs:
+            if self.contact is None:
+                raise ValueError(f"{self.source}: output 'model_error' needs a [contact] table")
+            if self.seta.section != "rectangle":
+                raise ValueError(f"{self.source}: output 'model_error' needs [seta] section = \"rectangle\" "
+                                 f"(the 2-D model is a plane strip), got {self.seta.section!r}")
 
     def wants(self, output: str) -> bool:
         """True if the scene asks for ``output`` (one of :data:`OUTPUTS`)."""
@@ -238,6 +272,23 @@ def parse_scene(data: dict, source: str = "<scene>") -> Scene:
             raise ValueError(f"{w}: key {key!r} = [{lo:g}, {hi:g}]: the first value must be below the second")
     if min(kw["energy_n"]) < 2 or max(kw["energy_n"]) > 2000:
         raise ValueError(f"{w}: key 'n' = {list(kw['energy_n'])}: each must be in [2, 2000]")
+
+    w = f"{source}: [model_error]"
+    t = _check_keys(data.get("model_error", {}), {"meshes", "rays", "beam", "workers"}, w)
+    d = ModelErrorSettings()
+    meshes = t.get("meshes", [list(m) for m in d.meshes])
+    if not (isinstance(meshes, list) and meshes and all(isinstance(m, list) for m in meshes)):
+        raise ValueError(f"{w}: key 'meshes' = {meshes!r}: must be a list of [n_along, n_across, n_pad] lists")
+    beam = t.get("beam", d.beam)
+    if not isinstance(beam, bool):
+        raise ValueError(f"{w}: key 'beam' = {beam!r}: must be true or false")
+    try:
+        kw["model_error"] = ModelErrorSettings(
+            meshes=tuple(tuple(m) for m in meshes), beam=beam,
+            rays=get_number(t, "rays", w, d.rays, lo=4, hi=1000, integer=True),
+            workers=get_number(t, "workers", w, d.workers, lo=1, hi=256, integer=True))
+    except ValueError as exc:
+        raise ValueError(f"{w}: {exc}") from exc
 
     for name in ("sweep", "design"):
         if name in data:

@@ -12,7 +12,7 @@ from calibration.scene import FESettings, default_scene
 
 
 def thesis_targets(modulus_bounds=(1.45e9, 1.75e9), taper_bounds=(0.05, 1.0), elements: int = 16, starts: int = 2):
-    """Design the default seta's taper and root modulus for eta = 0.1, k_c = 0.0375 (MODEL.md, Fig. 3.6)."""
+    """Design the default seta's taper and root modulus for eta = 0.1, k_c = 0.0375 (docs/model.md, Fig. 3.6)."""
     scene = dataclasses.replace(default_scene(), fe=FESettings(elements=elements))
     spec = DesignSpec("targets", {"eta": 0.1, "k_c": 0.0375},
                       {"taper": taper_bounds, "modulus": modulus_bounds}, tolerance=1e-3, starts=starts)

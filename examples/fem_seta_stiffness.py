@@ -1,8 +1,8 @@
-"""Stiffnesses of the MODEL.md default seta (tapered 60 deg arc, theta0 = 45 deg) and their check.
+"""Stiffnesses of the docs/model.md default seta (tapered 60 deg arc, theta0 = 45 deg) and their check.
 
 Reference: the unit-load (Castigliano) integrals of the same curved, tapered beam with axial, shear and
 bending terms (:func:`fem.reference.unit_load_compliance`, adaptive quadrature to 1e-13), turned into
-``K_f, K_m, K_c, K_g, K_t`` by the MODEL.md definitions.  ``err``: the largest relative error of the five
+``K_f, K_m, K_c, K_g, K_t`` by the docs/model.md definitions.  ``err``: the largest relative error of the five
 (P3, 12 elements).  Run as a script for the table and a PNG of the seta under a guided-tip load.
 """
 from fem import Contact, Seta, solve, stiffness

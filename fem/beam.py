@@ -5,14 +5,14 @@ rotation ``phi`` (counter-clockwise positive).  With the reference tangent angle
 ``psi = psi0 + phi``, ``t = (cos psi, sin psi)``, ``n = (-sin psi, cos psi)`` and ``r' = r0' + u'``:
 
     eps   = r'.t - 1,   gam = r'.n,   kap = phi'           (Reissner 1972; Simo & Vu-Quoc 1986)
-    N = EA eps,   V = GA gam,   M = EI kap                 (MODEL.md: uncoupled law)
+    N = EA eps,   V = GA gam,   M = EI kap                 (docs/model.md: uncoupled law)
     W = 1/2 (EA eps^2 + GA gam^2 + EI kap^2)
 
 The residual is the first variation of ``int W ds`` minus the dead loads, the tangent its exact
 second variation (symmetric).  scikit-fem provides the mesh in arc length, the Lagrange elements
 and their values/derivatives at the quadrature points; the element loops are numpy ``einsum`` over
 all elements and basis pairs at once, accumulated into LAPACK band storage whose index map is built
-once (SCIKIT-FEM-NOTES: a per-pair form costs ~30 ms per Newton iteration).
+once (a per-pair form cost ~30 ms per Newton iteration, measured here).
 
 Reduced integration (``order`` Gauss points for elements of ``order``; one point for P1) removes
 shear and membrane locking; the reference tangent ``r0'`` is the exact one at the quadrature points,
@@ -384,6 +384,6 @@ def band_to_sparse(model: BeamModel, ab: np.ndarray):
 
 
 def chord_angle_of(root: np.ndarray, tip: np.ndarray) -> float:
-    """Chord angle theta (rad) of the line tip -> root from the x axis, MODEL.md convention."""
+    """Chord angle theta (rad) of the line tip -> root from the x axis, docs/model.md convention."""
     d = root - tip
     return math.atan2(d[1], -d[0])

@@ -151,7 +151,7 @@ class Problem:
         ``gam = -sin(phi) + u'.n``), so the energy is quadratic in (u, v) and one Newton step on that block is
         exact.  Applied to a load-step predictor it removes the axial and shear strains that a linear(ised)
         extrapolation of a large rotation creates: with ``EA, GA >> EI/L^2`` those make the full Newton
-        iteration wander (SCIKIT-FEM-NOTES: plain Newton diverges at the seta's slenderness).
+        iteration wander (plain Newton diverges at the seta's slenderness, measured here).
         """
         if self._uv is None:
             phi = np.arange(2, self.model.n, 3)

@@ -1,6 +1,6 @@
 """Seta geometry, section and material: the frozen parameters of the curved beam.
 
-Frame (``MODEL.md``, "Geometry and loads"): the tip is at the origin, the root at
+Frame (``docs/model.md``, "Geometry and loads"): the tip is at the origin, the root at
 ``L0 (-cos theta0, sin theta0)``; x runs along the surface, y normal to it.  Arc length
 ``s`` runs from 0 at the root to ``length`` at the tip.  Angles are in radians and
 counter-clockwise positive from the surface x axis; ``tangent_angle(s)`` is the

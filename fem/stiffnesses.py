@@ -1,4 +1,4 @@
-"""Seta stiffnesses from the curved beam (MODEL.md, "Stiffnesses from the curved beam"; thesis Sec. 3.4.1).
+"""Seta stiffnesses from the curved beam (docs/model.md, "Stiffnesses from the curved beam"; thesis Sec. 3.4.1).
 
 Linear: one factorisation of the tangent at the unloaded state, three right-hand sides (tension ``T``,
 perpendicular force ``P``, moment ``M``) give the 3x3 chord-frame tip compliance ``C``; with
@@ -55,7 +55,7 @@ class Stiffness:
     n_elements: int
 
     def dimensionless(self, contact) -> dict:
-        """MODEL.md scales: ``k = K / (L0 sigma_ad w b)``, ``k_t = K_t L0 / (sigma_ad w b)``, ``lam = L0 / w``."""
+        """docs/model.md scales: ``k = K / (L0 sigma_ad w b)``, ``k_t = K_t L0 / (sigma_ad w b)``, ``lam = L0 / w``."""
         F = contact.sigma_ad * contact.pad_width * contact.pad_depth
         L0 = self.chord_length
         return {k: float(v) for k, v in {
@@ -87,7 +87,7 @@ def two_spring(K_f: float, K_m: float, beta_f: float, beta_m: float) -> tuple[fl
 
 
 def compliance_to_stiffness(C: np.ndarray, L0: float) -> dict:
-    """The stiffness definitions of MODEL.md from the chord-frame compliance (module docstring)."""
+    """The stiffness definitions of docs/model.md from the chord-frame compliance (module docstring)."""
     K_f = L0**2 / C[1, 1]
     beta_f = L0 * C[2, 1] / C[1, 1]
     K_m = L0 / C[1, 2]

@@ -1,4 +1,4 @@
-"""Chord-frame tip loads and tip kinematics of a root-clamped seta (MODEL.md sign conventions).
+"""Chord-frame tip loads and tip kinematics of a root-clamped seta (docs/model.md sign conventions).
 
 Chord frame: ``e_c = (cos theta0, -sin theta0)`` points from root to tip (tension ``T > 0`` stretches the
 chord), ``e_p = (-sin theta0, -cos theta0)`` is the tip force ``P > 0`` that raises the seta (increases the

@@ -1,4 +1,4 @@
-"""Reduced models of the gecko seta's moment-supporting adhesion (thesis Sec. 3.3-3.4, MODEL.md).
+"""Reduced models of the gecko seta's moment-supporting adhesion (thesis Sec. 3.3-3.4, docs/model.md).
 
 Models (frozen dataclasses, angles in radians, everything dimensionless):
 

@@ -1,7 +1,7 @@
 """Equilibrium of a one-degree-of-freedom seta on the branch reached from zero load.
 
 The flexible models reduce to one scalar equation in the chord rotation ``x = dtheta``
-(MODEL.md, "Sign of the bending"):
+(docs/model.md, "Sign of the bending"):
 
     R(x; s) = g(x) - (1 + eps) s h(theta),   theta = theta0 + x,   eps = s p(theta) / k_t,
 

@@ -14,7 +14,7 @@ def add_parsers(sub) -> None:
             "Compute the adhesion region of a reduced seta model — the tip loads (f_t, f_n) that keep the pad "
             "stuck, f_n + 6 lam |m_c| <= 1 — and write region.csv, region.json (with area and robustness) and "
             "region.png into the output folder. Loads are in units of sigma_ad w b; f_t > 0 pulls toward the "
-            "gecko, f_n > 0 pulls off the surface. Conventions: MODEL.md."),
+            "gecko, f_n > 0 pulls off the surface. Conventions: docs/model.md."),
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     p.add_argument("--model", choices=("rigid", "spring", "gecko"), default="gecko",
                    help="rigid seta; single torsional spring (k); two springs k_c, k_g with extension k_t")
@@ -35,7 +35,7 @@ def add_parsers(sub) -> None:
     f = sub.add_parser(
         "figures", help="the thesis figures 3.2, 3.4, 3.6, 3.7 as PNGs",
         description="Recompute the thesis's Fig. 3.2a-b, 3.4a-b, 3.6a-c and 3.7a-c with the reduced models "
-                    "(parameters of MODEL.md, stated in each title) and write them as PNGs.",
+                    "(parameters of docs/model.md, stated in each title) and write them as PNGs.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     f.add_argument("--out", default="seta-figures", help="output folder")
     f.add_argument("--fine", action="store_true", help="publication resolution (slower)")

@@ -12,7 +12,7 @@ class Equilibrium:
 
     Attributes
     ----------
-    f_t, f_n : the loads (dimensionless, MODEL.md)
+    f_t, f_n : the loads (dimensionless, docs/model.md)
     dtheta : chord rotation, rad, positive when the seta rises (NaN where no admissible equilibrium)
     eps : chord strain
     m_c, m_g : contact (pad) and root moments, in units of ``L0 sigma_ad w b``

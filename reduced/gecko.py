@@ -1,4 +1,4 @@
-"""The two-torsional-spring gecko seta (thesis Sec. 3.4, Eq. 6-10 as corrected in MODEL.md):
+"""The two-torsional-spring gecko seta (thesis Sec. 3.4, Eq. 6-10 as corrected in docs/model.md):
 ``(k_c + k_g) dtheta = M_F``, ``m_c = k_c dtheta``, ``m_g = k_g dtheta``, ``eta = k_c / k_g`` so that
 ``m_c = eta / (1 + eta) M_F``, and chord strain ``eps = (f_t cos theta + f_n sin theta) / k_t``."""
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The seta's statics as small pure functions on numpy arrays (conventions of MODEL.md).
+"""The seta's statics as small pure functions on numpy arrays (conventions of docs/model.md).
 
 All quantities are dimensionless: loads ``f = F / (sigma_ad w b)``, moments
 ``m = M / (L0 sigma_ad w b)``, stiffnesses ``k = K / (L0 sigma_ad w b)``, ``k_t = K_t L0 / (sigma_ad w b)``.
@@ -13,7 +13,7 @@ import numpy as np
 def load_moment(f_t, f_n, theta, eps=0.0):
     """Bending moment of the tip loads about the root, ``M_F = (1 + eps)(f_n cos theta - f_t sin theta)``.
 
-    Positive ``M_F`` raises the seta (MODEL.md, "Sign of the bending"; thesis Eq. 6 and 9 with the
+    Positive ``M_F`` raises the seta (docs/model.md, "Sign of the bending"; thesis Eq. 6 and 9 with the
     physical sign).
     """
     return (1.0 + eps) * (f_n * np.cos(theta) - f_t * np.sin(theta))
@@ -31,7 +31,7 @@ def chord_strain(f_t, f_n, theta, k_t):
 
 def root_displacement(theta, eps, theta0):
     """Root displacements conjugate to ``(f_t, f_n)``: ``u_t = (1+eps) cos theta - cos theta0``,
-    ``u_n = (1+eps) sin theta - sin theta0`` (MODEL.md, "Energy and work"); ``u_t > 0`` is proximal."""
+    ``u_n = (1+eps) sin theta - sin theta0`` (docs/model.md, "Energy and work"); ``u_t > 0`` is proximal."""
     return (1.0 + eps) * np.cos(theta) - np.cos(theta0), (1.0 + eps) * np.sin(theta) - np.sin(theta0)
 
 
@@ -46,7 +46,7 @@ def moment_limit(f_n, lam):
 def is_stuck(f_n, m_c, lam):
     """The contact criterion of Eq. 2-3: stuck iff ``f_n + 6 lam |m_c| <= 1``.
 
-    ``f_n >= 1`` is never stuck, even with ``m_c = 0`` (MODEL.md: a valid load that never sticks),
+    ``f_n >= 1`` is never stuck, even with ``m_c = 0`` (docs/model.md: a valid load that never sticks),
     because a pad pulled at exactly its pull-off force has no margin left.
     """
     return (f_n + 6.0 * lam * np.abs(m_c) <= 1.0) & (f_n < 1.0)

@@ -1,5 +1,5 @@
 """The single-torsional-spring seta of the heuristic model (thesis Sec. 3.3.2, Eq. 4-5, with the
-physical sign of MODEL.md): ``k_nl(dtheta) dtheta = M_F``, ``m_c = M_F``, no extension, root moment 0
+physical sign of docs/model.md): ``k_nl(dtheta) dtheta = M_F``, ``m_c = M_F``, no extension, root moment 0
 (the heuristic seta's root is free to rotate)."""
 from __future__ import annotations
 
@@ -25,7 +25,7 @@ class SpringSeta(SetaModel):
 
     Notes
     -----
-    ``dtheta > 0`` raises the seta (MODEL.md), so positive ``k2`` stiffens a rising seta; the thesis,
+    ``dtheta > 0`` raises the seta (docs/model.md), so positive ``k2`` stiffens a rising seta; the thesis,
     whose Eq. 4 has the opposite sign, words the same term for a seta "bent down".
     """
 

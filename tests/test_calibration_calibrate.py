@@ -30,7 +30,7 @@ def test_straight_uniform_beam_two_springs_and_scales():
     tol = 1e-8  # P2, 32 elements: the straight uniform beam is exact up to round-off in the linear limit
     assert cal.k_c == pytest.approx(K / (L * F), rel=tol)
     assert cal.k_g == pytest.approx(K / (L * F), rel=tol)
-    assert cal.eta == pytest.approx(1.0, rel=tol)  # MODEL.md: a straight uniform beam gives eta = 1
+    assert cal.eta == pytest.approx(1.0, rel=tol)  # docs/model.md: a straight uniform beam gives eta = 1
     assert cal.k_t == pytest.approx(K_t * L / F, rel=tol)  # k_t = K_t L0 / (sigma_ad w b)
     assert cal.lam == pytest.approx(L / CONTACT.pad_width, rel=1e-12)
     assert cal.k_single == pytest.approx(cal.k_c + cal.k_g, rel=1e-14)
@@ -38,7 +38,7 @@ def test_straight_uniform_beam_two_springs_and_scales():
 
 
 def test_eta_is_one_over_beta_m_minus_one_for_the_default_seta():
-    # MODEL.md, Maxwell-Betti: K_m beta_f = K_f gives eta = 1 / (beta_m - 1) for any geometry
+    # docs/model.md, Maxwell-Betti: K_m beta_f = K_f gives eta = 1 / (beta_m - 1) for any geometry
     cal = calibrate(stiffness(Seta(), order=2, n_elements=32), CONTACT)
     assert cal.eta == pytest.approx(1.0 / (cal.beta_m - 1.0), rel=1e-8)
     assert set(cal.couplings) == {"tension_force", "tension_moment", "force_moment"}
@@ -57,7 +57,7 @@ def test_eq5_fit_recovers_a_known_cubic_exactly():
     th = np.linspace(-0.4, 0.4, 12)
     th = th[th != 0]
     x = th / theta0
-    k = (0.0375, 1.0, 1.0)  # Fig. 3.4a's spring (MODEL.md)
+    k = (0.0375, 1.0, 1.0)  # Fig. 3.4a's spring (docs/model.md)
     m = (k[0] + k[1] * x + k[2] * x * x) * th
     f = fit_eq5(th, m, theta0)
     assert (f.k1, f.k2, f.k3) == pytest.approx(k, rel=1e-9, abs=1e-12)

@@ -48,7 +48,7 @@ def test_round_trip_recovers_a_known_geometry(scene):
 
 
 def test_infeasible_target_is_reported(scene):
-    # eta = 0.1 needs taper ~0.17 (beta_m = 11, MODEL.md); a taper of at least 0.6 cannot reach it
+    # eta = 0.1 needs taper ~0.17 (beta_m = 11, docs/model.md); a taper of at least 0.6 cannot reach it
     spec = DesignSpec("targets", {"eta": 0.1}, {"taper": (0.6, 1.0)}, tolerance=1e-3, starts=2)
     res = design(scene, spec)
     assert not res.feasible and res.active_bounds == {"taper": "low"}

@@ -72,7 +72,7 @@ def test_thesis_region_only_runs_no_fe(tmp_path, fe_counter, region_counter):
     assert res.computed == ("region:thesis", "robustness")
     assert fe_counter == {"stiffness": 0, "stiffness_path": 0, "solve": 0}
     assert region_counter == ["GeckoSeta"] and res.stiffness is None
-    # MODEL.md Fig. 3.6a parameters
+    # docs/model.md Fig. 3.6a parameters
     m = res.models["thesis"]
     assert (m.k_c, m.eta, m.k_t, m.lam) == pytest.approx((0.0375, 0.1, 5.0, 10.0))
 
@@ -126,7 +126,7 @@ def test_root_load_to_chord_matches_eq10_and_the_moment():
     T, P = root_load_to_chord(s, 0.3, 0.2, 2.0)
     c, sn = np.cos(s.chord_angle), np.sin(s.chord_angle)
     assert T == pytest.approx(2.0 * (0.3 * c + 0.2 * sn))  # Eq. 10's axial load
-    assert P == pytest.approx(2.0 * (0.2 * c - 0.3 * sn))  # MODEL.md: M_F / L0 = f_n cos - f_t sin
+    assert P == pytest.approx(2.0 * (0.2 * c - 0.3 * sn))  # docs/model.md: M_F / L0 = f_n cos - f_t sin
 
 
 def test_seta_run_default_scene(tmp_path, capsys):

@@ -32,12 +32,13 @@ def write(tmp_path, text, name="scene.toml"):
 
 def test_default_scene_is_the_tokay_seta_of_model_md():
     sc = default_scene()
-    # MODEL.md "Seta data": ~110 um long, 4.2 um diameter, 1.6 GPa (Peattie et al. 2007), canting 45 deg
+    # docs/model.md "Seta data": ~110 um long, 4.2 um diameter, 1.6 GPa (Peattie et al. 2007), canting 45 deg
     assert sc.seta.length == 110e-6 and sc.seta.shape == "arc"
     assert sc.seta.diameter == (4.2e-6, 1.68e-6)
     assert sc.seta.modulus == 1.6e9
     assert math.isclose(sc.seta.chord_angle, math.radians(45.0))
-    assert set(sc.outputs) == set(OUTPUTS)
+    # every output but the model-error study, which needs a rectangle section (the 2-D model is a plane strip)
+    assert set(sc.outputs) == set(OUTPUTS) - {"model_error"}
     # lam = L0 / w = 10 as in every thesis figure (the TOML's comment says so)
     assert math.isclose(sc.seta.chord_length / sc.contact.pad_width, 10.0, rel_tol=1e-3)
     # sigma_ad w b ~ 40 uN per seta (Autumn et al. 2000)

@@ -39,9 +39,9 @@ def test_grid_and_maps(scene, tmp_path):
     res = run_sweep(scene, tmp_path / "out", workers=1)
     assert res.n_points == 6 and res.n_computed == 6 and res.n_failed == 0
     assert res.maps["eta"].shape == (2, 3)
-    # a uniform circular arc has eta = 1 whatever its arc angle (MODEL.md: beta_m = 2 for any uniform arc)
+    # a uniform circular arc has eta = 1 whatever its arc angle (docs/model.md: beta_m = 2 for any uniform arc)
     np.testing.assert_allclose(res.maps["eta"][1], 1.0, rtol=1e-6)
-    # tapering toward the tip moves the compliance to the tip: eta < 1 (MODEL.md: eta = 0.1 needs beta_m = 11)
+    # tapering toward the tip moves the compliance to the tip: eta < 1 (docs/model.md: eta = 0.1 needs beta_m = 11)
     assert np.all(res.maps["eta"][0] < 0.5)
     # a straight seta is stiffest in tension; curvature makes K_t bending-dominated
     assert np.all(np.diff(res.maps["k_t"][1]) < 0)

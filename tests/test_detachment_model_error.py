@@ -42,7 +42,7 @@ def test_ray_targets_unit_sorted():
 
 
 def test_beam_pad_matches_two_spring_for_a_straight_beam_at_small_load():
-    """Straight uniform beam: eta = 1, so m_c = M_F / 2 (MODEL.md two springs); small load, linear."""
+    """Straight uniform beam: eta = 1, so m_c = M_F / 2 (docs/model.md two springs); small load, linear."""
     from fem import Contact, Seta
 
     seta = Seta(shape="straight", section="rectangle", depth=4.2e-6, height=4.2e-6, arc_angle=0.0)

@@ -9,7 +9,7 @@ from fem import Seta, solve
 from fem.beam import BeamModel, Constraints, band_to_sparse
 from fem.beamspec import BeamSpec
 
-TAPERED = Seta(modulus=(1.6e9, 0.8e9))  # tapered, graded 60 deg arc (MODEL.md default geometry)
+TAPERED = Seta(modulus=(1.6e9, 0.8e9))  # tapered, graded 60 deg arc (docs/model.md default geometry)
 
 
 def _fd_tangent(model, U, h=1e-6):
@@ -121,7 +121,7 @@ def test_no_shear_locking_at_slenderness_1000(order):
 
 
 def test_full_integration_locks_p1():
-    # the contrast (SCIKIT-FEM-NOTES): P1 with 2 Gauss points locks at L/d = 1000
+    # the contrast: P1 with 2 Gauss points locks at L/d = 1000
     v, exact, _ = _cantilever(1000.0, quadrature_points=2, order=1, n=20)
     assert v < 0.01 * exact
 
@@ -135,7 +135,7 @@ def test_thick_beam_shear_matters():
 
 def test_curved_p2_reduced_has_no_membrane_locking():
     # a slender (L/d = 1000) 60 deg arc: P2 reduced integration matches the unit-load compliance; P2 with
-    # 4-point full integration is too stiff (membrane locking, SCIKIT-FEM-NOTES)
+    # 4-point full integration is too stiff (membrane locking)
     from fem.reference import unit_load_compliance
     from fem.tipload import tip_load_vector
 

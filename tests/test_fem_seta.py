@@ -21,7 +21,7 @@ SHAPES = [
 
 @pytest.mark.parametrize("seta", SHAPES, ids=["arc", "straight", "arc-neg", "points"])
 def test_placement_tip_at_origin_root_on_chord(seta):
-    # MODEL.md: tip at the origin, root at L0 (-cos theta0, sin theta0)
+    # docs/model.md: tip at the origin, root at L0 (-cos theta0, sin theta0)
     p = seta.position([0.0, seta.length])
     L0 = seta.chord_length
     np.testing.assert_allclose(p[:, 1], 0.0, atol=1e-12 * seta.length)

@@ -8,7 +8,7 @@ from fem import ConvergenceError, Seta, solve
 from fem.path import Settings
 from fem.reference import shoot
 
-SETA = Seta()  # MODEL.md default: tapered 60 deg arc, theta0 = 45 deg
+SETA = Seta()  # docs/model.md default: tapered 60 deg arc, theta0 = 45 deg
 
 
 def _e(th):

@@ -30,8 +30,8 @@ def test_straight_uniform_cantilever_closed_forms():
     assert k.beta_f == pytest.approx(L**3 / (2 * EI) / C11, rel=rtol)
     assert k.K_m == pytest.approx(2 * EI / L, rel=rtol)
     assert k.beta_m == pytest.approx(2.0, rel=rtol)
-    assert k.eta == pytest.approx(1.0, rel=1e-9)  # MODEL.md: straight uniform beam gives eta = 1
-    # Euler-Bernoulli limit of MODEL.md: K_f -> 3EI/L, beta_f -> 3/2 (shear share here ~0.1 %)
+    assert k.eta == pytest.approx(1.0, rel=1e-9)  # docs/model.md: straight uniform beam gives eta = 1
+    # Euler-Bernoulli limit of docs/model.md: K_f -> 3EI/L, beta_f -> 3/2 (shear share here ~0.1 %)
     assert k.K_f == pytest.approx(3 * EI / L, rel=2e-3) and k.beta_f == pytest.approx(1.5, rel=2e-3)
     assert abs(k.couplings["tension_force"]) < 1e-12 and abs(k.couplings["tension_moment"]) < 1e-12
 
@@ -42,7 +42,7 @@ def test_uniform_arc_castigliano_and_moment_invariants():
     ref = _reference(seta)
     for name in FIVE + ("beta_f", "beta_m"):
         assert getattr(k, name) == pytest.approx(ref[name], rel=1e-9), name
-    # MODEL.md: any uniform circular arc has beta_m = 2, K_m = 2EI/L (arc length), eta = 1
+    # docs/model.md: any uniform circular arc has beta_m = 2, K_m = 2EI/L (arc length), eta = 1
     assert k.beta_m == pytest.approx(2.0, rel=1e-9)
     assert k.K_m == pytest.approx(2 * seta.EI(0)[0] / seta.length, rel=1e-9)
     assert k.eta == pytest.approx(1.0, rel=1e-8)
@@ -70,7 +70,7 @@ def test_guided_solve_and_maxwell_betti():
     assert k.K_c_direct == pytest.approx(k.K_c, rel=1e-9)
     assert k.K_g_direct == pytest.approx(k.K_g, rel=1e-9)
     assert k.symmetry_error < 1e-9
-    # MODEL.md: Maxwell-Betti gives K_m beta_f = K_f and eta = 1 / (beta_m - 1)
+    # docs/model.md: Maxwell-Betti gives K_m beta_f = K_f and eta = 1 / (beta_m - 1)
     assert k.K_m * k.beta_f == pytest.approx(k.K_f, rel=1e-9)
     assert k.eta == pytest.approx(1.0 / (k.beta_m - 1.0), rel=1e-9)
     assert k.beta_m > k.beta_f > 1.0  # thesis Sec. 3.4.1

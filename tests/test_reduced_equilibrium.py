@@ -1,4 +1,4 @@
-"""Equilibrium of the reduced models: balance, limits and folds (MODEL.md, thesis Eq. 4-10)."""
+"""Equilibrium of the reduced models: balance, limits and folds (docs/model.md, thesis Eq. 4-10)."""
 import math
 import subprocess
 import sys
@@ -42,7 +42,7 @@ def test_extension_and_partition_of_the_two_spring_model():
     ok = e.admissible
     # Eq. 10
     np.testing.assert_allclose(e.eps[ok], ((e.f_t * np.cos(theta) + e.f_n * np.sin(theta)) / 5)[ok], rtol=1e-14)
-    # MODEL.md: m_c = k_c dtheta, m_g = k_g dtheta, so m_c = eta/(1+eta) M_F
+    # docs/model.md: m_c = k_c dtheta, m_g = k_g dtheta, so m_c = eta/(1+eta) M_F
     np.testing.assert_allclose(e.m_c[ok], (0.0375 * e.dtheta)[ok], rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(e.m_g[ok], (0.375 * e.dtheta)[ok], rtol=1e-12, atol=1e-15)
     mf = load_moment(e.f_t, e.f_n, theta, e.eps)
@@ -53,7 +53,7 @@ def test_extension_and_partition_of_the_two_spring_model():
 
 
 def test_a_dominant_normal_load_raises_the_seta_and_a_tangential_one_flattens_it():
-    """MODEL.md: the seta bends to relieve the moment."""
+    """docs/model.md: the seta bends to relieve the moment."""
     m = SpringSeta(TH0, 10, 0.0375)
     up = m.equilibrium(0.0, 0.5)
     down = m.equilibrium(0.5, 0.0)

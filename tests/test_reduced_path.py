@@ -1,5 +1,5 @@
 """Work along quasi-static load paths equals the stored energy while the seta stays stuck and stable
-(MODEL.md, "Energy and work": equilibrium is stationarity of U - f_t u_t - f_n u_n)."""
+(docs/model.md, "Energy and work": equilibrium is stationarity of U - f_t u_t - f_n u_n)."""
 import math
 
 import numpy as np

@@ -146,7 +146,7 @@ def test_robustness_grows_as_the_canting_angle_falls_and_as_the_seta_softens():
 
 @pytest.mark.parametrize("k_t", [5.0, 50.0])
 def test_bending_stays_below_25_5_degrees_in_the_fig_3_7_region(k_t):
-    """MODEL.md: |dtheta| <= 1/(6 lam k_c) = 25.5 deg for f_n >= 0 when k_c = 0.0375; the bound is reached
+    """docs/model.md: |dtheta| <= 1/(6 lam k_c) = 25.5 deg for f_n >= 0 when k_c = 0.0375; the bound is reached
     at f_n = 0 (m_c = k_c dtheta and |m_c| <= (1 - f_n)/(6 lam))."""
     model = GeckoSeta(TH0, LAM, 0.0375, eta=0.1, k_t=k_t)
     r = model.adhesion_region(n=201, f_n_min=0)

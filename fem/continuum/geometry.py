@@ -3,7 +3,7 @@
 The continuum mesher (:mod:`fem.continuum.mesh`) needs only ``length``, ``position(s)``,
 ``tangent_angle(s)`` and ``thickness(s)`` (and optionally ``modulus_at(s)``, ``poisson``,
 ``depth``, ``chord_length``), so it accepts a ``fem.Seta`` with ``section="rectangle"`` as well
-as the :class:`ArcStrip` defined here. Conventions (``shared/MODEL.md``): seta frame with the tip
+as the :class:`ArcStrip` defined here. Conventions (docs/model.md): seta frame with the tip
 at the origin, x along the surface, y normal to it; ``s = 0`` at the root, ``s = length`` at the
 tip; the chord from tip to root makes the angle ``theta0`` with the surface, so the root is at
 ``L0 (-cos theta0, sin theta0)``.

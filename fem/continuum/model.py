@@ -8,7 +8,7 @@ as ``u = U + (R(phi) - I)(X - X_root)`` with ``U = (U_x, U_y)``; by default ``ph
 its orientation), with ``root="free"`` the rotation ``phi`` is an unknown and no moment acts on the
 root (the heuristic model of thesis Sec. 3.3). The dead load ``(F_t, F_n)`` acts on the root body:
 ``F_t > 0`` pulls it toward the gecko (``-x``), ``F_n > 0`` away from the surface (``+y``)
-(``shared/MODEL.md``). Loads are dimensionless, ``f = F / (sigma_ad w b)``.
+(docs/model.md). Loads are dimensionless, ``f = F / (sigma_ad w b)``.
 
 Units: any consistent set; the defaults are in µm, MPa and µN (so ``k_n`` is in MPa/µm).
 """

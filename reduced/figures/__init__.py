@@ -1,4 +1,4 @@
-"""The thesis figures 3.2, 3.4, 3.6 and 3.7 recomputed with the reduced models (MODEL.md parameters).
+"""The thesis figures 3.2, 3.4, 3.6 and 3.7 recomputed with the reduced models (docs/model.md parameters).
 
 Each module computes its data at import, at a small resolution (``DATA``), and draws it with
 ``plot(data, path)``; ``compute(fine=True)`` gives the publication resolution. ``python -m
