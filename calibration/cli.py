@@ -9,7 +9,11 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
+
+#: a negative number in any notation (argparse only recognises ``-1`` and ``-.5`` forms as values)
+_NEGATIVE = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 
 #: modules that define ``add_parsers(subparsers)``; missing ones are skipped
 _COMMAND_MODULES = ("calibration.commands", "fem.cli", "fem.continuum.cli", "reduced.cli")
@@ -36,9 +40,20 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _attach_negative_values(argv: list[str]) -> list[str]:
+    """``--shear -1e-6`` -> ``--shear=-1e-6``: argparse would take ``-1e-6`` for an option."""
+    out: list[str] = []
+    for tok in argv:
+        if out and _NEGATIVE.match(tok) and out[-1].startswith("--") and "=" not in out[-1]:
+            out[-1] = f"{out[-1]}={tok}"
+        else:
+            out.append(tok)
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = parser.parse_args(_attach_negative_values(sys.argv[1:] if argv is None else list(argv)))
     if not getattr(args, "func", None):
         parser.print_help()
         return 2

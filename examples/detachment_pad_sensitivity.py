@@ -17,7 +17,6 @@ def cases():
 
 
 if __name__ == "__main__":
-    import dataclasses
     import time
 
     import numpy as np

@@ -80,6 +80,13 @@ class Settings:
         Smallest load-factor increment (load control) or arc length relative to the first one.
     grow : float
         Step growth factor after a fast (<= 4 iterations) step.
+    step_iter : int
+        A load-control step that needs more Newton iterations than this is refused and halved: a Newton
+        iteration that wanders that long can settle on another branch.
+    bracket : float
+        A load-control step across which the tangent determinant changes sign is halved until it is at most
+        ``bracket`` times the nominal step (the change then either disappears — the big step had jumped to
+        another branch — or is located to that size and reported as an event).
     """
 
     rtol: float = 1e-10
@@ -88,13 +95,20 @@ class Settings:
     max_iter: int = 30
     min_step: float = 1e-5
     grow: float = 1.5
+    step_iter: int = 12
+    bracket: float = 1e-3
 
     def __post_init__(self):
-        for name in ("rtol", "min_step"):
+        for name in ("rtol", "min_step", "bracket"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name} = {getattr(self, name)!r}: must be > 0")
+        for name in ("atol", "utol"):
+            if not getattr(self, name) >= 0:
+                raise ValueError(f"{name} = {getattr(self, name)!r}: must be >= 0")
         if self.max_iter < 1:
             raise ValueError(f"max_iter = {self.max_iter!r}: must be >= 1")
+        if self.step_iter < 1:
+            raise ValueError(f"step_iter = {self.step_iter!r}: must be >= 1")
         if not self.grow >= 1.0:
             raise ValueError(f"grow = {self.grow!r}: must be >= 1")
 
@@ -344,7 +358,12 @@ def _follow_load(problem: Problem, result: PathResult, lam_end: float, steps: in
                 # Newton landed far from the predicted state: possibly on another branch past a limit point
                 # (a snap that must not be jumped silently); retry with a smaller step
                 raise _Failed("converged far from the predictor")
+            if it > s.step_iter:
+                raise _Failed(f"{it} Newton iterations: the step is too large to trust the branch")
             fac, vn, _ = problem.tangent(Un)
+            if fac.det_sign != result.log[-1].det_sign and abs(dlam) > s.bracket * abs(dmax):
+                # the stability changed across the step: bracket the change (a big step can jump branches)
+                raise _Failed("tangent determinant changed sign across the step")
         except (_Failed, np.linalg.LinAlgError):
             dlam *= 0.5
             if abs(dlam) < min_step * abs(dmax):

@@ -130,9 +130,18 @@ def solve(seta, tension: float = 0.0, shear: float = 0.0, moment: float = 0.0, *
         raise ValueError(f"tip = {tip!r}: must be one of {TIPS}")
     if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 1:
         raise ValueError(f"steps = {steps!r}: must be an integer >= 1")
+    if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) or max_steps < 1:
+        raise ValueError(f"max_steps = {max_steps!r}: must be an integer >= 1")
     for name, v in (("tension", tension), ("shear", shear), ("moment", moment)):
-        if not math.isfinite(float(v)):
-            raise ValueError(f"{name} = {v!r}: must be finite")
+        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)) or not math.isfinite(v):
+            raise ValueError(f"{name} = {v!r}: must be a finite number")
+    # a load on a held degree of freedom would only become a reaction: refuse it rather than drop it
+    if tip == "pinned" and (tension or shear):
+        raise ValueError(f"tension = {tension!r}, shear = {shear!r} with tip = 'pinned': the tip position is "
+                         "held, so a tip force would do nothing; use 0 (the tip force is the reaction)")
+    if tip == "guided" and moment:
+        raise ValueError(f"moment = {moment!r} with tip = 'guided': the tip rotation is held, so a tip moment "
+                         "would do nothing; use 0 (the pad moment is the reaction)")
     model = make_model(seta, order, n_elements)
     root, tipd = root_dofs(model, seta), model.vertex_dofs(seta.length)
     fixed = [root]

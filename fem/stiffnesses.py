@@ -201,7 +201,7 @@ def stiffness_path(seta, case: str, levels, *, order: int = 2, n_elements: int |
     if lv.size == 0 or np.any(lv == 0) or not np.all(np.isfinite(lv)):
         raise ValueError(f"levels = {levels!r}: need finite, nonzero load levels")
     model = make_model(seta, order, n_elements)
-    L, F0, M0, L0 = model.L, model.F0, model.M0, seta.chord_length
+    F0, M0 = model.F0, model.M0
     tip, root = model.vertex_dofs(seta.length), root_dofs(model, seta)
     unit = {"force": (0, F0, 0), "moment": (0, 0, M0), "tension": (F0, 0, 0), "guided": (0, F0, 0)}[case]
     F_ref = tip_load_vector(model, seta, *unit)
@@ -222,7 +222,10 @@ def stiffness_path(seta, case: str, levels, *, order: int = 2, n_elements: int |
         for level in sel:
             lam = level / scale
             if not _follow_load(problem, res, lam, steps):
-                raise ConvergenceError(f"{case} path: load control stopped before level {level:g}", res.lam[-1] * scale)
+                reached = res.lam[-1] * scale
+                unit_name = "N m" if case == "moment" else "N"
+                raise ConvergenceError(f"{case} path: load control stopped at {reached:.6g} {unit_name}, before the "
+                                       f"level {level:g} {unit_name}", reached / level)
             U, dv = res.U[-1], res.dU_dlam[-1]
             rows[level] = _path_row(model, seta, problem, case, lam, U, dv, F_unit, tip, root)
         events += [dict(kind=e.kind, level=e.load_factor * scale) for e in res.events]

@@ -3,7 +3,6 @@ import json
 
 import pytest
 
-from calibration.cache import Cache
 from calibration.pipeline import compute, run
 from calibration.scene import parse_scene_text
 

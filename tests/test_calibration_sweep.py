@@ -9,7 +9,7 @@ import pytest
 import calibration.sweep as sweep_mod
 from calibration.cli import main
 from calibration.scene import load_scene
-from calibration.sweep import modified, run_sweep, sweep_spec
+from calibration.sweep import modified, run_sweep
 from fem import Contact, Seta
 
 from test_calibration_scene import CONTACT, SETA

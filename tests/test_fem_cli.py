@@ -1,6 +1,5 @@
 """``seta stiffness`` and ``seta solve`` through calibration.cli.main (issue 3, item 9)."""
 import json
-import math
 
 import pytest
 
@@ -85,3 +84,17 @@ def test_cli_errors(scene, tmp_path, capsys, args, words):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert words in err, err
+
+
+def test_negative_loads_in_scientific_notation(scene, capsys):
+    """``--shear -1e-7`` is a value, not an option (argparse alone rejects it)."""
+    assert main(["solve", scene, "--shear", "-1e-7", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["loads"]["shear"] == -1e-7 and out["chord_rotation"] < 0
+
+
+def test_loads_on_held_tip_dofs_are_refused(scene, capsys):
+    assert main(["solve", scene, "--tension", "1e-6", "--tip", "pinned"]) == 2
+    assert "tip = 'pinned'" in capsys.readouterr().err
+    assert main(["solve", scene, "--moment", "1e-12", "--tip", "guided"]) == 2
+    assert "tip = 'guided'" in capsys.readouterr().err

@@ -62,12 +62,17 @@ def test_compression_past_buckling_reports_instability():
     seta = Seta(shape="straight", diameter=4.2e-6)
     EI, L = seta.EI(0)[0], seta.length
     P_cr = math.pi**2 * EI / (4 * L**2)
-    sol = solve(seta, tension=-1.5 * P_cr, steps=14, order=3, n_elements=16)  # P_cr inside a step
+    sol = solve(seta, tension=-1.5 * P_cr, steps=14, order=3, n_elements=16)
     bif = [e for e in sol.events if e.kind == "bifurcation"]
     assert len(bif) == 1
     lo, hi = bif[0].between
-    # Engesser's shear correction and the axial shortening move P_cr by ~1e-3, well inside one step
-    assert lo * 1.5 < 1.0 < hi * 1.5
+    # the crossing is bracketed to ~1e-3 of the nominal step (Settings.bracket), around Engesser's
+    # shear-corrected load P_E = P_cr / (1 + P_cr / kGA) (Timoshenko & Gere, Theory of Elastic Stability,
+    # Sec. 2.17); the axial shortening moves it by O(P_cr / EA)
+    assert hi - lo <= 2e-3 / 14
+    P_E = P_cr / (1 + P_cr / seta.GA(0)[0])
+    mid = 0.5 * (lo + hi) * 1.5 * P_cr
+    assert abs(mid / P_E - 1) < 2 * P_cr / seta.EA(0)[0]
     assert sol.log[-1].det_sign != sol.log[0].det_sign  # the returned (straight) state is unstable
 
 
@@ -147,3 +152,18 @@ def test_slender_thick_graded_large_deflection_match_shooting(diameter, length, 
     np.testing.assert_allclose(sol.tip_displacement, ref.tip_displacement, rtol=0, atol=1e-7 * length)
     assert sol.tip_rotation == pytest.approx(-ref.tip_rotation, rel=1e-7)
     assert sum(r.iterations for r in sol.log) <= 12  # one load step, Newton with the consistent tangent
+
+
+def test_compressed_curved_seta_gives_the_same_branch_whatever_the_step_count():
+    """A large compressive step once let Newton settle on an unstable branch (chord stretching under
+    compression, det < 0) depending on ``steps``; load steps that cross a determinant sign change or need
+    many iterations are now halved, so every step count follows the branch from zero."""
+    seta = Seta()
+    EI, L = seta.EI(0)[0], seta.length
+    rots = []
+    for steps in (1, 2, 3, 10):
+        sol = solve(seta, tension=-3 * EI / L**2, steps=steps)
+        assert all(r.det_sign == 1 for r in sol.log)
+        assert sol.chord_strain < 0  # compression shortens the chord
+        rots.append(sol.chord_rotation)
+    np.testing.assert_allclose(rots, rots[-1], rtol=1e-8)
