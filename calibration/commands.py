@@ -5,10 +5,11 @@ prints it and exits with 2). This module is the only calibration module that pri
 """
 from __future__ import annotations
 
-import json
 import math
 import sys
 import time
+
+from reduced._io import json_text
 
 
 def add_parsers(sub) -> None:
@@ -128,7 +129,7 @@ def run_calibrate(args) -> int:
     scene = _scene(args.scene)
     d = calibrate_dict(scene, fit=not args.no_fit, cache=Cache(args.cache))
     if args.json:
-        print(json.dumps(d, indent=2))
+        print(json_text(d))
         return 0
     r = d["reduced"]
     print(f"seta calibrate: {scene.source}")
@@ -169,11 +170,10 @@ def run_design(args) -> int:
 
         from reduced._io import write_text
 
-        from .report import json_text
 
         d["file"] = write_text(os.path.join(args.out, "design.json"), json_text(d))
     if args.json:
-        print(json.dumps(d, indent=2))
+        print(json_text(d))
         return 0
     print(f"seta design: {scene.source}  ({'feasible' if res.feasible else 'NOT feasible'}, {res.evaluations} "
           f"FE evaluations)")

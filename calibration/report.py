@@ -7,13 +7,12 @@ from __future__ import annotations
 
 import base64
 import dataclasses
-import json
 import math
 import os
 
 import numpy as np
 
-from reduced._io import write_bytes, write_text
+from reduced._io import json_text, write_bytes, write_text
 
 #: how each reduced model is drawn: (colour, label, line style)
 _STYLE = {
@@ -22,20 +21,6 @@ _STYLE = {
     "spring_nl": ("tab:purple", "calibrated nonlinear spring (Eq. 5 fit)", ":"),
     "thesis": ("tab:red", "thesis parameters (Fig. 3.6a)", "-."),
 }
-
-
-def json_text(obj, indent: int | None = 2) -> str:
-    """Strict JSON (RFC 8259) of ``obj``: NaN and infinities become ``null``."""
-    def clean(v):
-        if isinstance(v, float):
-            return v if math.isfinite(v) else None
-        if isinstance(v, dict):
-            return {k: clean(x) for k, x in v.items()}
-        if isinstance(v, (list, tuple)):
-            return [clean(x) for x in v]
-        return v
-
-    return json.dumps(clean(obj), indent=indent, allow_nan=False)
 
 
 def stiffness_dict(stiff, contact) -> dict:

@@ -5,8 +5,9 @@ Registered by ``calibration/cli.py`` through :func:`add_parsers`.  Bad input rai
 """
 from __future__ import annotations
 
-import json
 import math
+
+from reduced._io import json_text
 
 
 def add_parsers(sub) -> None:
@@ -16,7 +17,8 @@ def add_parsers(sub) -> None:
                                    "of the root-clamped seta of SCENE.toml, and their dimensionless values.")
     p.add_argument("scene", metavar="SCENE.toml")
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--order", type=int, default=2, help="element order (default 2)")
+    p.add_argument("--order", type=int, default=3,
+                   help="element order (default 3: P2's round-off grows with refinement on slender setae)")
     p.add_argument("--elements", type=int, default=None, help="number of elements (default: per order)")
     p.set_defaults(func=run_stiffness)
 
@@ -55,7 +57,7 @@ def run_stiffness(args) -> int:
     d = k.as_dict(contact)
     d["seconds"] = time.perf_counter() - t0  # the computation (model set-up and solves), imports excluded
     if args.json:
-        print(json.dumps(d, indent=2))
+        print(json_text(d))
         return 0
     dl = d["dimensionless"]
     print(f"seta stiffness: {args.scene}  (P{k.order}, {k.n_elements} elements, {d['seconds'] * 1e3:.1f} ms)")
@@ -88,7 +90,7 @@ def run_solve(args) -> int:
     if args.png:
         d["png"] = sol.plot(args.png)
     if args.json:
-        print(json.dumps(d, indent=2))
+        print(json_text(d))
         return 0
     print(f"seta solve: {args.scene}  T = {args.tension:g} N, P = {args.shear:g} N, M = {args.moment:g} N m, "
           f"tip {args.tip}")

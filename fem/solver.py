@@ -95,6 +95,10 @@ class Solution:
         return plot_states(self.states, path, steps=steps)
 
 
+#: chord length / L0 below which the chord direction is not defined
+CHORD_VANISHES = 1e-6
+
+
 def solve(seta, tension: float = 0.0, shear: float = 0.0, moment: float = 0.0, *, steps: int = 10,
           tip: str = "free", tip_displacement=None, order: int = 2, n_elements: int | None = None,
           method: str = "auto", settings: Settings = Settings(), max_steps: int = 2000) -> Solution:
@@ -163,21 +167,32 @@ def solve(seta, tension: float = 0.0, shear: float = 0.0, moment: float = 0.0, *
     problem = Problem(model, np.concatenate(fixed), F, g, settings=settings)
     path = follow(problem, 1.0, steps=steps, method=method, max_steps=max_steps)
     states = tuple(_state(model, seta, U, lam) for U, lam in zip(path.U, path.lam))
-    # chord rotation unwrapped along the path
-    th = np.array([tip_kinematics(model, seta, U)["chord_angle"] for U in path.U])
+    # chord rotation unwrapped along the path; undefined once the chord has (nearly) vanished
+    kins = [tip_kinematics(model, seta, U) for U in path.U]
+    th = np.array([k["chord_angle"] for k in kins])
+    chord = np.array([k["chord_length"] for k in kins]) / seta.chord_length
     dth = np.unwrap(th) - seta.chord_angle
-    kin = tip_kinematics(model, seta, path.U[-1])
+    kin = kins[-1]
     reactions = _reactions(model, problem, path.U[-1], root, tipd, tip, tip_displacement is not None)
+    notes = list(path.notes)
+    rotation = float(dth[-1])
+    if chord[-1] < CHORD_VANISHES:
+        notes.append(f"the chord has shrunk to {chord[-1]:.2e} L0 (the tip is back at the root): its direction, "
+                     "and so chord_rotation, is undefined (NaN)")
+        rotation = math.nan
+    elif np.any(chord < CHORD_VANISHES):
+        notes.append("the chord vanished along the path (the tip passed through the root): chord_rotation is "
+                     "continued across that point by unwrapping, which is a convention, not a measurement")
     return Solution(
         chord_strain=kin["chord_length"] / seta.chord_length - 1.0,
-        chord_rotation=float(dth[-1]),
+        chord_rotation=rotation,
         tip_rotation=kin["tip_rotation"],
         tip_displacement=kin["tip_displacement"],
         reactions=reactions,
         states=states,
         log=tuple(path.log),
         events=tuple(path.events),
-        notes=tuple(path.notes),
+        notes=tuple(notes),
         loads={"tension": float(tension), "shear": float(shear), "moment": float(moment), "tip": tip},
         seta=seta,
     )

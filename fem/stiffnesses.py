@@ -96,16 +96,17 @@ def compliance_to_stiffness(C: np.ndarray, L0: float) -> dict:
     return dict(K_t=1.0 / C[0, 0], K_f=K_f, K_m=K_m, beta_f=beta_f, beta_m=beta_m, K_c=K_c, K_g=K_g, eta=K_c / K_g)
 
 
-def stiffness(seta, *, order: int = 2, n_elements: int | None = None) -> Stiffness:
+def stiffness(seta, *, order: int = 3, n_elements: int | None = None) -> Stiffness:
     """Linear stiffnesses of the root-clamped seta (see :class:`Stiffness`).
 
     Parameters
     ----------
     seta : Seta or BeamSpec
     order : int
-        Element order, 1..8.
+        Element order, 1..8. The default P3 (24 elements) reaches about 1e-8 relative even at L/d = 1000;
+        P2's round-off grows with refinement on slender setae (1.9e-5 at 128 elements, L/d = 1000).
     n_elements : int or None
-        ``None``: :data:`fem.tipload.DEFAULT_ELEMENTS` (about 1e-8 relative).
+        ``None``: :data:`fem.tipload.DEFAULT_ELEMENTS`.
     """
     import skfem  # noqa: F401 - imported before the clock starts: ``seconds`` excludes imports
 

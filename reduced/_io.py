@@ -25,3 +25,26 @@ def write_bytes(path: str, data: bytes) -> str:
             os.remove(tmp)
         raise
     return path
+
+
+def json_text(obj, indent: int | None = 2) -> str:
+    """Strict JSON (RFC 8259) of ``obj``: NaN and infinities become ``null``, numpy scalars plain numbers."""
+    import json
+    import math
+
+    import numpy as np
+
+    def clean(v):
+        if isinstance(v, (np.floating, np.integer)):
+            v = v.item()
+        if isinstance(v, np.ndarray):
+            v = v.tolist()
+        if isinstance(v, float):
+            return v if math.isfinite(v) else None
+        if isinstance(v, dict):
+            return {k: clean(x) for k, x in v.items()}
+        if isinstance(v, (list, tuple)):
+            return [clean(x) for x in v]
+        return v
+
+    return json.dumps(clean(obj), indent=indent, allow_nan=False)

@@ -2,10 +2,11 @@
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
 
 import numpy as np
+
+from ._io import json_text
 
 
 def model_parameters(model) -> dict:
@@ -39,4 +40,4 @@ def region_json(region, with_robustness: bool = True) -> str:
         doc["robustness_center"] = list(region.robustness_center)
     if region.intervals:
         doc["intervals"] = [[list(iv) for iv in level] for level in region.intervals]
-    return json.dumps(doc, indent=1)
+    return json_text(doc, indent=1)

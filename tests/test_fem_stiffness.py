@@ -220,3 +220,15 @@ def test_uniform_arc_against_closed_form_castigliano(deg):
     for name in FIVE + ("beta_f", "beta_m"):
         assert getattr(k, name) == pytest.approx(ref[name], rel=1e-8), name
     np.testing.assert_allclose(k.compliance, C, rtol=1e-8)
+
+
+def test_default_settings_hold_1e7_on_a_very_slender_seta():
+    """L/d = 1000 at the default order and mesh, against the unit-load integrals (fem.reference)."""
+    from fem.reference import unit_load_compliance
+    from fem.stiffnesses import compliance_to_stiffness
+
+    s = Seta(shape="straight", length=110e-6, diameter=110e-9, modulus=1.6e9, chord_angle=math.radians(30))
+    ref = compliance_to_stiffness(unit_load_compliance(s), s.chord_length)
+    k = stiffness(s)
+    for name in ("K_f", "K_m", "K_c", "K_g", "K_t"):
+        assert getattr(k, name) == pytest.approx(ref[name], rel=1e-7), name

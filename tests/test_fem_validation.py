@@ -95,3 +95,15 @@ def test_default_seta_stiffness_example():
 
     assert ex.err < 1e-6  # P3, 12 elements against the unit-load integrals
     assert ex.result.eta == pytest.approx(1.0 / (ex.result.beta_m - 1.0), rel=1e-9)
+
+
+def test_full_circle_leaves_the_chord_rotation_undefined():
+    """At M L/EI = 2 pi the tip is back at the root: the chord has no direction, so no chord rotation."""
+    from fem import Seta, solve
+
+    seta = Seta(shape="straight", diameter=4.2e-6)
+    EI, L = seta.EI(0)[0], seta.length
+    sol = solve(seta, moment=2 * math.pi * EI / L, steps=8, order=3, n_elements=16)
+    assert sol.chord_strain == pytest.approx(-1.0, abs=1e-8)
+    assert math.isnan(sol.chord_rotation)
+    assert any("undefined" in n for n in sol.notes)

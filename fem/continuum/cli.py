@@ -7,7 +7,7 @@ This module is the only place in ``fem.continuum`` that prints.
 """
 from __future__ import annotations
 
-import json
+from reduced._io import json_text
 
 
 def add_parsers(sub) -> None:
@@ -61,7 +61,7 @@ def run_detachment(args) -> int:
     out = {"f_t": region.f_t.tolist(), "f_n": region.f_n.tolist(), "status": list(region.statuses),
            "failed": [r.message for r in region.rays if r.status == "failed"]}
     if args.json:
-        print(json.dumps(out))
+        print(json_text(out, indent=None))
     else:
         print(f"{'f_t':>12} {'f_n':>12}  status")
         for ft, fn, st in zip(out["f_t"], out["f_n"], out["status"]):
