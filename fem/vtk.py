@@ -58,6 +58,8 @@ def write_series(states, seta, directory, name: str = "seta") -> str:
     The ``.pvd`` timestep is the step index (load factors can repeat on a folding path); the load factor is
     a constant point-data array ``load_factor`` in each ``.vtu``.
     """
+    import re
+
     import meshio
 
     os.makedirs(directory, exist_ok=True)
@@ -81,6 +83,12 @@ def write_series(states, seta, directory, name: str = "seta") -> str:
             fh.write(xml)
 
     _atomic_write(pvd, write_pvd)
+    # files of an earlier, longer series would otherwise sit beside a .pvd that no longer lists them
+    stale = re.compile(rf"^{re.escape(name)}_(\d+)\.vtu$")
+    for fname in os.listdir(directory):
+        m = stale.match(fname)
+        if m and int(m.group(1)) >= len(states):
+            os.remove(os.path.join(directory, fname))
     return pvd
 
 
@@ -89,12 +97,16 @@ def plot_states(states, path, *, steps=None) -> str:
 
     Returns the path written.  ``steps``: indices of the states to draw (default: all, at most 12).
     """
+    folder = os.path.dirname(os.path.abspath(str(path)))
+    if not os.path.isdir(folder):
+        raise ValueError(f"png = {str(path)!r}: the folder {folder!r} does not exist")
     idx = list(range(len(states))) if steps is None else list(steps)
     if len(idx) > 12:
         idx = list(np.unique(np.linspace(0, len(states) - 1, 12).round().astype(int)))
     try:
         _plot_pyvista([states[i] for i in idx], path)
-    except Exception:  # no OpenGL context: fall back to matplotlib (said so in docs/fem.md)
+    except (ImportError, RuntimeError, AttributeError, ValueError):
+        # no usable OpenGL context for VTK here: fall back to matplotlib (said so in docs/fem.md)
         _plot_matplotlib([states[i] for i in idx], path)
     return str(path)
 

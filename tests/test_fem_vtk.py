@@ -62,3 +62,27 @@ def test_png_of_deformed_shapes(solution, tmp_path):
     with open(path, "rb") as fh:
         assert fh.read(8) == b"\x89PNG\r\n\x1a\n"
     assert os.path.getsize(path) > 5000
+
+
+def test_a_shorter_series_removes_the_stale_steps(tmp_path):
+    from fem import Seta, solve
+
+    seta = Seta()
+    long = solve(seta, shear=1e-6, steps=6, method="load")
+    short = solve(seta, shear=1e-6, steps=1, method="load")
+    long.write_vtk(tmp_path)
+    n_long = len(list(tmp_path.glob("seta_*.vtu")))
+    short.write_vtk(tmp_path)
+    left = sorted(p.name for p in tmp_path.glob("seta_*.vtu"))
+    assert n_long == len(long.states) > len(short.states) == len(left)
+    assert all(name in (tmp_path / "seta.pvd").read_text() for name in left)
+
+
+def test_png_into_a_missing_folder_is_a_clear_error(tmp_path):
+    import pytest
+
+    from fem import Seta, solve
+
+    sol = solve(Seta(), shear=1e-7, steps=1)
+    with pytest.raises(ValueError, match="does not exist"):
+        sol.plot(str(tmp_path / "nowhere" / "x.png"))
