@@ -147,7 +147,7 @@ def solve(seta, tension: float = 0.0, shear: float = 0.0, moment: float = 0.0, *
         raise ValueError(f"moment = {moment!r} with tip = 'guided': the tip rotation is held, so a tip moment "
                          "would do nothing; use 0 (the pad moment is the reaction)")
     model = make_model(seta, order, n_elements)
-    root, tipd = root_dofs(model, seta), model.vertex_dofs(seta.length)
+    root, tipd = root_dofs(model), model.vertex_dofs(seta.length)
     fixed = [root]
     g = np.zeros(model.n)
     if tip == "guided":

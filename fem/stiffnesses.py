@@ -117,7 +117,7 @@ def stiffness(seta, *, order: int = 3, n_elements: int | None = None) -> Stiffne
     e_c, e_p = chord_frame(seta)
     _, ab = model._assemble(np.zeros(model.n))
     tip = model.vertex_dofs(seta.length)
-    cons = Constraints(model, root_dofs(model, seta))
+    cons = Constraints(model, root_dofs(model))
     fac = cons.factorise(ab)
     rhs = np.column_stack([tip_load_vector(model, seta, *x) for x in ((F0, 0, 0), (0, F0, 0), (0, 0, M0))])
     X = fac.solve(rhs)  # unit internal loads
@@ -129,11 +129,11 @@ def stiffness(seta, *, order: int = 3, n_elements: int | None = None) -> Stiffne
     Cs = 0.5 * (C + C.T)
     vals = compliance_to_stiffness(Cs, L0)
     # guided tip (pad parallel to the surface): tip rotation held, force P perpendicular to the chord
-    cons_g = Constraints(model, np.concatenate([root_dofs(model, seta), tip[2:]]))
+    cons_g = Constraints(model, np.concatenate([root_dofs(model), tip[2:]]))
     Ug = cons_g.factorise(ab).solve(tip_load_vector(model, seta, 0.0, F0, 0.0))
     dtheta = float(e_p @ (Ug[tip[:2]] * L)) / L0
     M_c = band_row_dot(model, ab, int(tip[2]), Ug) * M0  # CCW reaction of the pad on the tip
-    M_g = band_row_dot(model, ab, int(root_dofs(model, seta)[2]), Ug) * M0  # CCW reaction at the root
+    M_g = band_row_dot(model, ab, int(root_dofs(model)[2]), Ug) * M0  # CCW reaction at the root
     couplings = {
         "tension_force": Cs[0, 1] / (diag[0] * diag[1]),
         "tension_moment": Cs[0, 2] / (diag[0] * diag[2]),
@@ -203,7 +203,7 @@ def stiffness_path(seta, case: str, levels, *, order: int = 2, n_elements: int |
         raise ValueError(f"levels = {levels!r}: need finite, nonzero load levels")
     model = make_model(seta, order, n_elements)
     F0, M0 = model.F0, model.M0
-    tip, root = model.vertex_dofs(seta.length), root_dofs(model, seta)
+    tip, root = model.vertex_dofs(seta.length), root_dofs(model)
     unit = {"force": (0, F0, 0), "moment": (0, 0, M0), "tension": (F0, 0, 0), "guided": (0, F0, 0)}[case]
     F_ref = tip_load_vector(model, seta, *unit)
     fixed = np.concatenate([root, tip[2:]]) if case == "guided" else root

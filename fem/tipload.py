@@ -37,7 +37,8 @@ def tip_load_vector(model: BeamModel, seta, tension: float, shear: float, moment
     return f
 
 
-def root_dofs(model: BeamModel, seta) -> np.ndarray:
+def root_dofs(model: BeamModel) -> np.ndarray:
+    """The three dofs (u, v, phi) of the root vertex, s = 0."""
     return model.vertex_dofs(0.0)
 
 
@@ -62,7 +63,3 @@ def band_row_dot(model: BeamModel, ab: np.ndarray, i: int, x: np.ndarray) -> flo
     j = np.arange(max(0, i - kl), min(n, i + ku + 1))
     return float(ab[kl + ku + i - j, j] @ x[j])
 
-
-def wrap_angle(a: float) -> float:
-    """Angle in (-pi, pi]."""
-    return math.atan2(math.sin(a), math.cos(a))
