@@ -7,7 +7,6 @@ The model's rotation ``phi`` is counter-clockwise, so the seta-sense tip rotatio
 """
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
