@@ -78,8 +78,9 @@ def test_auto_switches_to_arc_length_at_a_limit_point():
     assert res.events[0].load_factor * model.F0 == pytest.approx(8.97, rel=1e-2)
     crown = model.vertex_dofs(0.5 * model.L)[1]
     w = [-U[crown] * model.L for U in res.U]
-    # far through: the crown sits 2.07 R down (the same with 20 and 40 elements); the last correction at exactly
-    # the target load must not fall back onto the 1.30 R equilibrium that the path passed earlier
+    # far through: the crown sits 2.07 R down — a regression value of this code (20 and 40 elements agree; no
+    # published value at P R^2/EI = 9.6) whose point is the branch: the last correction at exactly the target
+    # load must not fall back onto the 1.30 R equilibrium that the path passed earlier
     assert w[-1] == pytest.approx(2.065, abs=0.01)
     assert res.log[-1].det_sign == res.log[0].det_sign  # ... to a state with the unloaded state's stability
     # and load control alone refuses to jump the snap: it raises with the load level it reached
