@@ -22,7 +22,7 @@ class LoadPath:
     ----------
     f_t, f_n : (m,) loads at the samples; the path starts at zero load
     t : (m,) path parameter: vertex ``i`` of the polyline is at ``t = i``
-    dtheta, eps, m_c, energy, u_t, u_n, stuck : (m,) the state at each sample (see ``Equilibrium``)
+    dtheta, eps, m_c, energy, u_t, u_n, stuck, stable : (m,) the state at each sample (see ``Equilibrium``)
     work : (m,) work ``int f_t du_t + f_n du_n`` done by the loads from zero up to each sample (trapezoidal)
     detach_t : path parameter where the pad first lets go (``f_n + 6 lam |m_c| = 1``, located by bisection
         to 1e-10 in ``t``); NaN if it stays stuck
@@ -40,6 +40,7 @@ class LoadPath:
     u_t: np.ndarray
     u_n: np.ndarray
     stuck: np.ndarray
+    stable: np.ndarray
     work: np.ndarray
     detach_t: float
     detach_load: tuple
@@ -78,28 +79,34 @@ def follow(model, points, n: int = 200) -> LoadPath:
     verts = _vertices(points)
     t = np.concatenate([np.linspace(i, i + 1, n + 1)[:-1] for i in range(len(verts) - 1)] + [[len(verts) - 1.0]])
     loads = _at(verts, t)
-    rigid = math.isinf(model.stiffness)
     x = np.zeros(t.size)
     snaps = []
     for k in range(1, t.size):
-        if rigid:
-            break
-        x[k] = _step(model, x[k - 1], loads[k - 1], loads[k])
+        x[k] = _step(model, x[k - 1], loads[k])
         if not math.isfinite(x[k]):
             raise ValueError(
                 f"the load path leaves the admissible chord angles (0, pi) near t = {t[k]:.6g}, "
                 f"(f_t, f_n) = ({loads[k, 0]:.6g}, {loads[k, 1]:.6g}): the seta would lie flat or fold over"
             )
-        if _is_snap(model, x[k - 1], x[k], loads[k - 1], loads[k]):
+        if _is_snap(model, x[k - 1], x[k], loads[k]):
             snaps.append((float(t[k]), float(x[k - 1]), float(x[k])))
-    state = model._state(loads[:, 0], loads[:, 1], x, np.ones_like(x), np.zeros(x.size, bool),
-                         *(np.full(x.size, np.nan),) * 3) if not rigid else model.equilibrium(loads[:, 0], loads[:, 1])
+    state = _states(model, loads, x)
     du_t, du_n = np.diff(state.u_t), np.diff(state.u_n)
     fm = 0.5 * (loads[1:] + loads[:-1])
     work = np.concatenate([[0.0], np.cumsum(fm[:, 0] * du_t + fm[:, 1] * du_n)])
-    detach_t, detach_load = _detachment(model, verts, t, loads, x, state.stuck)
+    detach_t, detach_load = _detachment(model, verts, t, x, state.stuck)
     return LoadPath(loads[:, 0], loads[:, 1], t, state.dtheta, state.eps, state.m_c, state.energy, state.u_t,
-                    state.u_n, state.stuck, work, detach_t, detach_load, tuple(snaps))
+                    state.u_n, state.stuck, state.stable, work, detach_t, detach_load, tuple(snaps))
+
+
+def _states(model, loads, x):
+    """The continued states at ``loads`` ``(m, 2)`` with chord rotations ``x`` (their real tangent decides
+    ``stable``)."""
+    if math.isinf(model.stiffness):
+        return model.equilibrium(loads[:, 0], loads[:, 1])
+    _, tangent = residual(x, loads[:, 0], loads[:, 1], model.theta0, model._k_t, model._spring)
+    nan = np.full(x.size, np.nan)
+    return model._state(loads[:, 0], loads[:, 1], x, tangent, np.zeros(x.size, bool), nan, nan, nan)
 
 
 def _at(verts, t):
@@ -109,11 +116,14 @@ def _at(verts, t):
     return (1 - w) * verts[i] + w * verts[i + 1]
 
 
-def _step(model, x_prev, load_prev, load):
+def _step(model, x_prev, load):
+    """The state after moving the load to ``load`` from an equilibrium at rotation ``x_prev``."""
+    if math.isinf(model.stiffness):
+        return 0.0
     return first_root_from(model._spring, model.theta0, load[0], load[1], model._k_t, x_prev)
 
 
-def _is_snap(model, x0, x1, l0, l1):
+def _is_snap(model, x0, x1, l1):
     """A jump the tangent does not predict: the previous branch ended between the two samples."""
     if abs(x1 - x0) < _SNAP_JUMP:
         return False
@@ -123,7 +133,7 @@ def _is_snap(model, x0, x1, l0, l1):
     return abs((x1 - x0) - predicted) > 0.5 * abs(x1 - x0)
 
 
-def _detachment(model, verts, t, loads, x, stuck):
+def _detachment(model, verts, t, x, stuck):
     """First loss of contact along the path, refined by bisection in ``t`` on the continued state."""
     lost = np.flatnonzero(~stuck)
     if lost.size == 0:
@@ -133,13 +143,11 @@ def _detachment(model, verts, t, loads, x, stuck):
         return 0.0, (0.0, 0.0)
     a, b = t[k - 1], t[k]
     xa = x[k - 1]
-    rigid = math.isinf(model.stiffness)
     for _ in range(60):
         m = 0.5 * (a + b)
         load = _at(verts, np.array([m]))[0]
-        xm = 0.0 if rigid else _step(model, xa, None, load)
-        e = model._state(np.array([load[0]]), np.array([load[1]]), np.array([xm]), np.ones(1), np.zeros(1, bool),
-                         *(np.full(1, np.nan),) * 3) if not rigid else model.equilibrium(load[0], load[1])
+        xm = _step(model, xa, load)
+        e = _states(model, load[None, :], np.array([xm]))
         if bool(np.asarray(e.stuck).ravel()[0]):
             a, xa = m, xm
         else:

@@ -76,3 +76,14 @@ def test_nonlinear_spring_snaps_on_a_path_and_dissipates():
     k = int(np.searchsorted(p.t, t_snap))
     np.testing.assert_allclose(p.work[: k - 1], p.energy[: k - 1], atol=1e-7)
     assert p.work[-1] > p.energy[-1] + 1e-4
+
+
+def test_path_states_report_their_stability():
+    """A compressive path on a soft seta: the continued state's real tangent decides ``stable``."""
+    model = GeckoSeta(TH0, 10, 0.0375, eta=0.1, k_t=5)
+    p = model.load_path([[0.5, 0.5]], n=50)
+    assert np.all(p.stable)
+    from reduced.branch import residual
+
+    _, dr = residual(p.dtheta, p.f_t, p.f_n, TH0, 5.0, model._spring)
+    np.testing.assert_array_equal(p.stable, dr > 0)
