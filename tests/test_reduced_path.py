@@ -79,7 +79,7 @@ def test_nonlinear_spring_snaps_on_a_path_and_dissipates():
 
 
 def test_path_states_report_their_stability():
-    """A compressive path on a soft seta: the continued state's real tangent decides ``stable``."""
+    """The continued states carry the sign of their real tangent dR/d dtheta as ``stable``."""
     model = GeckoSeta(TH0, 10, 0.0375, eta=0.1, k_t=5)
     p = model.load_path([[0.5, 0.5]], n=50)
     assert np.all(p.stable)
