@@ -146,7 +146,7 @@ def region_closed(region) -> bool:
     e.g. when ``1/(6 lam k_c)``, the rotation at the ``f_n = 0`` boundary, exceeds ``theta0``): the region is open
     there, its sampled area is a lower bound and its robustness is not meaningful."""
     pos = (region.f_n >= 0) & (region.f_n < 1)
-    return bool(np.all(np.isfinite(region.f_t_min[pos]) & np.isfinite(region.f_t_max[pos])))
+    return region.closed and bool(np.all(np.isfinite(region.f_t_min[pos]) & np.isfinite(region.f_t_max[pos])))
 
 
 def evaluate_point(seta, contact, order: int, elements, region_n: int, f_n_min: float) -> dict:
@@ -337,11 +337,12 @@ def sweep_figure(spec: SweepSpec, maps: dict, path: str, title: str = "") -> str
     x = np.asarray(spec.values[0])
     for ax, m in zip(axes, shown):
         if len(spec.names) == 1:
-            ax.plot(x, maps[m], "o-")
+            ax.plot(x, np.ma.masked_invalid(maps[m]), "o-")
             ax.set_xlabel(unit(spec.names[0]))
         else:
             y = np.asarray(spec.values[1])
-            mesh = ax.pcolormesh(y, x, maps[m], shading="nearest", cmap="viridis")
+            # open regions (area inf, robustness NaN) and failed points are left blank
+            mesh = ax.pcolormesh(y, x, np.ma.masked_invalid(maps[m]), shading="nearest", cmap="viridis")
             fig.colorbar(mesh, ax=ax)
             ax.set_xlabel(unit(spec.names[1]))
             ax.set_ylabel(unit(spec.names[0]))

@@ -62,9 +62,13 @@ class SetaModel:
         if math.isfinite(self._k_t):
             energy = energy + 0.5 * self._k_t * eps * eps
         u_t, u_n = root_displacement(theta, eps, self.theta0)
-        admissible = np.isfinite(dtheta)
+        # an equilibrium needs a chord angle in (0, pi) (the solver's range) and a chord of positive length
+        with np.errstate(invalid="ignore"):
+            admissible = np.isfinite(dtheta) & (1.0 + eps > 0)
         stuck = admissible & is_stuck(fn, np.nan_to_num(m_c, nan=np.inf), self.lam)
-        return Equilibrium(ft, fn, dtheta, np.where(admissible, eps, np.nan), m_c, m_g, energy, u_t, u_n,
+        keep = np.where(admissible, 1.0, np.nan)  # NaN out the fields of inadmissible states
+        return Equilibrium(ft, fn, dtheta * keep, eps * keep, m_c * keep, m_g * keep, energy * keep, u_t * keep,
+                           u_n * keep,
                            stuck, admissible & (tangent > 0), admissible, snapped, snap_load,
                            snap_from, snap_to)
 

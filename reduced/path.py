@@ -9,6 +9,7 @@ import numpy as np
 
 from . import _validate
 from .branch import first_root_from, residual
+from .errors import NoEquilibriumError
 
 #: a rotation jump between path samples larger than this (rad), not explained by the tangent, is a snap
 _SNAP_JUMP = 0.02
@@ -74,6 +75,14 @@ def follow(model, points, n: int = 200) -> LoadPath:
 
     The state is continued from sample to sample (the first equilibrium met from the previous state),
     so a nonlinear spring follows its branch through the path and a fold shows up as a snap in ``snaps``.
+
+    Raises
+    ------
+    ValueError
+        Bad ``points`` or ``n``.
+    reduced.errors.NoEquilibriumError
+        The path leaves the admissible states (chord angle in ``(0, pi)``, chord strain above -1); the message
+        says where.
     """
     n = _validate.count("n", n, 1)
     verts = _vertices(points)
@@ -84,13 +93,19 @@ def follow(model, points, n: int = 200) -> LoadPath:
     for k in range(1, t.size):
         x[k] = _step(model, x[k - 1], loads[k])
         if not math.isfinite(x[k]):
-            raise ValueError(
+            raise NoEquilibriumError(
                 f"the load path leaves the admissible chord angles (0, pi) near t = {t[k]:.6g}, "
                 f"(f_t, f_n) = ({loads[k, 0]:.6g}, {loads[k, 1]:.6g}): the seta would lie flat or fold over"
             )
         if _is_snap(model, x[k - 1], x[k], loads[k]):
             snaps.append((float(t[k]), float(x[k - 1]), float(x[k])))
     state = _states(model, loads, x)
+    bad = np.flatnonzero(~state.admissible)
+    if bad.size:
+        k = int(bad[0])
+        raise NoEquilibriumError(
+            f"the chord strain reaches -1 near t = {t[k]:.6g}, (f_t, f_n) = ({loads[k, 0]:.6g}, {loads[k, 1]:.6g}): "
+            f"the compressive load exceeds the tensile stiffness k_t = {model._k_t:g}")
     du_t, du_n = np.diff(state.u_t), np.diff(state.u_n)
     fm = 0.5 * (loads[1:] + loads[:-1])
     work = np.concatenate([[0.0], np.cumsum(fm[:, 0] * du_t + fm[:, 1] * du_n)])

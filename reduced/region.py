@@ -27,7 +27,7 @@ import numpy as np
 
 from . import _validate
 from .branch import certified, radial_branch, residual
-from .mechanics import moment_limit
+from .mechanics import axial_load, moment_limit
 from .springs import CubicSpring
 
 _LINEAR_METHOD = ("closed form: m_c = +-(1 - f_n)/(6 lam) gives dtheta explicitly, f_t from the {kind} "
@@ -43,9 +43,12 @@ class AdhesionRegion:
     Attributes
     ----------
     f_n : (n,) normal loads; ``f_n = 0`` is always a sample when ``f_n_min < 0``
-    f_t_min, f_t_max : (n,) the interval of stuck tangential loads at each ``f_n`` (NaN where no load sticks);
-        for a region with holes, the envelope of the intervals in ``intervals``
+    f_t_min, f_t_max : (n,) the interval of stuck tangential loads at each ``f_n`` (NaN where that side has no
+        boundary); for a region with holes, the envelope of the intervals in ``intervals``
     dtheta_min, dtheta_max : (n,) chord rotation at those boundary points, rad
+    open_min, open_max : (n,) True where that side has no boundary because the pad never reaches its moment
+        limit: the seta lies flat (``f_t -> +inf``, ``open_max``) or stands over (``f_t -> -inf``, ``open_min``)
+        first, and every load beyond stays stuck — the region is unbounded there
     intervals : per ``f_n``, the tuple of stuck ``(f_t_lo, f_t_hi)`` intervals
     method : how the boundary was obtained
     model : the seta model
@@ -59,10 +62,25 @@ class AdhesionRegion:
     method: str
     model: object = field(repr=False)
     intervals: tuple = field(default=(), repr=False)
+    open_min: np.ndarray | None = field(default=None, repr=False)
+    open_max: np.ndarray | None = field(default=None, repr=False)
+
+    def __post_init__(self):
+        for name in ("open_min", "open_max"):
+            if getattr(self, name) is None:
+                object.__setattr__(self, name, np.zeros(self.f_n.shape, dtype=bool))
+
+    @property
+    def closed(self) -> bool:
+        """True if no side is open at any sampled ``f_n < 1`` (see ``open_min``, ``open_max``)."""
+        return not bool(np.any((self.open_min | self.open_max)[self.f_n < 1]))
 
     @cached_property
     def area(self) -> float:
-        """Area of the sampled region (trapezoidal rule in ``f_n``; NaN widths count as 0)."""
+        """Area of the sampled region (trapezoidal rule in ``f_n``; rows with no stuck load count 0);
+        ``inf`` for an open region."""
+        if not self.closed:
+            return math.inf
         if self.intervals:
             width = np.array([sum(hi - lo for lo, hi in iv) for iv in self.intervals])
         else:
@@ -73,13 +91,19 @@ class AdhesionRegion:
     def _robust(self):
         from .robustness import largest_inscribed_circle
 
+        if self.f_n[0] > 0:  # the definition needs the whole f_n >= 0 part: sample it afresh
+            return self.model.adhesion_region(n=self.f_n.size, f_n_min=0.0)._robust
+        part = (self.f_n >= 0) & (self.f_n < 1)
+        if np.any((self.open_min | self.open_max)[part]):
+            return math.nan, (math.nan, math.nan)
         keep = (self.f_n >= 0) & np.isfinite(self.f_t_min) & np.isfinite(self.f_t_max)
         return largest_inscribed_circle(self.f_n[keep], self.f_t_min[keep], self.f_t_max[keep])
 
     @property
     def robustness(self) -> float:
         """Radius of the largest circle inside the region's ``f_n >= 0`` part (Fig. 3.2b); computed on
-        first access."""
+        first access (from a fresh sampling from ``f_n = 0`` when ``f_n_min > 0``). NaN when that part is
+        open (unbounded in ``f_t``): the sampled polygon does not hold the circle then."""
         return self._robust[0]
 
     @property
@@ -88,7 +112,8 @@ class AdhesionRegion:
         return self._robust[1]
 
     def polygon(self) -> np.ndarray:
-        """Closed boundary polyline ``(m, 2)`` of ``(f_t, f_n)``: up the left edge, down the right."""
+        """Closed boundary polyline ``(m, 2)`` of ``(f_t, f_n)``: up the left edge, down the right (rows with
+        both boundary points only)."""
         ok = np.isfinite(self.f_t_min) & np.isfinite(self.f_t_max)
         left = np.column_stack([self.f_t_min[ok], self.f_n[ok]])
         right = np.column_stack([self.f_t_max[ok], self.f_n[ok]])[::-1]
@@ -144,15 +169,31 @@ def _linear_region(model, f_n) -> AdhesionRegion:
             moment = m_c / model._share
             dtheta = moment / model.stiffness
         f_t = boundary_load(f_n, dtheta, moment, model.theta0, k_t)
-        ok = np.isfinite(f_t) & (model.theta0 + dtheta > 0) & (model.theta0 + dtheta < math.pi)
+        inside = (model.theta0 + dtheta > 0) & (model.theta0 + dtheta < math.pi)
+        ok = np.isfinite(f_t) & inside
+        with np.errstate(invalid="ignore"):  # the chord must keep a positive length: 1 + eps > 0
+            ok &= 1.0 + axial_load(f_t, f_n, model.theta0 + dtheta) / k_t > 0
         if not math.isinf(model.stiffness):
             ok = _on_branch(model, f_t, f_n, dtheta, ok)
-        sides.append((np.where(ok, f_t, np.nan), np.where(ok, dtheta, np.nan)))
-    (lo, dlo), (hi, dhi) = sides
+        is_open = _open_side(model, f_n, sign, ~inside & (m_star > 0))
+        sides.append((np.where(ok, f_t, np.nan), np.where(ok, dtheta, np.nan), is_open))
+    (lo, dlo, open_lo), (hi, dhi, open_hi) = sides
     kind = "linear (k_t = inf)" if math.isinf(k_t) else "quadratic (extension, Eq. 10)"
     if math.isinf(model.stiffness):
         kind = "linear rigid-wedge"
-    return AdhesionRegion(f_n, lo, hi, dlo, dhi, _LINEAR_METHOD.format(kind=kind), model)
+    return AdhesionRegion(f_n, lo, hi, dlo, dhi, _LINEAR_METHOD.format(kind=kind), model,
+                          open_min=open_lo, open_max=open_hi)
+
+
+def _open_side(model, f_n, sign, beyond):
+    """Where the boundary rotation lies beyond the flat (or upright-over) seta, is the side open? True if a
+    far load on that side (``f_t = -+1e3 (1 + |f_n|)``) is still stuck: the pad never reaches its limit."""
+    out = np.zeros(f_n.shape, dtype=bool)
+    idx = np.flatnonzero(beyond)
+    if idx.size:
+        far = -sign * 1e3 * (1.0 + np.abs(f_n[idx]))
+        out[idx] = model.equilibrium(far, f_n[idx]).stuck
+    return out
 
 
 def _on_branch(model, f_t, f_n, dtheta, ok):
@@ -179,12 +220,15 @@ def _cubic_region(model, f_n) -> AdhesionRegion:
     hi = np.full(f_n.shape, np.nan)
     dlo = np.full(f_n.shape, np.nan)
     dhi = np.full(f_n.shape, np.nan)
+    open_lo = np.zeros(f_n.shape, dtype=bool)
+    open_hi = np.zeros(f_n.shape, dtype=bool)
     cand_ft = _cubic_candidates(spring, model.theta0, model.lam, f_n)
     cand_ft = [np.concatenate([c, f]) for c, f in zip(cand_ft, _fold_locus(spring, model.theta0, f_n))]
     # the stuck state between consecutive candidates, all levels in one vectorised solve
     cands = [np.unique(c[np.isfinite(c)]) if fn < 1 else np.empty(0) for c, fn in zip(cand_ft, f_n)]
-    mids = [np.concatenate([[c[0] - 1.0], 0.5 * (c[1:] + c[:-1]), [c[-1] + 1.0]]) if c.size else np.empty(0)
-            for c in cands]
+    far = 1e3 * (1.0 + np.abs(f_n))  # probes beyond the outermost candidates: stuck there = an open side
+    mids = [np.concatenate([[c[0] - d], 0.5 * (c[1:] + c[:-1]), [c[-1] + d]]) if c.size else np.empty(0)
+            for c, d in zip(cands, far)]
     level = np.concatenate([np.full(m.size, fn) for m, fn in zip(mids, f_n)])
     stuck_all = model.equilibrium(np.concatenate(mids), level).stuck if level.size else np.empty(0, bool)
     splits = np.cumsum([m.size for m in mids])[:-1]
@@ -194,12 +238,14 @@ def _cubic_region(model, f_n) -> AdhesionRegion:
         intervals.append(iv)
         if iv:
             lo[i], hi[i] = iv[0][0], iv[-1][1]
+        if c.size:  # stuck beyond the outermost candidate: that side is open
+            open_lo[i], open_hi[i] = bool(stuck[0]), bool(stuck[-1])
     ends = np.isfinite(lo)
     if ends.any():
         e = model.equilibrium(np.concatenate([lo[ends], hi[ends]]), np.concatenate([f_n[ends], f_n[ends]]))
         dlo[ends], dhi[ends] = np.split(e.dtheta, 2)
-    # the apex f_n = 1: the single load with no moment
-    return AdhesionRegion(f_n, lo, hi, dlo, dhi, _CUBIC_METHOD, model, tuple(intervals))
+    return AdhesionRegion(f_n, lo, hi, dlo, dhi, _CUBIC_METHOD, model, tuple(intervals),
+                          open_min=open_lo, open_max=open_hi)
 
 
 def _cubic_candidates(spring, theta0, lam, f_n):

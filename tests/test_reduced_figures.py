@@ -28,15 +28,20 @@ def test_fig_3_2a_flexible_regions_contain_more_than_the_rigid_wedges():
     assert data[30][0].area > data[45][0].area
 
 
-def test_fig_3_2b_robustness_rises_as_the_seta_softens_from_20_degrees_up():
-    """Below ~20 deg the softest seta (k = 0.0375) drops under k = 0.075 (the fig3_2b docstring): the
-    thesis's claim holds over the canting angles of real setae (30-60 deg) and beyond, not at 15 deg."""
-    data = importlib.import_module("reduced.figures.fig3_2b").DATA
-    keep = data["theta0_deg"] >= 20
-    rob = {k: v[keep] for k, v in data["robustness"].items()}
+def test_fig_3_2b_robustness_rises_as_the_seta_softens_where_regions_close():
+    """A region is open exactly where theta0 <= 1/(6 lam k) (the f_n = 0 boundary rotation would pass the
+    flat seta); where closed, softer setae are more robust at every angle."""
+    mod = importlib.import_module("reduced.figures.fig3_2b")
+    data = mod.DATA
+    th = np.radians(data["theta0_deg"])
+    for k in mod.STIFFNESSES:
+        open_expected = th <= 1 / (6 * mod.LAM * k)
+        assert np.array_equal(np.isnan(data["robustness"][k]), open_expected), k
+    rob = data["robustness"]
     order = [rob["rigid"], rob[0.3], rob[0.15], rob[0.075], rob[0.0375]]
     for a, b in zip(order[:-1], order[1:]):
-        assert np.all(b > a)
+        ok = np.isfinite(a) & np.isfinite(b)
+        assert ok.sum() >= 8 and np.all(b[ok] > a[ok])
 
 
 def test_fig_3_6c_the_region_shrinks_when_k_c_doubles_and_grows_when_k_g_doubles():

@@ -134,8 +134,8 @@ def test_two_spring_region_is_wider_at_zero_normal_load():
 
 
 def test_robustness_grows_as_the_canting_angle_falls_and_as_the_seta_softens():
-    """Fig. 3.2b."""
-    angles = np.radians([75, 60, 45, 30, 20])
+    """Fig. 3.2b, over closed regions (theta0 > 1/(6 lam k) = 25.5 deg for the softest k here)."""
+    angles = np.radians([75, 60, 45, 35, 28])
     for k in (0.0375, 0.075, 0.15):
         rob = [SpringSeta(a, LAM, k).adhesion_region(n=300, f_n_min=0).robustness for a in angles]
         assert np.all(np.diff(rob) > 0), (k, rob)
@@ -214,3 +214,29 @@ def test_fold_locus_loads_are_folds():
             r, dr = residual(x, ft, fn, TH0, math.inf, sp)
             k = np.argmin(np.abs(r) + np.abs(dr))
             assert abs(r[k]) < 1e-4 and abs(dr[k]) < 1e-4  # double root, to the scan's resolution
+
+
+def test_open_region_is_flagged_and_has_no_finite_area_or_robustness():
+    """theta0 = 20 deg < 1/(6 lam k_c) = 25.5 deg: at small f_n the pad would need more rotation than the seta
+    has before it lies flat, so it never detaches on the f_t > 0 side (every far load there stays stuck)."""
+    model = GeckoSeta(math.radians(20), LAM, 0.0375, eta=0.1, k_t=5)
+    r = model.adhesion_region(n=60)
+    assert not r.closed and r.open_max[r.f_n == 0][0] and not r.open_min.any()
+    assert math.isinf(r.area) and math.isnan(r.robustness)
+    assert bool(model.equilibrium(1e3, 0.0).stuck)
+    # no boundary point ever has a chord of non-positive length, and the intervals are never inverted
+    ok = np.isfinite(r.f_t_min) & np.isfinite(r.f_t_max)
+    assert np.all(r.f_t_max[ok] >= r.f_t_min[ok])
+
+
+def test_states_with_a_collapsed_chord_are_not_admissible():
+    """1 + eps <= 0 (compression beyond k_t) is no state of the model."""
+    model = GeckoSeta(math.radians(20), 3, 0.01, eta=0.5, k_t=0.5)
+    e = model.equilibrium(-3.0, 0.0)
+    assert not e.admissible and not e.stuck and math.isnan(e.eps)
+
+
+def test_robustness_of_a_region_sampled_above_zero_uses_the_whole_tensile_part():
+    model = GeckoSeta(TH0, LAM, 0.0375, eta=0.1, k_t=5)
+    full = model.adhesion_region(n=400).robustness
+    assert model.adhesion_region(n=400, f_n_min=0.3).robustness == pytest.approx(full, rel=1e-4)
