@@ -49,9 +49,11 @@ class SetaModel:
         shape = ft.shape
         return self._state(ft, fn, branch.dtheta.reshape(shape), branch.tangent.reshape(shape),
                            branch.snapped.reshape(shape), branch.snap_load.reshape(shape),
-                           branch.snap_from.reshape(shape), branch.snap_to.reshape(shape))
+                           branch.snap_from.reshape(shape), branch.snap_to.reshape(shape),
+                           branch.bifurcated.reshape(shape))
 
-    def _state(self, ft, fn, dtheta, tangent, snapped, snap_load, snap_from, snap_to) -> Equilibrium:
+    def _state(self, ft, fn, dtheta, tangent, snapped, snap_load, snap_from, snap_to,
+               bifurcated=None) -> Equilibrium:
         """Every derived field from the chord rotation."""
         theta = self.theta0 + dtheta
         eps = chord_strain(ft, fn, theta, self._k_t) if math.isfinite(self._k_t) else np.zeros_like(theta)
@@ -70,7 +72,7 @@ class SetaModel:
         return Equilibrium(ft, fn, dtheta * keep, eps * keep, m_c * keep, m_g * keep, energy * keep, u_t * keep,
                            u_n * keep,
                            stuck, admissible & (tangent > 0), admissible, snapped, snap_load,
-                           snap_from, snap_to)
+                           snap_from, snap_to, np.zeros(ft.shape, bool) if bifurcated is None else bifurcated)
 
     # --- maps and paths --------------------------------------------------------------------------
     def energy_map(self, f_t, f_n):

@@ -48,6 +48,9 @@ class BranchState:
     snapped : the path from zero folded before reaching the load
     snap_load : load factor ``s`` at the first fold (NaN if none)
     snap_from, snap_to : chord rotation just before and just after the first snap (NaN if none)
+    bifurcated : the load is aligned with the chord (to round-off) and the straight state is unstable: the
+        seta buckled, and the side it went to was chosen by the round-off of the load, not by the mechanics
+        (the side is ``dtheta > 0`` where the residual is exactly zero)
     """
 
     dtheta: np.ndarray
@@ -57,6 +60,7 @@ class BranchState:
     snap_load: np.ndarray
     snap_from: np.ndarray
     snap_to: np.ndarray
+    bifurcated: np.ndarray
 
 
 def residual(x, f_t, f_n, theta0, k_t, spring, s=1.0):
@@ -167,23 +171,28 @@ def radial_branch(spring, theta0: float, f_t, f_n, k_t: float, step: float = 0.0
     f_n = np.asarray(f_n, dtype=float).ravel()
     n = f_t.size
     x_lo, x_hi = -theta0, math.pi - theta0
-    r0, _ = residual(np.zeros(n), f_t, f_n, theta0, k_t, spring)
+    r0, dr0 = residual(np.zeros(n), f_t, f_n, theta0, k_t, spring)
+    # a load along the chord (to round-off) with the straight state unstable: a bifurcation, not a branch
+    fmag = np.hypot(f_t, f_n)
+    bifurcated = (np.abs(r0) <= 1e-12 * fmag * (1.0 + fmag / k_t)) & (dr0 <= 0)
     d = np.where(r0 < 0, 1.0, -1.0)
+    d[bifurcated & (r0 == 0)] = 1.0
     dtheta = np.full(n, np.nan)
-    dtheta[r0 == 0] = 0.0
+    straight = (r0 == 0) & ~bifurcated
+    dtheta[straight] = 0.0
+    todo = ~straight & ~bifurcated
     snapped = np.zeros(n, dtype=bool)
     snap_load = np.full(n, np.nan)
     snap_from = np.full(n, np.nan)
     snap_to = np.full(n, np.nan)
     # the end of the bracket [0, d B]: |g(x)| <= |M_F| <= (1 + |f|/k_t) |f|
-    fmag = np.hypot(f_t, f_n)
     bound = spring.rotation_bound((1.0 + fmag / k_t) * fmag)
     edge = np.where(d > 0, x_hi, x_lo) * (1.0 - 1e-12)
     xb = np.where(np.abs(d * bound) < np.abs(edge), d * bound, edge)
     rb, _ = residual(xb, f_t, f_n, theta0, k_t, spring)
     # 1. any root in [0, xb] by bracketed Newton
     a = np.zeros(n)
-    b = np.where((r0 != 0) & (np.sign(rb) != np.sign(r0)), xb, np.nan)
+    b = np.where(todo & (np.sign(rb) != np.sign(r0)), xb, np.nan)
     first = np.flatnonzero(np.isfinite(b))
     _solve_brackets(first, a, b, dtheta, spring, theta0, f_t, f_n, k_t)
     # 2. is it the first root, with no fold on the way? certificate, then samples
@@ -194,7 +203,7 @@ def radial_branch(spring, theta0: float, f_t, f_n, k_t: float, step: float = 0.0
         ok2 = sampled_first_root(dtheta[doubt], f_t[doubt], f_n[doubt], theta0, k_t, spring)
         doubt = doubt[~ok2]
     # 3. no sign change at xb (an even number of roots in between): the first sign change on samples
-    nobr = np.flatnonzero((r0 != 0) & ~np.isfinite(b))
+    nobr = np.flatnonzero(todo & ~np.isfinite(b))
     # ... unless R is certified monotone up to the edge: then there is no root at all (inadmissible)
     whole = certified(np.minimum(0, xb[nobr]), np.maximum(0, xb[nobr]), f_t[nobr], f_n[nobr], theta0, k_t, spring)
     none = nobr[whole & (np.abs(xb[nobr]) >= np.abs(edge[nobr]))]
@@ -205,18 +214,19 @@ def radial_branch(spring, theta0: float, f_t, f_n, k_t: float, step: float = 0.0
         ok3 = sampled_first_root(dtheta[got], f_t[got], f_n[got], theta0, k_t, spring)
         doubt = np.union1d(doubt, got[~ok3])
     # 4. march where no bracket was found or the root is in doubt
-    marched = np.union1d(np.setdiff1d(np.flatnonzero((r0 != 0) & ~np.isfinite(b)), none), doubt)
+    marched = np.union1d(np.setdiff1d(np.flatnonzero(todo & ~np.isfinite(b)), none), doubt)
+    marched = np.union1d(marched, np.flatnonzero(bifurcated))
     if marched.size:
         dtheta[marched] = np.nan
         a[marched] = 0.0
         b[marched] = np.nan
         _march(marched, a, b, d, spring, theta0, f_t, f_n, k_t, step, (x_lo, x_hi),
-               snapped, snap_load, snap_from, snap_to)
+               snapped, snap_load, snap_from, snap_to, np.where(bifurcated, d * 1e-9, 0.0))
         _solve_brackets(marched[np.isfinite(b[marched])], a, b, dtheta, spring, theta0, f_t, f_n, k_t)
     _, tangent = residual(np.nan_to_num(dtheta), f_t, f_n, theta0, k_t, spring)
     admissible = np.isfinite(dtheta)
     return BranchState(dtheta, admissible, np.where(admissible, tangent, np.nan), snapped,
-                       snap_load, snap_from, snap_to)
+                       snap_load, snap_from, snap_to, bifurcated)
 
 
 def _sampled_bracket(idx, xb, a, b, spring, theta0, f_t, f_n, k_t, n=64):
@@ -252,7 +262,7 @@ def _solve_brackets(idx, a, b, out, spring, theta0, f_t, f_n, k_t):
 
 
 def _march(idx, a, b, d, spring, theta0, f_t, f_n, k_t, step, x_range,
-           snapped, snap_load, snap_from, snap_to):
+           snapped, snap_load, snap_from, snap_to, start):
     """Bracket the first root for the entries ``idx`` by marching; record the first fold (in place).
 
     The step adapts: a stride over which ``R`` is certified increasing (no fold, at most one root) is
@@ -263,8 +273,8 @@ def _march(idx, a, b, d, spring, theta0, f_t, f_n, k_t, step, x_range,
     lo_edge, hi_edge = x_lo * (1 - 1e-12), x_hi * (1 - 1e-12)
     ft, fn, dd = f_t[idx], f_n[idx], d[idx]
     m = idx.size
-    r_prev, _ = residual(np.zeros(m), ft, fn, theta0, k_t, spring)
-    x_prev = np.zeros(m)
+    x_prev = start[idx].copy()  # a hair off the straight state where that is an (unstable) root
+    r_prev, _ = residual(x_prev, ft, fn, theta0, k_t, spring)
     stride = np.full(m, 0.25)
     qmax = np.zeros(m)
     x_at_max = np.zeros(m)

@@ -24,6 +24,8 @@ class Equilibrium:
     snapped : radial loading from zero to this load passed a fold (a snap-through)
     snap_load : load factor ``s`` of the first fold on the radial path (NaN if none)
     snap_from, snap_to : chord rotation before and after that snap, rad (NaN if none)
+    bifurcated : the load lies along the chord (to round-off) beyond the buckling load of the straight seta:
+        it buckled, and to the side the round-off chose (``dtheta > 0`` for an exactly aligned load)
     """
 
     f_t: np.ndarray
@@ -42,3 +44,4 @@ class Equilibrium:
     snap_load: np.ndarray
     snap_from: np.ndarray
     snap_to: np.ndarray
+    bifurcated: np.ndarray

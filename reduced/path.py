@@ -11,8 +11,10 @@ from . import _validate
 from .branch import first_root_from, residual
 from .errors import NoEquilibriumError
 
-#: a rotation jump between path samples larger than this (rad), not explained by the tangent, is a snap
+#: a rotation jump (rad) between path samples that makes the load step be halved ...
 _SNAP_JUMP = 0.02
+#: ... and, if it survives this many halvings, is reported as a snap
+_SNAP_DEPTH = 12
 
 
 @dataclass(frozen=True)
@@ -91,14 +93,13 @@ def follow(model, points, n: int = 200) -> LoadPath:
     x = np.zeros(t.size)
     snaps = []
     for k in range(1, t.size):
-        x[k] = _step(model, x[k - 1], loads[k])
+        x[k], found = _continue(model, x[k - 1], (t[k - 1], loads[k - 1]), (t[k], loads[k]))
+        snaps += found
         if not math.isfinite(x[k]):
             raise NoEquilibriumError(
                 f"the load path leaves the admissible chord angles (0, pi) near t = {t[k]:.6g}, "
                 f"(f_t, f_n) = ({loads[k, 0]:.6g}, {loads[k, 1]:.6g}): the seta would lie flat or fold over"
             )
-        if _is_snap(model, x[k - 1], x[k], loads[k]):
-            snaps.append((float(t[k]), float(x[k - 1]), float(x[k])))
     state = _states(model, loads, x)
     bad = np.flatnonzero(~state.admissible)
     if bad.size:
@@ -138,14 +139,22 @@ def _step(model, x_prev, load):
     return first_root_from(model._spring, model.theta0, load[0], load[1], model._k_t, x_prev)
 
 
-def _is_snap(model, x0, x1, l1):
-    """A jump the tangent does not predict: the previous branch ended between the two samples."""
-    if abs(x1 - x0) < _SNAP_JUMP:
-        return False
-    spring, th, kt = model._spring, model.theta0, model._k_t
-    r, dr = residual(x0, l1[0], l1[1], th, kt, spring)
-    predicted = -r / dr if dr > 0 else math.inf
-    return abs((x1 - x0) - predicted) > 0.5 * abs(x1 - x0)
+def _continue(model, x0, start, end, depth=0):
+    """The state at ``end = (t, load)`` continued from the equilibrium ``x0`` at ``start``, with the load step
+    halved wherever the rotation jumps by more than ``_SNAP_JUMP``; a jump that survives
+    ``_SNAP_DEPTH`` halvings (1/4096 of a sample step) is a snap: the branch ended there.
+    Returns ``(x, snaps)`` with ``snaps`` a list of ``(t, dtheta_before, dtheta_after)``."""
+    x1 = _step(model, x0, end[1])
+    if not math.isfinite(x1) or abs(x1 - x0) < _SNAP_JUMP:
+        return x1, []
+    if depth >= _SNAP_DEPTH:
+        return x1, [(float(end[0]), float(x0), float(x1))]
+    mid = (0.5 * (start[0] + end[0]), 0.5 * (start[1] + end[1]))
+    xm, first = _continue(model, x0, start, mid, depth + 1)
+    if not math.isfinite(xm):
+        return xm, first
+    x1, second = _continue(model, xm, mid, end, depth + 1)
+    return x1, first + second
 
 
 def _detachment(model, verts, t, x, stuck):

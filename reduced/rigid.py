@@ -43,4 +43,4 @@ class RigidSeta(SetaModel):
         nan = np.full_like(ft, np.nan)
         false = np.zeros(ft.shape, dtype=bool)
         return Equilibrium(ft, fn, zero, zero, m_c, zero, zero, zero, zero, is_stuck(fn, m_c, self.lam),
-                           ~false, ~false, false, nan, nan, nan)
+                           ~false, ~false, false, nan, nan, nan, false)

@@ -137,3 +137,15 @@ def test_import_reduced_stays_light():
             "if m in sys.modules]; print(bad); sys.exit(1 if bad else 0)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 0, out.stdout + out.stderr
+
+
+def test_load_along_the_chord_past_buckling_is_reported_as_a_bifurcation():
+    """theta0 = 90 deg, f_n = -0.6 > K = 0.4125 in compression: the straight seta buckles; which side it goes
+    to is set by round-off (cos(pi/2) = 6e-17), so the state says so instead of passing for a plain branch."""
+    m = GeckoSeta(math.pi / 2, 10, 0.0375, eta=0.1)
+    e = m.equilibrium(np.array([0.0, 0.0, -1e-3]), np.array([-0.6, -0.3, -0.6]))
+    assert e.bifurcated.tolist() == [True, False, False]  # below buckling, or with a real imperfection: no
+    assert abs(e.dtheta[0]) > 1.0 and e.stable[0]  # buckled far, on a stable branch
+    assert e.dtheta[1] == pytest.approx(0.0, abs=1e-12)  # below the buckling load the seta stays straight
+    # the buckled state balances the moment
+    np.testing.assert_allclose(_moment_balance(m, e), 0.0, atol=1e-12)

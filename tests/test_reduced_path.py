@@ -87,3 +87,17 @@ def test_path_states_report_their_stability():
 
     _, dr = residual(p.dtheta, p.f_t, p.f_n, TH0, 5.0, model._spring)
     np.testing.assert_array_equal(p.stable, dr > 0)
+
+
+@pytest.mark.parametrize("model, end", [
+    (GeckoSeta(TH0, 10, 0.0375, eta=0.1, k_t=5), (2.0, 0.0)),
+    (SpringSeta(TH0, 10, 0.0375), (-0.5, 0.3)),
+    (GeckoSeta(math.radians(60), 10, 0.01, eta=0.1), (-0.5, 0.3)),
+])
+def test_coarse_sampling_reports_no_snap_where_the_model_has_no_fold(model, end):
+    """Large rotations between coarse samples are refined, not mistaken for snaps."""
+    for n in (1, 2, 4):
+        p = model.load_path([end], n=n)
+        assert p.snaps == ()
+        e = model.equilibrium(*end)
+        assert not e.snapped and p.dtheta[-1] == pytest.approx(float(e.dtheta), abs=1e-10)
