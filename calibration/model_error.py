@@ -3,9 +3,10 @@
 The hierarchy, for one seta (``fem.Seta``, rectangle section) and its pad (``fem.Contact``):
 
 * ``rigid`` — :class:`reduced.RigidSeta` (no bending);
-* ``single spring`` — :class:`reduced.SpringSeta` with ``k = k_f`` (root free, all the moment at
+* ``single spring (k = k_f)`` — :class:`reduced.SpringSeta` with ``k = k_f`` (root free, all the moment at
   the pad: the heuristic model of Sec. 3.3; ``k_f`` is the chord stiffness of the beam clamped at one
-  end and loaded by a force at the other);
+  end and loaded by a force at the other — not the calibration's ``k = k_c + k_g``, which reproduces the
+  guided-pad chord rotation instead: two single-spring equivalents answer two questions, so each is named);
 * ``two-spring`` — :class:`reduced.GeckoSeta` with ``k_c, eta`` from ``fem.stiffness`` (Eq. 6–8), inextensible;
 * ``two-spring + extension`` — the same with ``k_t`` (Eq. 9–10);
 * ``1-D beam + pad`` — the fem/ Reissner beam, root clamped, tip guided (the pad kept parallel to
@@ -26,7 +27,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-HIERARCHY = ("rigid", "single spring", "two-spring", "two-spring + extension", "1-D beam + pad")
+HIERARCHY = ("rigid", "single spring (k = k_f)", "two-spring", "two-spring + extension", "1-D beam + pad")
 
 
 # ---------------------------------------------------------------------------- geometry of regions
@@ -118,7 +119,7 @@ def reduced_models(seta, contact) -> dict:
     th, lam = float(np.radians(d["theta0_deg"])), float(d["lam"])
     return {
         "rigid": RigidSeta(th, lam),
-        "single spring": SpringSeta(th, lam, float(d["k_f"])),
+        "single spring (k = k_f)": SpringSeta(th, lam, float(d["k_f"])),
         "two-spring": GeckoSeta(th, lam, float(d["k_c"]), eta=float(d["eta"])),
         "two-spring + extension": GeckoSeta(th, lam, float(d["k_c"]), eta=float(d["eta"]), k_t=float(d["k_t"])),
     }, d

@@ -75,7 +75,7 @@ def main(out: Path, n_rays: int = 48) -> None:
     fig_t, ax_t = plt.subplots(figsize=(7, 5))
     lines = ["| seta | model | wall time (s) | area | area ratio | IoU | largest boundary distance | notes |",
              "|---|---|---:|---:|---:|---:|---:|---|"]
-    markers = dict(zip(["rigid", "single spring", "two-spring", "two-spring + extension", "1-D beam + pad"],
+    markers = dict(zip(["rigid", "single spring (k = k_f)", "two-spring", "two-spring + extension", "1-D beam + pad"],
                        "osv^D"))
     pair_lines = ["| seta | pair | area ratio | IoU | largest boundary distance |", "|---|---|---:|---:|---:|"]
     for ax, name in zip(axes, SETAE):

@@ -38,7 +38,7 @@ def test_model_error_runs_only_when_asked_and_is_cached(tmp_path):
     res, files = run(scene, tmp_path / "a", cache_dir=tmp_path / "cache")
     assert res.computed == ("model_error",) and res.fe_calls == {"model_error": 1}
     rows = res.model_error.rows
-    assert [r.name for r in rows][:4] == ["rigid", "single spring", "two-spring", "two-spring + extension"]
+    assert [r.name for r in rows][:4] == ["rigid", "single spring (k = k_f)", "two-spring", "two-spring + extension"]
     assert rows[-1].metrics["iou"] == pytest.approx(1.0) and rows[-1].metrics["max_distance"] == 0.0
     assert all(0.0 <= r.metrics["iou"] <= 1.0 for r in rows)
     report = (tmp_path / "a" / "report.md").read_text()
