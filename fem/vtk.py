@@ -9,9 +9,10 @@ faces.  Files are written to a temporary name in the same folder and moved into 
 from __future__ import annotations
 
 import os
-import tempfile
 
 import numpy as np
+
+from reduced._io import atomic as _atomic_write
 
 FIELDS = ("rotation", "axial_force", "shear_force", "bending_moment", "curvature", "axial_strain", "shear_strain",
           "thickness")
@@ -36,20 +37,6 @@ def state_mesh(state):
     disp = np.vstack([state.displacement, np.zeros(n)]).T
     pd["displacement"] = np.tile(disp, (3, 1))
     return points, [("line", lines), ("quad", quads)], pd
-
-
-def _atomic_write(path: str, writer) -> None:
-    folder = os.path.dirname(os.path.abspath(path))
-    base, ext = os.path.splitext(os.path.basename(path))
-    fd, tmp = tempfile.mkstemp(prefix=f".{base}.", suffix=ext, dir=folder)
-    os.close(fd)
-    try:
-        writer(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-        raise
 
 
 def write_series(states, seta, directory, name: str = "seta") -> str:

@@ -1,30 +1,50 @@
 """Atomic file output: write to a temporary file in the target folder, then rename over the target,
-so an interrupted run never leaves a half-written file behind."""
+so an interrupted run never leaves a half-written file behind. Used by every package's writers."""
 from __future__ import annotations
 
 import os
 import tempfile
 
 
-def write_text(path: str, text: str) -> str:
-    """Write ``text`` (UTF-8) to ``path`` atomically; returns ``path``."""
-    return write_bytes(path, text.encode("utf-8"))
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
-def write_bytes(path: str, data: bytes) -> str:
-    """Write ``data`` to ``path`` atomically; returns ``path``."""
+def atomic(path, writer) -> str:
+    """Call ``writer(tmp)`` on a fresh temporary path beside ``path`` (same suffix), then move it into place
+    with the permissions a plain ``open`` would give; on any failure the temporary file is removed.
+    Returns ``path`` as a string."""
+    path = os.fspath(path)
     folder = os.path.dirname(os.path.abspath(path))
     os.makedirs(folder, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=folder)
+    base, ext = os.path.splitext(os.path.basename(path))
+    fd, tmp = tempfile.mkstemp(prefix=f".{base}.", suffix=ext, dir=folder)
+    os.close(fd)
     try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
+        writer(tmp)
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp creates 0600
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
             os.remove(tmp)
         raise
     return path
+
+
+def write_text(path, text: str) -> str:
+    """Write ``text`` (UTF-8) to ``path`` atomically; returns ``path``."""
+    return write_bytes(path, text.encode("utf-8"))
+
+
+def write_bytes(path, data: bytes) -> str:
+    """Write ``data`` to ``path`` atomically; returns ``path``."""
+    def writer(tmp):
+        with open(tmp, "wb") as fh:
+            fh.write(data)
+
+    return atomic(path, writer)
 
 
 def json_text(obj, indent: int | None = 2) -> str:

@@ -92,3 +92,14 @@ def test_seta_figures_cli(tmp_path, capsys):
     assert main(["figures", "--only", "fig3_6a", "--out", str(tmp_path)]) == 0
     assert (tmp_path / "fig3_6a.png").exists()
     assert "[1/1]" in capsys.readouterr().out
+
+
+def test_outputs_get_the_usual_file_permissions(tmp_path):
+    """Atomic writes go through a 0600 temporary file; the result must be readable like any plain file."""
+    import stat
+
+    from reduced._io import _umask, write_text
+
+    p = write_text(str(tmp_path / "x.txt"), "hello")
+    assert stat.S_IMODE(os.stat(p).st_mode) == 0o666 & ~_umask()
+    assert [f.name for f in tmp_path.iterdir()] == ["x.txt"]

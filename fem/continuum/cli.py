@@ -7,7 +7,7 @@ This module is the only place in ``fem.continuum`` that prints.
 """
 from __future__ import annotations
 
-from reduced._io import json_text
+from reduced._io import json_text, write_text
 
 
 def add_parsers(sub) -> None:
@@ -27,7 +27,6 @@ def add_parsers(sub) -> None:
 
 
 def run_detachment(args) -> int:
-    import os
     import tomllib
 
     from calibration.model_error import ray_targets, reduced_models, reduced_polygon
@@ -46,12 +45,9 @@ def run_detachment(args) -> int:
     poly = reduced_polygon(models["two-spring + extension"].adhesion_region(n=200, f_n_min=-0.5))
     region = adhesion_region(setup, ray_targets(poly, args.rays), rtol=args.rtol, workers=args.workers)
     if args.csv:
-        tmp = f"{args.csv}.tmp"
-        with open(tmp, "w") as fh:
-            fh.write("f_t,f_n,status\n")
-            for r, (ft, fn) in zip(region.rays, region.polygon()):
-                fh.write(f"{ft:.8g},{fn:.8g},{r.status}\n")
-        os.replace(tmp, args.csv)
+        rows = ["f_t,f_n,status"] + [f"{ft:.8g},{fn:.8g},{r.status}" for r, (ft, fn) in zip(region.rays,
+                                                                                            region.polygon())]
+        write_text(args.csv, "\n".join(rows) + "\n")
     if args.vtk:
         from .model import ContinuumModel
         from .vtk import ray_path, write_series

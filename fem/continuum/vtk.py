@@ -15,17 +15,16 @@ is written to a temporary name in the same folder and moved into place with ``os
 """
 from __future__ import annotations
 
-import os
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
+from reduced._io import atomic, write_text
+
 
 def _atomic_write_text(path: Path, text: str) -> None:
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
+    write_text(path, text)
 
 
 def write_state(model, state, path) -> Path:
@@ -65,9 +64,7 @@ def write_state(model, state, path) -> Path:
                    "von_mises": [vm]},
         field_data={"load": np.array([state.f_t, state.f_n]), "criterion": np.array([state.criterion])},
     )
-    tmp = path.with_name(f".{path.stem}.tmp.vtu")
-    meshio.write(tmp, grid, file_format="vtu")
-    os.replace(tmp, path)
+    atomic(path, lambda tmp: meshio.write(tmp, grid, file_format="vtu"))
     return path
 
 
