@@ -24,7 +24,7 @@ from importlib import resources
 from typing import Any
 
 from fem import Contact, Seta
-from fem.scene import contact_from_table, seta_from_table
+from fem.scene import contact_from_table, loads_toml, read_toml, seta_from_table
 
 #: outputs a scene can ask for (``[outputs] wanted``)
 OUTPUTS = ("stiffness", "fit", "region", "thesis_region", "energy", "robustness", "vtk", "report", "model_error")
@@ -308,39 +308,14 @@ def parse_scene(data: dict, source: str = "<scene>") -> Scene:
     return scene
 
 
-def _tomllib():
-    try:
-        import tomllib
-    except ModuleNotFoundError:  # Python 3.10: the tomli backport (a dependency in pyproject.toml)
-        import tomli as tomllib
-    return tomllib
-
-
 def parse_scene_text(text: str, source: str = "<scene>") -> Scene:
     """Parse and validate scene TOML given as a string (``source`` names it in messages)."""
-    tomllib = _tomllib()
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ValueError(f"{source}: not valid TOML: {exc}") from exc
-    return parse_scene(data, source)
+    return parse_scene(loads_toml(text, source), source)
 
 
 def load_scene(path) -> Scene:
     """Read and validate a scene TOML file (see the module docstring)."""
-    tomllib = _tomllib()
-
-    source = str(path)
-    try:
-        with open(path, "rb") as fh:
-            data = tomllib.load(fh)
-    except FileNotFoundError as exc:
-        raise ValueError(f"scene file {source!r} not found") from exc
-    except IsADirectoryError as exc:
-        raise ValueError(f"scene file {source!r} is a directory") from exc
-    except tomllib.TOMLDecodeError as exc:
-        raise ValueError(f"{source}: not valid TOML: {exc}") from exc
-    return parse_scene(data, source)
+    return parse_scene(read_toml(path), str(path))
 
 
 def default_scene_text() -> str:

@@ -132,24 +132,47 @@ def contact_from_table(table: dict, source: str) -> Contact:
         raise ValueError(f"{where}: {exc}") from exc
 
 
+def _tomllib():
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # Python 3.10: the tomli backport (a dependency in pyproject.toml)
+        import tomli as tomllib
+    return tomllib
+
+
+def loads_toml(text: str, source: str) -> dict:
+    """Parse scene TOML text; a syntax error is a ``ValueError`` naming ``source``."""
+    tomllib = _tomllib()
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError(f"{source}: not valid TOML: {exc}") from exc
+
+
+def read_toml(path) -> dict:
+    """Read a scene TOML file; a missing file, a folder or a syntax error is a ``ValueError`` naming it."""
+    source = str(path)
+    try:
+        with open(path, "rb") as fh:
+            raw = fh.read()
+    except FileNotFoundError as exc:
+        raise ValueError(f"scene file {source!r} not found") from exc
+    except IsADirectoryError as exc:
+        raise ValueError(f"scene file {source!r} is a directory") from exc
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{source}: not UTF-8 text: {exc}") from exc
+    return loads_toml(text, source)
+
+
 def load_scene_tables(path, *, require_contact: bool = True) -> tuple[Seta, Contact | None]:
     """Read a scene TOML file and return its ``(Seta, Contact)``; other tables are ignored.
 
     ``require_contact=False`` returns ``None`` for a missing ``[contact]`` table (``seta solve`` needs none).
     """
-    try:
-        import tomllib
-    except ModuleNotFoundError:  # Python 3.10: the tomli backport (a dependency in pyproject.toml)
-        import tomli as tomllib
-
     source = str(path)
-    try:
-        with open(path, "rb") as fh:
-            data = tomllib.load(fh)
-    except FileNotFoundError as exc:
-        raise ValueError(f"scene file {source!r} not found") from exc
-    except tomllib.TOMLDecodeError as exc:
-        raise ValueError(f"{source}: not valid TOML: {exc}") from exc
+    data = read_toml(path)
     if "seta" not in data:
         raise ValueError(f"{source}: no [seta] table")
     seta = seta_from_table(data["seta"], source)

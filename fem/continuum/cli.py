@@ -27,10 +27,8 @@ def add_parsers(sub) -> None:
 
 
 def run_detachment(args) -> int:
-    import tomllib
-
     from calibration.model_error import ray_targets, reduced_models, reduced_polygon
-    from fem.scene import load_scene_tables
+    from fem.scene import load_scene_tables, read_toml
 
     from .detachment import adhesion_region
     from .scene import continuum_from_table
@@ -38,8 +36,7 @@ def run_detachment(args) -> int:
     if args.rays < 3:
         raise ValueError(f"--rays = {args.rays}: must be >= 3")
     seta, contact = load_scene_tables(args.scene)
-    with open(args.scene, "rb") as fh:
-        table = tomllib.load(fh).get("continuum", {})
+    table = read_toml(args.scene).get("continuum", {})
     setup = continuum_from_table(table, seta, contact, str(args.scene))
     models, _ = reduced_models(seta, contact)
     poly = reduced_polygon(models["two-spring + extension"].adhesion_region(n=200, f_n_min=-0.5))
