@@ -34,6 +34,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from fem.errors import ConvergenceError
+
 from .sweep import PARAMETERS, modified, region_closed
 
 TARGETS = ("eta", "k_c", "k_g", "k_t")
@@ -254,8 +256,8 @@ def design(scene, spec: DesignSpec | None = None) -> DesignResult:
                 r = least_squares(lambda u: np.log([prob.evaluate(u)[n] for n in names] / target), u0,
                                   bounds=(0, 1), method="trf", xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=200)
                 cost = float(2 * r.cost)
-        except ValueError as exc:  # a start whose geometry has no two-spring equivalent
-            failures.append(str(exc))
+        except (ValueError, ConvergenceError) as exc:  # no two-spring equivalent, or the FE solve failed
+            failures.append(f"{type(exc).__name__}: {exc}")
             continue
         if cost < best_cost:
             best, best_cost = r.x, cost

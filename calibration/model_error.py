@@ -32,10 +32,9 @@ HIERARCHY = ("rigid", "single spring (k = k_f)", "two-spring", "two-spring + ext
 
 # ---------------------------------------------------------------------------- geometry of regions
 def reduced_polygon(region) -> np.ndarray:
-    """Closed boundary of a reduced ``AdhesionRegion`` as (n, 2) ``(f_t, f_n)``: up the max side, down the min."""
-    ok = np.isfinite(region.f_t_min) & np.isfinite(region.f_t_max)
-    fn, lo, hi = region.f_n[ok], region.f_t_min[ok], region.f_t_max[ok]
-    return np.vstack([np.column_stack([hi, fn]), np.column_stack([lo[::-1], fn[::-1]])])
+    """Boundary of a reduced ``AdhesionRegion`` as (n, 2) ``(f_t, f_n)``, not closed: up the max side, down the
+    min side (:meth:`reduced.AdhesionRegion.polygon` traversed the other way)."""
+    return region.polygon()[:-1][::-1]
 
 
 def _scan(poly: np.ndarray, y: float) -> np.ndarray:

@@ -24,6 +24,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from reduced._io import json_text
+
 #: swept parameter -> (meaning, unit, allowed range)
 PARAMETERS = {
     "length": ("seta arc length", "m", (1e-7, 1e-2)),
@@ -241,7 +243,7 @@ def run_sweep(scene, out_dir, *, workers: int | None = None, scheduler: str | No
     todo = []
     for i, (p, key, args) in enumerate(jobs):
         doc = _load(os.path.join(pdir, f"{key[:32]}.json"), key) if key else None
-        if doc is not None:
+        if doc is not None and "error" not in doc["result"]:  # failed points are tried again
             results[i] = doc["result"]
         else:
             todo.append(i)
@@ -253,7 +255,7 @@ def run_sweep(scene, out_dir, *, workers: int | None = None, scheduler: str | No
         results[i] = result
         if key:
             write_text(os.path.join(pdir, f"{key[:32]}.json"),
-                       json.dumps({"key": key, "parameters": p, "result": result}))
+                       json_text({"key": key, "parameters": p, "result": result}, indent=None))
         if progress is not None:
             progress("sweep", len(results), total)
 
@@ -279,7 +281,7 @@ def _run_local(workers: int, jobs, todo, done) -> None:
     with ProcessPoolExecutor(max_workers=min(workers, len(rest))) as pool:
         futures = {pool.submit(evaluate_point, *jobs[i][2]): i for i in rest}
         for fut in as_completed(futures):
-            done(futures[fut], fut.result())
+            done(futures[fut], _outcome(fut))
 
 
 def _run_dask(address: str, jobs, todo, done) -> None:
@@ -291,7 +293,16 @@ def _run_dask(address: str, jobs, todo, done) -> None:
     with Client(address) as client:
         futures = {client.submit(evaluate_point, *jobs[i][2], pure=False): i for i in todo}
         for fut in as_completed(futures):
-            done(futures[fut], fut.result())
+            done(futures[fut], _outcome(fut))
+
+
+def _outcome(fut) -> dict:
+    """A finished future's result; an unexpected failure (a crashed worker, a bug) becomes that point's error,
+    so the other points still finish and are saved."""
+    try:
+        return fut.result()
+    except Exception as exc:  # noqa: BLE001 - recorded per point, retried on resume
+        return {"error": f"{type(exc).__name__}: {exc}"}
 
 
 def _finish(scene, spec, jobs, results, n_resumed, n_computed, out_dir) -> SweepResult:
@@ -310,7 +321,6 @@ def _finish(scene, spec, jobs, results, n_resumed, n_computed, out_dir) -> Sweep
     files = {}
     doc = {"scene": scene.source, "parameters": list(spec.names), "values": [list(v) for v in spec.values],
            "metrics": list(METRICS), "points": points, "n_failed": n_failed}
-    from .report import json_text
 
     files["json"] = write_text(os.path.join(str(out_dir), "sweep.json"), json_text(doc, indent=1))
     cols = list(spec.names) + list(METRICS) + ["error"]

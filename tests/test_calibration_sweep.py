@@ -158,3 +158,32 @@ def test_open_region_is_flagged():
     assert r["detach_rotation_deg"] == pytest.approx(math.degrees(1 / (6 * r["lam"] * r["k_c"])))
     ok = evaluate_point(*modified(Seta(), Contact(1e6, 10.5e-6, 4.2e-6), "taper", 0.6), 2, 12, 40, -0.5)
     assert ok["closed"] == 1.0 and ok["detach_rotation_deg"] < 45.0
+
+
+def test_failed_points_are_retried_on_resume(scene, tmp_path, monkeypatch):
+    """A failed point is not 'finished': the next run computes it again; a crash in one point does not stop
+    the others from being computed and saved."""
+    real = sweep_mod.evaluate_point
+    calls = []
+
+    def flaky(*args):
+        calls.append(1)
+        if len(calls) == 2:
+            return {"error": "RuntimeError: injected"}
+        return real(*args)
+
+    monkeypatch.setattr(sweep_mod, "evaluate_point", flaky)
+    first = run_sweep(scene, tmp_path / "out", workers=1)
+    assert first.n_failed == 1 and first.n_computed == 6
+    calls.clear()
+    monkeypatch.setattr(sweep_mod, "evaluate_point", real)
+    again = run_sweep(scene, tmp_path / "out", workers=1)
+    assert again.n_resumed == 5 and again.n_computed == 1 and again.n_failed == 0
+
+
+def test_an_exception_in_a_future_becomes_that_points_error():
+    class Boom:
+        def result(self):
+            raise RuntimeError("worker died")
+
+    assert sweep_mod._outcome(Boom()) == {"error": "RuntimeError: worker died"}
