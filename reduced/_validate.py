@@ -39,8 +39,17 @@ def canting_angle(value) -> float:
 
 def loads(f_t, f_n) -> tuple[np.ndarray, np.ndarray]:
     """Broadcast two load arrays and reject NaN or infinite entries."""
+    arrays = []
+    for name, value in (("f_t", f_t), ("f_n", f_n)):
+        try:
+            a = np.asarray(value)
+            if a.dtype.kind not in "biuf":
+                raise TypeError
+            arrays.append(a.astype(float))
+        except (TypeError, ValueError):
+            raise ValueError(f"{name} = {value!r}, but loads must be real numbers or arrays of them") from None
     try:
-        ft, fn = np.broadcast_arrays(np.asarray(f_t, dtype=float), np.asarray(f_n, dtype=float))
+        ft, fn = np.broadcast_arrays(*arrays)
     except ValueError as exc:
         raise ValueError(
             f"f_t with shape {np.shape(f_t)} and f_n with shape {np.shape(f_n)} do not broadcast"

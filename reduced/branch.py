@@ -329,6 +329,29 @@ def _march(idx, a, b, d, spring, theta0, f_t, f_n, k_t, step, x_range,
     snapped[idx] = folded & np.isfinite(b[idx])
     lost = ~np.isfinite(b[idx])
     snap_load[idx[lost]] = np.nan
+    k = idx[snapped[idx]]
+    if k.size:  # the fold to better than the march's grid: the maximum of q around the grid's best point
+        snap_from[k], snap_load[k] = _refine_fold(snap_from[k], 2.0 * step, f_t[k], f_n[k], theta0, k_t, spring)
+
+
+def _refine_fold(x, half, ft, fn, theta0, k_t, spring, n_iter=80):
+    """Golden-section search for the maximum of the load factor ``q`` within ``x +- half`` (a fold is a
+    maximum of ``q`` along the branch); returns the rotation and the load factor there."""
+    inv = (math.sqrt(5.0) - 1.0) / 2.0
+
+    def q(z):
+        return np.nan_to_num(load_factor(z, ft, fn, theta0, k_t, spring), nan=-np.inf)
+
+    a, b = x - half, x + half
+    c, d = b - inv * (b - a), a + inv * (b - a)
+    qc, qd = q(c), q(d)
+    for _ in range(n_iter):
+        left = qc > qd
+        a, b = np.where(left, a, c), np.where(left, d, b)
+        c, d = np.where(left, b - inv * (b - a), d), np.where(left, c, a + inv * (b - a))
+        qc, qd = np.where(left, q(c), qd), np.where(left, qc, q(d))
+    best = 0.5 * (a + b)
+    return best, q(best)
 
 
 def _refine_level(x0, x1, level, ft, fn, theta0, k_t, spring, n_iter=60):

@@ -28,7 +28,7 @@ def add_parsers(sub) -> None:
     group.add_argument("--k-g", type=float, default=None, help="gecko: root spring k_g (instead of --eta)")
     p.add_argument("--k-t", type=float, default=5.0, help="gecko: tensile stiffness k_t (inf = inextensible)")
     p.add_argument("--n", type=int, default=400, help="number of normal-load samples")
-    p.add_argument("--f-n-min", type=float, default=-0.5, help="lowest normal load sampled (< 1)")
+    p.add_argument("--f-n-min", type=float, default=-0.5, help="lowest normal load sampled, in [-100, 1)")
     p.add_argument("--out", default="seta-region", help="output folder")
     p.set_defaults(func=run_region)
 

@@ -132,8 +132,9 @@ def adhesion_region(model, n: int = 400, f_n_min: float = -0.5) -> AdhesionRegio
     """Adhesion region of ``model`` at ``n`` normal loads from ``f_n_min`` (< 1) to 1."""
     n = _validate.count("n", n, 3)
     f_n_min = _validate.real("f_n_min", f_n_min)
-    if not f_n_min < 1:
-        raise ValueError(f"f_n_min = {f_n_min!r}, but it must be < 1 (no load with f_n >= 1 sticks)")
+    if not -100.0 <= f_n_min < 1:
+        raise ValueError(f"f_n_min = {f_n_min!r}, but it must be in [-100, 1): no load with f_n >= 1 sticks, and "
+                         "a pad pressed a hundred times its pull-off force is outside the model")
     f_n = normal_load_samples(n, f_n_min)
     if isinstance(getattr(model, "_spring", None), CubicSpring):
         return _cubic_region(model, f_n)

@@ -117,12 +117,12 @@ def test_fig_3_4a_spring_folds_and_the_snap_is_reported():
     e = m.equilibrium(np.array([0.3, 0.01]), np.array([0.0, 0.05]))
     assert e.snapped[0] and not e.snapped[1]
     assert e.stable[0]
-    # the fold: g'(x) + s p(theta) = 0 at the load factor where the path turns (resolution of the march)
-    x = e.snap_from[0]
-    s = e.snap_load[0]
-    theta = TH0 + x
-    slope = m._spring.tangent(x) + s * 0.3 * math.cos(theta)
-    assert 0 < s < 1 and abs(slope) < 0.05
+    # the fold: dR/dx = g'(x) + s p(theta) = 0 at the load factor where the path turns
+    from reduced.branch import residual
+
+    x, s = e.snap_from[0], e.snap_load[0]
+    r, slope = residual(x, 0.3, 0.0, TH0, math.inf, m._spring, s=s)
+    assert 0 < s < 1 and abs(r) < 1e-12 and abs(slope) < 1e-6
     assert e.snap_to[0] < -0.5 and e.dtheta[0] <= e.snap_to[0] + 1e-12
 
 

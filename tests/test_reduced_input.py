@@ -42,6 +42,13 @@ def test_non_finite_loads(ft, fn, name):
         GeckoSeta(0.5, 10, 0.0375, eta=0.1).equilibrium(ft, fn)
 
 
+@pytest.mark.parametrize("ft, fn, match", [("0.5", 0.1, r"f_t = '0.5'.*real numbers"), (0.1, 1j, r"f_n = 1j"),
+                                            (None, 0.0, r"f_t = None")])
+def test_loads_that_are_not_numbers(ft, fn, match):
+    with pytest.raises(ValueError, match=match):
+        GeckoSeta(0.5, 10, 0.0375, eta=0.1).equilibrium(ft, fn)
+
+
 def test_loads_that_do_not_broadcast():
     with pytest.raises(ValueError, match=r"do not broadcast"):
         RigidSeta(0.5, 10).equilibrium(np.zeros(3), np.zeros(4))
@@ -56,8 +63,8 @@ def test_pull_off_load_is_valid_but_never_stuck():
 
 
 @pytest.mark.parametrize("kwargs, match", [
-    ({"n": 2}, r"n = 2.*>= 3"), ({"n": 10.5}, r"n = 10.5"), ({"f_n_min": 1.0}, r"f_n_min = 1.0.*< 1"),
-    ({"f_n_min": math.nan}, r"f_n_min = nan"),
+    ({"n": 2}, r"n = 2.*>= 3"), ({"n": 10.5}, r"n = 10.5"), ({"f_n_min": 1.0}, r"f_n_min = 1.0.*\[-100, 1\)"),
+    ({"f_n_min": math.nan}, r"f_n_min = nan"), ({"f_n_min": -1e300}, r"\[-100, 1\)"),
 ])
 def test_bad_region_arguments(kwargs, match):
     with pytest.raises(ValueError, match=match):
