@@ -86,6 +86,11 @@ def run_region(args) -> int:
     print(f"{params['model']}: area {region.area:.6g}, robustness {rob:.6g} at (f_t, f_n) = "
           f"({region.robustness_center[0]:.4g}, {region.robustness_center[1]:.4g}); {seconds * 1e3:.1f} ms")
     print(f"method: {region.method}")
+    if not region.closed:
+        sides = [name for name, o in (("f_t -> -inf (the seta stands over)", region.open_min),
+                                      ("f_t -> +inf (the seta lies flat)", region.open_max)) if o.any()]
+        print(f"note: the region is open toward {' and '.join(sides)}: the pad never reaches its moment limit "
+              "there, so the area is infinite and the robustness undefined")
     for path in (csv, js, png):
         print(f"wrote {path}")
     return 0
