@@ -28,16 +28,20 @@ def region_csv(region) -> str:
 
 
 def region_json(region, with_robustness: bool = True) -> str:
-    """The region, its area, robustness and how it was computed, as a JSON document."""
+    """The region, whether it is closed, its area (null if infinite), robustness and how it was computed, as a
+    strict JSON document."""
     def arr(a):
         return [None if not np.isfinite(v) else float(v) for v in a]
 
     doc = {"parameters": model_parameters(region.model), "method": region.method,
-           "area": region.area, "f_n": arr(region.f_n), "f_t_min": arr(region.f_t_min),
+           "closed": region.closed, "area": region.area, "f_n": arr(region.f_n), "f_t_min": arr(region.f_t_min),
            "f_t_max": arr(region.f_t_max), "dtheta_min": arr(region.dtheta_min), "dtheta_max": arr(region.dtheta_max)}
     if with_robustness:
         doc["robustness"] = region.robustness
         doc["robustness_center"] = list(region.robustness_center)
+    if not region.closed:  # where each side is unbounded (the seta lies flat / stands over before letting go)
+        doc["open_min"] = [bool(v) for v in region.open_min]
+        doc["open_max"] = [bool(v) for v in region.open_max]
     if region.intervals:
         doc["intervals"] = [[list(iv) for iv in level] for level in region.intervals]
     return json_text(doc, indent=1)
