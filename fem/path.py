@@ -182,19 +182,10 @@ class Problem:
         """Newton at a fixed load factor from U (prescribed values already set). Returns (U, iterations, res)."""
         s = self.settings
         for it in range(s.max_iter + 1):
-            R, fint = self.residual(U, lam)
-            if not np.all(np.isfinite(R)):
-                raise _Failed("non-finite residual")
-            ok, res = self.converged(R, lam, fint)
+            R, ok, res = self._residual_check(U, lam)
             if ok:
                 return U, it, res
-            if it == s.max_iter or res > 1e6:
-                raise _Failed(f"residual {res:.3g} after {it} iterations")
-            _, ab = self.model._assemble(U)
-            try:
-                fac = self.cons.factorise(ab)
-            except np.linalg.LinAlgError as exc:
-                raise _Failed(str(exc)) from exc
+            fac = self._factorised_tangent(U, it, res)
             dU = fac.solve(R)
             U = U - dU
             if res > RELAX_ABOVE:
@@ -205,6 +196,24 @@ class Problem:
                 return U, it + 1, res
         raise _Failed("unreachable")
 
+    def _residual_check(self, U, lam):
+        """Residual at ``(U, lam)``, whether it meets the tolerance, and its relative size."""
+        R, fint = self.residual(U, lam)
+        if not np.all(np.isfinite(R)):
+            raise _Failed("non-finite residual")
+        ok, res = self.converged(R, lam, fint)
+        return R, ok, res
+
+    def _factorised_tangent(self, U, it, res):
+        """The factorised tangent at ``U`` for iteration ``it``; a failed step if iterations ran out or diverged."""
+        if it == self.settings.max_iter or res > 1e6:
+            raise _Failed(f"residual {res:.3g} after {it} iterations")
+        _, ab = self.model._assemble(U)
+        try:
+            return self.cons.factorise(ab)
+        except np.linalg.LinAlgError as exc:
+            raise _Failed(str(exc)) from exc
+
     def small(self, dU, U) -> bool:
         """Newton correction below ``utol`` relative to the state (the state's error after applying it)."""
         return float(np.abs(dU).max()) <= self.settings.utol * float(np.abs(U).max()) + 1e-300
@@ -213,19 +222,10 @@ class Problem:
         """Riks normal-plane corrector: iterate on (U, lam) keeping the correction normal to the predictor."""
         s = self.settings
         for it in range(s.max_iter + 1):
-            R, fint = self.residual(U, lam)
-            if not np.all(np.isfinite(R)):
-                raise _Failed("non-finite residual")
-            ok, res = self.converged(R, lam, fint)
+            R, ok, res = self._residual_check(U, lam)
             if ok and it > 0:
                 return U, lam, it, res
-            if it == s.max_iter or res > 1e6:
-                raise _Failed(f"residual {res:.3g} after {it} iterations")
-            _, ab = self.model._assemble(U)
-            try:
-                fac = self.cons.factorise(ab)
-            except np.linalg.LinAlgError as exc:
-                raise _Failed(str(exc)) from exc
+            fac = self._factorised_tangent(U, it, res)
             rhs = np.column_stack([-R, np.where(self.cons.free, self.F, 0.0)])
             sol = fac.solve(rhs)
             dR, dT = sol[:, 0], sol[:, 1]
