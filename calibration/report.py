@@ -50,11 +50,16 @@ def summary(res) -> dict:
         doc["regions"] = {}
         for name, r in res.regions.items():
             d = {"parameters": model_parameters(r.model), "area": float(r.area), "method": r.method,
-                 "closed": region_closed(r)}
+                 "closed": region_closed(r), "max_rotation_deg": math.degrees(r.max_rotation),
+                 "max_strain": r.max_strain}
             if sc.wants("robustness"):
                 d["robustness"] = float(r.robustness)
                 d["robustness_center"] = [float(x) for x in r.robustness_center]
             doc["regions"][name] = d
+    if res.regions and sc.seta is not None and res.stiffness is not None:
+        # the chord of a curved seta can lengthen by straightening only up to its arc length (then it stretches
+        # axially, ~1e-3): the linear k_t of Eq. 10 is a small-strain stand-in for that
+        doc["straightening_limit"] = sc.seta.length / sc.seta.chord_length - 1.0
     if res.vtk_load is not None:
         doc["deformed_shapes"] = {"root_load": {"f_t": res.vtk_load[0], "f_n": res.vtk_load[1]},
                                   "tip": "guided (pad held flat)",
@@ -274,11 +279,24 @@ def report_markdown(doc: dict, *, embed: bool = False, out_dir: str = ".") -> st
               f"to max |m_F|): rms {f['rms_error']:.2%}, max {f['max_error']:.2%}; best linear spring "
               f"k = {f['k_linear']:.5g}, rms {f['linear_rms_error']:.2%}.", "", img("fit_figure", "Eq. 5 fit")]
     if "regions" in doc:
-        L += ["## Adhesion regions", "", "| model | parameters | area | robustness |", "|---|---|---|---|"]
+        L += ["## Adhesion regions", "", "| model | parameters | area | robustness | max rotation (deg) | max chord strain |",
+              "|---|---|---|---|---|---|"]
         for name, r in doc["regions"].items():
             par = ", ".join(f"{k} = {_par(v)}" for k, v in r["parameters"].items() if k not in ("model", "theta0"))
-            L.append(f"| {name} ({r['parameters']['model']}) | {par} | {r['area']:.4g} | "
-                     f"{_fmt(r.get('robustness'))} |")
+            L.append(f"| {name} ({r['parameters']['model']}) | {par} | {_fmt(r['area'])} | "
+                     f"{_fmt(r.get('robustness'))} | {_fmt(r.get('max_rotation_deg'), '.3g')} | "
+                     f"{_fmt(r.get('max_strain'), '.3g')} |")
+        if "straightening_limit" in doc:
+            lim = doc["straightening_limit"]
+            worst = max((r.get("max_strain") or 0.0) for r in doc["regions"].values() if r["parameters"]["model"]
+                        == "GeckoSeta" and r is not doc["regions"].get("thesis"))
+            rot = max((r.get("max_rotation_deg") or 0.0) for r in doc["regions"].values())
+            fit = doc.get("fit", {}).get("dtheta_range_deg")
+            L += ["", f"Validity: on the calibrated boundaries the chord strain reaches {worst:.3g}, but this seta's "
+                  f"chord can lengthen by straightening only by {lim:.3g} (arc length / chord - 1) before it is "
+                  "straight and stiffens by orders of magnitude; the linear k_t of Eq. 10 is valid well below that. "
+                  f"Chord rotations reach {rot:.3g} deg" + (f" (the Eq. 5 fit spans {fit[0]:.3g} to {fit[1]:.3g} deg)"
+                                                          if fit else "") + "."]
         L += ["", "Loads in units of sigma_ad w b; f_t > 0 pulls the root toward the gecko, f_n > 0 off the surface; "
               "stuck iff f_n + 6 lam |m_c| <= 1 (thesis Eq. 2-3). Robustness: radius of the largest circle inside "
               "the f_n >= 0 part (Fig. 3.2b).", "", img("regions_figure", "adhesion regions")]

@@ -34,7 +34,8 @@ def region_json(region, with_robustness: bool = True) -> str:
         return [None if not np.isfinite(v) else float(v) for v in a]
 
     doc = {"parameters": model_parameters(region.model), "method": region.method,
-           "closed": region.closed, "area": region.area, "f_n": arr(region.f_n), "f_t_min": arr(region.f_t_min),
+           "closed": region.closed, "area": region.area, "max_rotation_deg": math.degrees(region.max_rotation),
+           "max_strain": region.max_strain, "f_n": arr(region.f_n), "f_t_min": arr(region.f_t_min),
            "f_t_max": arr(region.f_t_max), "dtheta_min": arr(region.dtheta_min), "dtheta_max": arr(region.dtheta_max)}
     if with_robustness:
         doc["robustness"] = region.robustness

@@ -111,6 +111,24 @@ class AdhesionRegion:
         """``(f_t, f_n)`` of that circle's centre."""
         return self._robust[1]
 
+    @cached_property
+    def max_rotation(self) -> float:
+        """Largest ``|dtheta|`` (rad) over the boundary points — over the whole stuck set, since ``m_c`` is
+        monotone in ``f_t`` on a stable branch. A check on the model's validity (a linear spring fitted for
+        small rotations; the two-spring mapping of a beam)."""
+        d = np.abs(np.concatenate([self.dtheta_min, self.dtheta_max]))
+        return float(np.nanmax(d)) if np.isfinite(d).any() else math.nan
+
+    @cached_property
+    def max_strain(self) -> float:
+        """Largest ``|eps|`` (chord strain) over the boundary points; 0 for inextensible models."""
+        ok = np.isfinite(self.f_t_min) & np.isfinite(self.f_t_max)
+        if not ok.any():
+            return math.nan
+        e = self.model.equilibrium(np.concatenate([self.f_t_min[ok], self.f_t_max[ok]]),
+                                   np.concatenate([self.f_n[ok], self.f_n[ok]]))
+        return float(np.nanmax(np.abs(e.eps))) if np.isfinite(e.eps).any() else math.nan
+
     def polygon(self) -> np.ndarray:
         """Closed boundary polyline ``(m, 2)`` of ``(f_t, f_n)``: up the left edge, down the right (rows with
         both boundary points only)."""

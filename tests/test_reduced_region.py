@@ -240,3 +240,13 @@ def test_robustness_of_a_region_sampled_above_zero_uses_the_whole_tensile_part()
     model = GeckoSeta(TH0, LAM, 0.0375, eta=0.1, k_t=5)
     full = model.adhesion_region(n=400).robustness
     assert model.adhesion_region(n=400, f_n_min=0.3).robustness == pytest.approx(full, rel=1e-4)
+
+
+def test_largest_rotation_and_strain_on_the_boundary():
+    """Fig. 3.7 parameters, f_n >= 0: the rotation bound 1/(6 lam k_c) (docs/model.md) and the strain of the
+    chord-aligned apex load f = 1/sin(theta0) along the chord, eps = f / k_t, bound what the boundary needs."""
+    model = GeckoSeta(TH0, LAM, 0.0375, eta=0.1, k_t=5)
+    r = model.adhesion_region(n=401, f_n_min=0)
+    assert r.max_rotation == pytest.approx(1 / (6 * LAM * 0.0375), rel=1e-12)
+    assert r.max_strain == pytest.approx(1 / math.sin(TH0) / 5, rel=1e-6)
+    assert RigidSeta(TH0, LAM).adhesion_region(n=50).max_strain == 0.0
