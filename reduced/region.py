@@ -26,7 +26,7 @@ from functools import cached_property
 import numpy as np
 
 from . import _validate
-from .branch import certified, radial_branch, residual
+from .branch import certified, radial_branch, residual, sampled_first_root
 from .mechanics import axial_load, moment_limit
 from .springs import CubicSpring
 
@@ -226,6 +226,10 @@ def _on_branch(model, f_t, f_n, dtheta, ok):
     ahead = (dtheta == 0) | (np.sign(dtheta) == -np.sign(r0))
     good &= ahead
     doubt = np.flatnonzero(ok & ~good & ahead)
+    if doubt.size:  # the candidate is a root by construction: is it the first one, with no fold before it?
+        first = sampled_first_root(dtheta[doubt], ft[doubt], fn[doubt], model.theta0, k_t, spring)
+        good[doubt[first]] = True
+        doubt = doubt[~first]
     if doubt.size:
         br = radial_branch(spring, model.theta0, ft[doubt], fn[doubt], k_t)
         same = np.abs(br.dtheta - dtheta[doubt]) < 1e-8
