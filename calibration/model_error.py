@@ -146,15 +146,22 @@ class BeamPad:
     steps: int = 2
 
     def criterion(self, f_t: float, f_n: float) -> float:
-        """``f_n + 6 lam |m_c|`` at the load ``(f_t, f_n)`` (detached when >= 1)."""
-        from fem import solve
+        """``f_n + 6 lam |m_c|`` at the load ``(f_t, f_n)`` (detached when >= 1).
+
+        Raises fem.ConvergenceError where the beam cannot be loaded there along a stable path."""
+        from fem import ConvergenceError, solve
 
         th, Fu = self.seta.theta0, self.contact.force_scale
         Ft, Fn = f_t * Fu, f_n * Fu
         # the surface's force on the tip is -(root load) = (F_t, -F_n), in the chord frame:
         tension = Ft * np.cos(th) + Fn * np.sin(th)
         shear = -Ft * np.sin(th) + Fn * np.cos(th)  # along (-sin, -cos): raises the seta
-        sol = solve(self.seta, tension=tension, shear=shear, tip="guided", steps=self.steps)
+        # load control only: a limit point or a bifurcation on the way is a failed ray, not a state to pass
+        sol = solve(self.seta, tension=tension, shear=shear, tip="guided", steps=self.steps, method="load")
+        if sol.events:
+            e = sol.events[0]
+            raise ConvergenceError(f"beam + pad at (f_t, f_n) = ({f_t:.6g}, {f_n:.6g}): the guided beam passed a "
+                                   f"{e.kind} at load factor {e.load_factor:.6g} before the pad let go", e.load_factor)
         L0 = self.seta.chord_length
         lam = L0 / self.contact.pad_width
         m_c = sol.reactions["tip"]["moment"] / (L0 * Fu)
@@ -217,42 +224,47 @@ def hierarchy(seta, contact, meshes, n_rays: int = 48, f_n_min: float = -0.5, wo
     from fem.continuum.detachment import adhesion_region
 
     models, dims = reduced_models(seta, contact)
-    rows = []
+    found = []  # (name, polygon, seconds, notes) — the metrics need the last (reference) polygon first
     for name, model in models.items():
         t0 = time.perf_counter()
         region = model.adhesion_region(n=n_reduced, f_n_min=f_n_min)
-        rows.append(HierarchyRow(name, reduced_polygon(region), time.perf_counter() - t0))
-    directions = ray_targets(rows[-1].polygon, n_rays)
+        found.append((name, reduced_polygon(region), time.perf_counter() - t0, {}))
+    directions = ray_targets(found[-1][1], n_rays)
     if with_beam:
         t0 = time.perf_counter()
         pts = BeamPad(seta, contact).region(directions)
         ok = np.all(np.isfinite(pts), axis=1)
-        rows.append(HierarchyRow("1-D beam + pad", pts[ok], time.perf_counter() - t0,
-                                 {"rays_failed": int((~ok).sum())}))
+        found.append(("1-D beam + pad", pts[ok], time.perf_counter() - t0, {"rays_failed": int((~ok).sum())}))
     for spec in meshes:
         setup = ContinuumSetup(MicroSeta(seta), micro_contact(contact), mesh=spec)
         t0 = time.perf_counter()
         fe = adhesion_region(setup, directions, workers=workers)
         label = f"2-D {spec.n_along}x{spec.n_across}+{spec.n_pad}"
         status = fe.statuses
-        rows.append(HierarchyRow(label, fe.polygon(), time.perf_counter() - t0,
-                                 {"rays_failed": status.count("failed"), "rays_open": status.count("open")}))
-    ref = rows[-1].polygon
-    for r in rows:
-        r.metrics.update(compare_regions(r.polygon, ref, f_n_min))
+        found.append((label, fe.polygon(), time.perf_counter() - t0,
+                      {"rays_failed": status.count("failed"), "rays_open": status.count("open")}))
+    ref = found[-1][1]
+    rows = [HierarchyRow(name, poly, sec, {**notes, **compare_regions(poly, ref, f_n_min)})
+            for name, poly, sec, notes in found]
     info = {k: float(v) for k, v in dims.items()}
     info.update(n_rays=n_rays, f_n_min=f_n_min, workers=workers)
     return rows, info
 
 
+def row_notes(metrics: dict) -> str:
+    """Rays that did not give a boundary point (the region is then incomplete), in words."""
+    bits = [f"{metrics[k]} rays {k[5:]}" for k in ("rays_failed", "rays_open") if metrics.get(k)]
+    return "; ".join(bits) + (": region incomplete" if bits else "")
+
+
 def markdown_table(rows, info: dict | None = None) -> str:
     """The error-against-run-time table of :func:`hierarchy`'s rows, as markdown (for reports)."""
-    lines = ["| model | wall time (s) | area | area ratio | IoU | largest boundary distance |",
-             "|---|---:|---:|---:|---:|---:|"]
+    lines = ["| model | wall time (s) | area | area ratio | IoU | largest boundary distance | notes |",
+             "|---|---:|---:|---:|---:|---:|---|"]
     for r in rows:
         m = r.metrics
         lines.append(f"| {r.name} | {r.seconds:.3g} | {m['area']:.4f} | {m['area_ratio']:.3f} | {m['iou']:.3f} | "
-                     f"{m['max_distance']:.4f} |")
+                     f"{m['max_distance']:.4f} | {row_notes(m)} |")
     if info:
         lines.append("")
         lines.append(f"Reference: {rows[-1].name}; window f_n >= {info.get('f_n_min')}; "

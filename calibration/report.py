@@ -317,11 +317,13 @@ def report_markdown(doc: dict, *, embed: bool = False, out_dir: str = ".") -> st
               "union and the largest distance between the boundaries (loads in units of sigma_ad w b), and the wall "
               "time it took" + (" (from the cache: the times of the run that computed them)" if m["from_cache"]
                                 else "") + ".", "",
-              "| model | wall time (s) | area | area ratio | IoU | largest boundary distance |",
-              "|---|---|---|---|---|---|"]
+              "| model | wall time (s) | area | area ratio | IoU | largest boundary distance | notes |",
+              "|---|---|---|---|---|---|---|"]
+        from .model_error import row_notes
+
         for r in m["rows"]:
             L.append(f"| {r['model']} | {r['seconds']:.3g} | {r['area']:.4f} | {r['area_ratio']:.3f} | "
-                     f"{r['iou']:.3f} | {r['max_distance']:.4f} |")
+                     f"{r['iou']:.3f} | {r['max_distance']:.4f} | {row_notes(r)} |")
         L += ["", img("model_error_figure", "model error against run time")]
     L += ["## Run", "", f"Steps computed: {', '.join(doc['computed'])}. FE computations run: "
           f"{doc['fe_calls'] or 'none'}; cache hits: {doc['cache_hits'] or 'none'}.", ""]

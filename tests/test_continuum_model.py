@@ -142,3 +142,18 @@ def test_straight_column_in_compression_detaches_before_its_euler_load():
     f_euler = np.pi**2 * E * B * H**3 / 12 / L**2 / m.force_unit
     assert r.status == "detached"
     assert 0.85 * f_euler < r.t < f_euler
+
+
+def test_bad_solver_and_mesh_arguments_are_value_errors():
+    with pytest.raises(ValueError, match="n_along = 60.0"):
+        MeshSpec(n_along=60.0)
+    m = ContinuumModel(ContinuumSetup(ArcStrip(), mesh=MeshSpec(8, 1, 1)))
+    with pytest.raises(ValueError, match=r"min_fraction = 0"):
+        m.solve(0.0, 0.1, min_fraction=0)
+    other = ContinuumModel(ContinuumSetup(ArcStrip(), mesh=MeshSpec(12, 1, 1)))
+    with pytest.raises(ValueError, match="another model"):
+        m.solve(0.0, 0.1, start=other.zero_state())
+    # the continuum's failures are fem's: one except catches both models
+    import fem
+
+    assert issubclass(ConvergenceError, fem.ConvergenceError)

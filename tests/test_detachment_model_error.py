@@ -66,3 +66,22 @@ def test_markdown_table_lists_every_row():
         r.metrics.update(compare_regions(r.polygon, sq))
     text = markdown_table(rows, {"f_n_min": -0.5, "k_c": 0.1, "eta": 1.0, "k_t": 5.0, "lam": 10.0})
     assert text.count("\n| a |") + text.count("\n| b |") == 2 and "Reference: b" in text
+
+
+def test_rays_that_did_not_detach_are_no_boundary_points():
+    """A failed (solver stop) or open (capped) ray is not a detachment point: the polygon leaves it out."""
+    import numpy as np
+
+    from fem.continuum.detachment import FERegion, RayResult
+
+    rays = (RayResult((1.0, 0.0), 0.5, (0.49, 0.51), "detached"), RayResult((0.0, 1.0), 0.01, (np.nan, np.nan),
+                                                                              "failed", "buckled"),
+            RayResult((-1.0, 0.0), 50.0, (50.0, np.inf), "open"))
+    pts = np.array([r.point for r in rays])
+    region = FERegion(rays=rays, f_t=pts[:, 0], f_n=pts[:, 1])
+    assert not region.complete
+    np.testing.assert_array_equal(region.polygon(), [[0.5, 0.0]])
+    from calibration.model_error import row_notes
+
+    assert row_notes({"rays_failed": 1, "rays_open": 1}) == "1 rays failed; 1 rays open: region incomplete"
+    assert row_notes({"rays_failed": 0}) == ""

@@ -61,11 +61,16 @@ class RayResult:
 
 
 def _illinois(g_lo, g_hi, lo, hi, evaluate, rtol, max_evals=40):
-    """First root of ``g`` in ``[lo, hi]`` with ``g(lo) < 0 <= g(hi)``; returns the final bracket."""
+    """First root of ``g`` in ``[lo, hi]`` with ``g(lo) < 0 <= g(hi)``; returns the final bracket.
+
+    Raises ConvergenceError if the bracket is still wider than ``rtol`` after ``max_evals`` evaluations."""
     side = 0
-    for _ in range(max_evals):
+    for _ in range(max_evals + 1):
         if hi - lo <= rtol * hi:
-            break
+            return lo, hi
+        if _ == max_evals:
+            raise ConvergenceError(f"detachment load: the bracket [{lo:.6g}, {hi:.6g}] is still wider than rtol = "
+                                   f"{rtol:g} after {max_evals} evaluations", load_reached=(0.0, 0.0))
         t = hi - g_hi * (hi - lo) / (g_hi - g_lo)
         t = min(max(t, lo + 0.01 * (hi - lo)), hi - 0.01 * (hi - lo))
         g = evaluate(t)
@@ -79,7 +84,6 @@ def _illinois(g_lo, g_hi, lo, hi, evaluate, rtol, max_evals=40):
             if side == 1:
                 g_lo *= 0.5
             side = 1
-    return lo, hi
 
 
 def detach_along(model: ContinuumModel, direction, t_guess: float | None = None,
@@ -167,7 +171,9 @@ class FERegion:
     rays : tuple of RayResult
         In order of direction angle.
     f_t, f_n : ndarray, shape (n_rays,)
-        Boundary points (``"open"`` rays at their cap, ``"failed"`` at the load reached).
+        Per ray: the boundary point of a ``"detached"`` ray; the cap of an ``"open"`` one and the load
+        reached by a ``"failed"`` one (a solver stop, e.g. buckling) — neither is a boundary point, so
+        :meth:`polygon` leaves them out.
     """
 
     rays: tuple
@@ -178,9 +184,15 @@ class FERegion:
     def statuses(self):
         return tuple(r.status for r in self.rays)
 
+    @property
+    def complete(self) -> bool:
+        """True if every ray detached (the polygon then has a vertex on every ray)."""
+        return all(r.status == "detached" for r in self.rays)
+
     def polygon(self) -> np.ndarray:
-        """Boundary polygon, shape (n_rays, 2) as ``(f_t, f_n)``."""
-        return np.column_stack([self.f_t, self.f_n])
+        """Boundary polygon through the detached rays' points, shape (n_detached, 2) as ``(f_t, f_n)``."""
+        keep = np.array([r.status == "detached" for r in self.rays], dtype=bool)
+        return np.column_stack([self.f_t[keep], self.f_n[keep]])
 
 
 def ray_directions(n: int, aspect: float = 1.0, offset: float = 0.5) -> np.ndarray:

@@ -52,7 +52,7 @@ class MeshSpec:
     def __post_init__(self):
         for name, value, low in (("n_along", self.n_along, 4), ("n_across", self.n_across, 1),
                                  ("n_pad", self.n_pad, 1)):
-            if int(value) != value or value < low:
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
                 raise ValueError(f"MeshSpec: {name} = {value!r}, allowed an integer >= {low}")
         if not 1 <= self.corner_grading <= 4:
             raise ValueError(f"MeshSpec: corner_grading = {self.corner_grading!r}, allowed in [1, 4]")

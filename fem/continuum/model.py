@@ -367,9 +367,14 @@ class ContinuumModel:
         """
         if int(steps) != steps or steps < 1:
             raise ValueError(f"steps = {steps!r}, allowed an integer >= 1")
+        if not 0.0 < min_fraction <= 1.0:
+            raise ValueError(f"min_fraction = {min_fraction!r}, allowed in (0, 1]")
         for name, v in (("f_t", f_t), ("f_n", f_n)):
             if not np.isfinite(v):
                 raise ValueError(f"{name} = {v!r}, allowed a finite number")
+        if start is not None and np.size(start.z) != self.nz:
+            raise ValueError(f"start: an equilibrium with {np.size(start.z)} unknowns, but this model has "
+                             f"{self.nz} (a state of another model)")
         start = self.zero_state() if start is None else start
         a = np.array([start.f_t, start.f_n])
         target = np.array([f_t, f_n], dtype=float)
