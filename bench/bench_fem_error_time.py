@@ -204,10 +204,9 @@ def write(rows, repeats):
 
 
 def _atomic(path, text):
-    tmp = path + ".tmp"
-    with open(tmp, "w") as fh:
-        fh.write(text)
-    os.replace(tmp, path)
+    from reduced._io import write_text
+
+    write_text(path, text)
 
 
 def plot(rows):
@@ -234,9 +233,9 @@ def plot(rows):
         ax.set_title(title)
         ax.legend()
     fig.tight_layout()
-    tmp = os.path.join(OUT, ".fem_error_time.png")
-    fig.savefig(tmp, dpi=110, format="png")
-    os.replace(tmp, os.path.join(OUT, "fem_error_time.png"))
+    from reduced._io import atomic
+
+    atomic(os.path.join(OUT, "fem_error_time.png"), lambda tmp: fig.savefig(tmp, dpi=110, format="png"))
 
 
 def main(argv=None):

@@ -22,6 +22,7 @@ between the boundaries inside the window).
 """
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 
@@ -76,8 +77,10 @@ def compare_regions(poly_a: np.ndarray, poly_b: np.ndarray, f_n_min: float = -0.
     """
     from scipy.spatial import cKDTree
 
-    if f_n_min >= 1:
-        raise ValueError(f"f_n_min = {f_n_min!r}, allowed < 1")
+    if not (math.isfinite(f_n_min) and f_n_min < 1):
+        raise ValueError(f"f_n_min = {f_n_min!r}, allowed a finite number < 1")
+    if isinstance(n_lines, bool) or not isinstance(n_lines, (int, np.integer)) or n_lines < 1:
+        raise ValueError(f"n_lines = {n_lines!r}, allowed an integer >= 1")
     ys = f_n_min + (np.arange(n_lines) + 0.5) * (1.0 - f_n_min) / n_lines
     dy = (1.0 - f_n_min) / n_lines
     area_a = area_b = inter = 0.0

@@ -7,7 +7,6 @@ default pad (w = 11 µm, t_p = 1.1 µm, sigma_ad = 2 MPa) and interface (k_n = 5
 """
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import numpy as np
@@ -65,7 +64,7 @@ if __name__ == "__main__":
         + "\n".join(f"| {f} | {p:.4f} | {a:.4f} |" for f, p, a in stiff),
     ])
     out = Path(__file__).resolve().parents[1] / "docs" / "bench" / "detachment_mesh_study.md"
-    tmp = out.with_name(f".{out.name}.tmp")
-    tmp.write_text(text + "\n")
-    os.replace(tmp, out)
+    from reduced._io import write_text
+
+    write_text(out, text + "\n")
     print(text)

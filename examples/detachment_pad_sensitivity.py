@@ -7,7 +7,6 @@ interface stiffnesses ``k_n``. Running the file writes ``docs/bench/detachment_p
 """
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 
@@ -46,6 +45,6 @@ if __name__ == "__main__":
             f"window f_n >= -0.5; 1-D beam + pad area {compare_regions(beam, beam)['area']:.4f}).\n\n"
             + "\n".join(rows) + "\n")
     out = Path(__file__).resolve().parents[1] / "docs" / "bench" / "detachment_pad_sensitivity.md"
-    tmp = out.with_name(f".{out.name}.tmp")
-    tmp.write_text(text)
-    os.replace(tmp, out)
+    from reduced._io import write_text
+
+    write_text(out, text)

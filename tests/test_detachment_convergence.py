@@ -14,7 +14,7 @@ def _t(f, **kw):
 
 
 def test_detachment_load_converges_at_better_than_first_order():
-    """Radical grading toward the strip–pad corners: observed order ~2.5 on h = 1/2, 1/4, 1/8.
+    """Radical grading toward the strip–pad corners: observed order ~2.1 on h = 1/2, 1/4, 1/8 (docs/detachment.md).
 
     Without grading the corner singularities (exponent ~0.5) hold it to first order.
     """

@@ -24,7 +24,8 @@ class MeshSpec:
     """Resolution of the seta + pad mesh.
 
     The default (60 x 6 strip, 6 pad layers, radical grading 2) puts the detachment load within
-    about 1 % of its mesh limit (0.68 % at most over a 48-ray region against a mesh twice as fine;
+    about 1 % of its mesh limit (0.68 % at most over a 48-ray region against a mesh twice as fine, 0.71 %
+    Richardson-extrapolated;
     ``docs/detachment.md``).
 
     Parameters
