@@ -29,6 +29,8 @@ def test_work_equals_stored_energy_along_random_paths(path, k_c, eta, k_t, theta
         p = model.load_path(path, n=n)
         assert not p.snaps
         end = len(p.t) if math.isnan(p.detach_t) else int(np.searchsorted(p.t, p.detach_t))
+        unstable = np.flatnonzero(~p.stable[:end])
+        end = int(unstable[0]) if unstable.size else end  # the identity holds while stuck and stable
         scale = max(float(np.max(p.energy[:end], initial=0.0)), 1e-6)
         return float(np.max(np.abs(p.work[:end] - p.energy[:end]), initial=0.0)), scale
 

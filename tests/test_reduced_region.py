@@ -250,3 +250,35 @@ def test_largest_rotation_and_strain_on_the_boundary():
     assert r.max_rotation == pytest.approx(1 / (6 * LAM * 0.0375), rel=1e-12)
     assert r.max_strain == pytest.approx(1 / math.sin(TH0) / 5, rel=1e-6)
     assert RigidSeta(TH0, LAM).adhesion_region(n=50).max_strain == 0.0
+
+
+@pytest.mark.parametrize("model", [
+    GeckoSeta(TH0, LAM, 0.0375, eta=0.1, k_t=5),
+    GeckoSeta(math.radians(80), 4, 0.2, eta=2.0, k_t=1.0),
+    SpringSeta(math.radians(30), LAM, 0.075),
+])
+def test_boundary_against_an_independent_scalar_solver(model):
+    """Just inside each boundary point the pad sticks and just outside it does not, with the state found by a
+    plain scan + brentq for the first root of the moment balance from dtheta = 0 (no code of reduced.branch)."""
+    from scipy.optimize import brentq
+
+    def state(ft, fn):
+        K, kt, share = model.stiffness, model._k_t, model._share
+
+        def r(x):
+            th = model.theta0 + x
+            eps = (ft * math.cos(th) + fn * math.sin(th)) / kt
+            return K * x - (1 + eps) * (fn * math.cos(th) - ft * math.sin(th))
+
+        d = 1.0 if r(0.0) < 0 else -1.0
+        xs = d * np.linspace(0, (math.pi - model.theta0) if d > 0 else model.theta0, 4001)[1:-1]
+        rs = np.array([r(x) for x in xs])
+        j = int(np.argmax(np.sign(rs) != np.sign(r(0.0))))
+        x = brentq(r, xs[j - 1] if j else 0.0, xs[j], xtol=1e-14)
+        return fn + 6 * model.lam * abs(share * K * x) <= 1
+
+    reg = model.adhesion_region(n=41, f_n_min=0.0)
+    for fn, lo, hi in list(zip(reg.f_n, reg.f_t_min, reg.f_t_max))[1:-1:4]:
+        h = 1e-6 * max(1.0, abs(hi - lo))
+        assert state(lo + h, fn) and state(hi - h, fn)
+        assert not state(lo - h, fn) and not state(hi + h, fn)
