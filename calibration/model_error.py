@@ -146,7 +146,7 @@ class BeamPad:
 
     seta: object
     contact: object
-    steps: int = 2
+    steps: int = 1  # 2 gave the same boundary to 5 digits at 1.5x the time; the solver halves steps itself
 
     def criterion(self, f_t: float, f_n: float) -> float:
         """``f_n + 6 lam |m_c|`` at the load ``(f_t, f_n)`` (detached when >= 1).
@@ -170,8 +170,22 @@ class BeamPad:
         m_c = sol.reactions["tip"]["moment"] / (L0 * Fu)
         return f_n + 6.0 * lam * abs(m_c)
 
-    def region(self, directions, rtol=1e-4) -> np.ndarray:
-        """Boundary points (n, 2) along the rays (NaN where the beam solver failed or no detachment)."""
+    def region(self, directions, rtol=1e-4, workers: int = 1) -> np.ndarray:
+        """Boundary points (n, 2) along the rays (NaN where the beam solver failed or no detachment), in
+        parallel over ``workers`` processes (each continues its guess from ray to ray)."""
+        directions = np.asarray(directions, dtype=float)
+        if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
+            raise ValueError(f"workers = {workers!r}, allowed an integer >= 1")
+        chunks = [c for c in np.array_split(directions, workers) if len(c)]
+        if len(chunks) == 1:
+            return self._rays(chunks[0], rtol)
+        from concurrent.futures import ProcessPoolExecutor
+
+        with ProcessPoolExecutor(max_workers=len(chunks)) as pool:
+            parts = list(pool.map(self._rays, chunks, [rtol] * len(chunks)))
+        return np.vstack(parts)
+
+    def _rays(self, directions, rtol) -> np.ndarray:
         from fem import ConvergenceError
 
         pts, guess = [], None
@@ -235,7 +249,7 @@ def hierarchy(seta, contact, meshes, n_rays: int = 48, f_n_min: float = -0.5, wo
     directions = ray_targets(found[-1][1], n_rays)
     if with_beam:
         t0 = time.perf_counter()
-        pts = BeamPad(seta, contact).region(directions)
+        pts = BeamPad(seta, contact).region(directions, workers=workers)
         ok = np.all(np.isfinite(pts), axis=1)
         found.append(("1-D beam + pad", pts[ok], time.perf_counter() - t0, {"rays_failed": int((~ok).sum())}))
     for spec in meshes:
