@@ -8,14 +8,18 @@ At a normal load ``f_n < 1`` the pad carries at most ``|m_c| = m* = (1 - f_n) / 
   rotation follows explicitly, ``dtheta = m_c / (share K)``, and the tangential load from the moment balance
   ``(1 + eps)(f_n cos theta - f_t sin theta) = K dtheta`` — linear in ``f_t`` for ``k_t = inf``, a quadratic with
   extension (Eq. 9-10). No root-finding. Each boundary point is then certified to be the state reached from
-  zero (:func:`reduced.branch.certified`; the rare uncertified ones are re-solved on the branch and dropped
-  if they differ). ``m_c`` falls monotonically with ``f_t`` on a stable branch, so the stuck loads at each
+  zero (:func:`reduced.branch.certified`, then 64 path samples for the few it cannot certify, then a re-solve on
+  the branch; a point that is not the branch's state is dropped). ``m_c`` falls monotonically with ``f_t`` on a stable branch, so the stuck loads at each
   ``f_n`` are the interval between the two points.
 * **Nonlinear spring** (Eq. 5): the candidates are the real roots of the cubic ``g(dtheta) = +-m*`` (each a
   closed-form load) together with the loads where radial loading ends exactly at a fold (the fold locus
   ``f_t = -sin(theta) g - cos(theta) g'``, ``f_n = cos(theta) g - sin(theta) g'``, solved for ``dtheta`` at each
   ``f_n`` by bracketing on a grid and bisection). Between consecutive candidates the stuck state is constant; it is
   evaluated on the branch from zero, so a region that a snap cuts into several intervals is reported as such.
+
+A side with no boundary because the pad never reaches its limit before the seta lies flat (or stands over) is
+**open** — the region is unbounded there — and is flagged (``open_min``, ``open_max``, ``closed``), with
+``area = inf`` and ``robustness = NaN``; boundary points also need a chord of positive length, ``1 + eps > 0``.
 """
 from __future__ import annotations
 
