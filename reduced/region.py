@@ -89,7 +89,7 @@ class AdhesionRegion:
             width = np.array([sum(hi - lo for lo, hi in iv) for iv in self.intervals])
         else:
             width = np.nan_to_num(self.f_t_max - self.f_t_min)
-        return float(np.trapezoid(width, self.f_n))
+        return float(0.5 * np.sum((width[1:] + width[:-1]) * np.diff(self.f_n)))
 
     @cached_property
     def _robust(self):
