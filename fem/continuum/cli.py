@@ -7,6 +7,9 @@ This module is the only place in ``fem.continuum`` that prints.
 """
 from __future__ import annotations
 
+import sys
+import time
+
 from reduced._io import json_text, write_text
 
 
@@ -40,10 +43,15 @@ def run_detachment(args) -> int:
     setup = continuum_from_table(table, seta, contact, str(args.scene))
     models, _ = reduced_models(seta, contact)
     poly = reduced_polygon(models["two-spring + extension"].adhesion_region(n=200, f_n_min=-0.5))
+    print(f"seta detachment: {args.rays} rays on {args.workers} worker(s) (about 0.3 s per ray and worker at the "
+          "default mesh)...", file=sys.stderr, flush=True)
+    t0 = time.perf_counter()
     region = adhesion_region(setup, ray_targets(poly, args.rays), rtol=args.rtol, workers=args.workers)
-    if args.csv:
-        rows = ["f_t,f_n,status"] + [f"{ft:.8g},{fn:.8g},{r.status}" for r, (ft, fn) in zip(region.rays,
-                                                                                            region.polygon())]
+    print(f"seta detachment: done in {time.perf_counter() - t0:.1f} s; {region.statuses.count('detached')} of "
+          f"{args.rays} rays detached", file=sys.stderr, flush=True)
+    if args.csv:  # every ray, with its status: only "detached" rows are boundary points
+        rows = ["f_t,f_n,status"] + [f"{ft:.8g},{fn:.8g},{r.status}" for r, ft, fn in zip(region.rays, region.f_t,
+                                                                                           region.f_n)]
         write_text(args.csv, "\n".join(rows) + "\n")
     if args.vtk:
         from .model import ContinuumModel
