@@ -286,11 +286,11 @@ def report_markdown(doc: dict, *, embed: bool = False, out_dir: str = ".") -> st
             L.append(f"| {name} ({r['parameters']['model']}) | {par} | {_fmt(r['area'])} | "
                      f"{_fmt(r.get('robustness'))} | {_fmt(r.get('max_rotation_deg'), '.3g')} | "
                      f"{_fmt(r.get('max_strain'), '.3g')} |")
-        if "straightening_limit" in doc:
+        if "straightening_limit" in doc and "gecko" in doc["regions"]:
+            # the calibrated regions (the thesis one is not this seta's); only the two springs stretch
             lim = doc["straightening_limit"]
-            worst = max((r.get("max_strain") or 0.0) for r in doc["regions"].values() if r["parameters"]["model"]
-                        == "GeckoSeta" and r is not doc["regions"].get("thesis"))
-            rot = max((r.get("max_rotation_deg") or 0.0) for r in doc["regions"].values())
+            worst = doc["regions"]["gecko"].get("max_strain") or 0.0
+            rot = max((r.get("max_rotation_deg") or 0.0) for name, r in doc["regions"].items() if name != "thesis")
             fit = doc.get("fit", {}).get("dtheta_range_deg")
             L += ["", f"Validity: on the calibrated boundaries the chord strain reaches {worst:.3g}, but this seta's "
                   f"chord can lengthen by straightening only by {lim:.3g} (arc length / chord - 1) before it is "
