@@ -204,7 +204,7 @@ def write(rows, repeats):
 
 
 def _atomic(path, text):
-    from reduced._io import write_text
+    from common.io import write_text
 
     write_text(path, text)
 
@@ -233,7 +233,7 @@ def plot(rows):
         ax.set_title(title)
         ax.legend()
     fig.tight_layout()
-    from reduced._io import atomic
+    from common.io import atomic
 
     atomic(os.path.join(OUT, "fem_error_time.png"), lambda tmp: fig.savefig(tmp, dpi=110, format="png"))
 

@@ -20,7 +20,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from reduced import GeckoSeta
-from reduced._io import write_text
+from common.io import write_text
 
 MODEL = GeckoSeta(math.pi / 4, 10, 0.0375, eta=0.1, k_t=5)   # Fig. 3.7b parameters
 N_FN = 2000

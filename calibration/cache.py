@@ -96,7 +96,7 @@ class Cache:
         """Store a JSON-ready ``value`` atomically (no-op without a directory or key)."""
         if self.directory is None or key is None:
             return
-        from reduced._io import write_text
+        from common.io import write_text
 
         write_text(str(self._path(kind, key)), json.dumps({"key": key, "kind": kind, "value": value}))
 

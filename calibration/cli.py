@@ -16,7 +16,7 @@ import sys
 _NEGATIVE = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 
 #: modules that define ``add_parsers(subparsers)``; missing ones are skipped
-_COMMAND_MODULES = ("calibration.commands", "fem.cli", "fem.continuum.cli", "reduced.cli")
+_COMMAND_MODULES = ("calibration.commands", "fem.cli", "calibration.detachment_cli", "reduced.cli")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -9,7 +9,7 @@ import math
 import sys
 import time
 
-from reduced._io import json_text
+from common.io import json_text
 
 
 def add_parsers(sub) -> None:
@@ -168,7 +168,7 @@ def run_design(args) -> int:
     if args.out:
         import os
 
-        from reduced._io import write_text
+        from common.io import write_text
 
 
         d["file"] = write_text(os.path.join(args.out, "design.json"), json_text(d))

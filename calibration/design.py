@@ -85,7 +85,7 @@ class DesignSpec:
 
 def design_spec(scene) -> DesignSpec:
     """Parse the scene's ``[design]`` table; errors name the key and the file."""
-    from .scene import get_number
+    from common.toml import get_number
 
     t = scene.design
     where = f"{scene.source}: [design]"

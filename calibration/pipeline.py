@@ -168,7 +168,7 @@ def root_load_to_chord(seta, f_t: float, f_n: float, force_scale: float) -> tupl
     The FE seta is clamped at the root; pulling the root by ``(-F_t, F_n)`` with the tip held is the same as
     pushing the tip by ``(F_t, -F_n)`` with the root held (docs/model.md sign conventions), so
     ``T = F_t cos theta0 + F_n sin theta0`` (Eq. 10's axial load) and ``P = F_n cos theta0 - F_t sin theta0``."""
-    from fem.reference import chord_frame
+    from fem.seta import chord_frame
 
     e_c, e_p = chord_frame(seta)
     tip = np.array([f_t, -f_n]) * force_scale

@@ -1,6 +1,6 @@
 """Outputs of the main job: summary JSON, stiffness table, regions, energy map, robustness, VTK, report.
 
-Every file is written atomically (``reduced._io``: a temporary file in the same folder, then ``os.replace``).
+Every file is written atomically (``common.io``: a temporary file in the same folder, then ``os.replace``).
 matplotlib is imported lazily inside the drawing functions.
 """
 from __future__ import annotations
@@ -12,7 +12,7 @@ import os
 
 import numpy as np
 
-from reduced._io import json_text, write_bytes, write_text
+from common.io import json_text, write_bytes, write_text
 
 #: how each reduced model is drawn: (colour, label, line style)
 _STYLE = {

@@ -3,8 +3,8 @@
 Layout (every table but ``[seta]`` optional; unknown keys, wrong types and missing values are errors that
 name the key and the file)::
 
-    [seta]      # fem.scene: shape, length, arc_angle_deg, chord_angle_deg, section, diameter, modulus, ...
-    [contact]   # fem.scene: sigma_ad, pad_width, pad_depth (required when an output needs the calibration)
+    [seta]      # fem.tables: shape, length, arc_angle_deg, chord_angle_deg, section, diameter, modulus, ...
+    [contact]   # fem.tables: sigma_ad, pad_width, pad_depth (required when an output needs the calibration)
     [models]    # calibrated = ["gecko", "spring", "spring_nl"] ; thesis = true/false
     [thesis]    # the thesis-parameter reduced model: theta0_deg, lam, k_c, eta, k_t (docs/model.md, Fig. 3.6)
     [outputs]   # wanted = ["stiffness", "fit", "region", "thesis_region", "energy", "robustness", "vtk", "report"]
@@ -23,8 +23,9 @@ from dataclasses import dataclass, field
 from importlib import resources
 from typing import Any
 
+from common.toml import check_keys, get_names, get_number, get_pair, loads_toml, read_toml
 from fem import Contact, Seta
-from fem.scene import contact_from_table, loads_toml, read_toml, seta_from_table
+from fem.tables import contact_from_table, seta_from_table
 
 #: outputs a scene can ask for (``[outputs] wanted``)
 OUTPUTS = ("stiffness", "fit", "region", "thesis_region", "energy", "robustness", "vtk", "report", "model_error")
@@ -33,64 +34,6 @@ MODELS = ("gecko", "spring", "spring_nl")
 
 _TABLES = {"seta", "contact", "models", "thesis", "outputs", "fe", "region", "energy", "sweep", "design",
            "model_error"}
-
-
-def _is_num(v: Any) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool)
-
-
-def _check_keys(table: Any, allowed: set, where: str) -> dict:
-    if not isinstance(table, dict):
-        raise ValueError(f"{where}: must be a table, got {type(table).__name__}")
-    extra = sorted(set(table) - allowed)
-    if extra:
-        raise ValueError(f"{where}: unknown key(s) {', '.join(map(repr, extra))}; allowed: {', '.join(sorted(allowed))}")
-    return table
-
-
-def get_number(table: dict, key: str, where: str, default=None, *, lo=-math.inf, hi=math.inf,
-               integer: bool = False, lo_open: bool = False):
-    """``table[key]`` as a number in ``[lo, hi]`` (``(lo, hi]`` with ``lo_open``), or ``default`` if absent.
-
-    Raises ``ValueError`` naming ``where`` (file and table), the key, the value and the allowed range.
-    """
-    if key not in table:
-        if default is None:
-            raise ValueError(f"{where}: missing required key {key!r}")
-        return default
-    v = table[key]
-    if integer and not (isinstance(v, int) and not isinstance(v, bool)):
-        raise ValueError(f"{where}: key {key!r} = {v!r}: must be an integer")
-    if not _is_num(v) or not math.isfinite(v):
-        raise ValueError(f"{where}: key {key!r} = {v!r}: must be a finite number")
-    if v < lo or v > hi or (lo_open and v == lo):
-        raise ValueError(f"{where}: key {key!r} = {v!r}: must be in {'(' if lo_open else '['}{lo:g}, {hi:g}]")
-    return int(v) if integer else float(v)
-
-
-def _pair(table: dict, key: str, where: str, default, *, integer=False) -> tuple:
-    if key not in table:
-        return default
-    v = table[key]
-    ok = isinstance(v, list) and len(v) == 2 and all(
-        (isinstance(x, int) and not isinstance(x, bool)) if integer else _is_num(x) for x in v)
-    if not ok:
-        kind = "integers" if integer else "numbers"
-        raise ValueError(f"{where}: key {key!r} = {v!r}: must be a list of two {kind}")
-    return tuple(int(x) if integer else float(x) for x in v)
-
-
-def _names(table: dict, key: str, where: str, allowed: tuple, default: tuple) -> tuple:
-    if key not in table:
-        return default
-    v = table[key]
-    if not (isinstance(v, list) and all(isinstance(x, str) for x in v)):
-        raise ValueError(f"{where}: key {key!r} = {v!r}: must be a list of strings from {', '.join(allowed)}")
-    bad = [x for x in v if x not in allowed]
-    if bad:
-        raise ValueError(f"{where}: key {key!r}: unknown value(s) {', '.join(map(repr, bad))}; allowed: "
-                         f"{', '.join(allowed)}")
-    return tuple(dict.fromkeys(v))
 
 
 @dataclass(frozen=True)
@@ -210,7 +153,7 @@ class Scene:
 
 def parse_scene(data: dict, source: str = "<scene>") -> Scene:
     """Build a :class:`Scene` from a parsed TOML document; every error names ``source`` and the key."""
-    _check_keys(data, _TABLES, source)
+    check_keys(data, _TABLES, source)
     if "seta" not in data:
         raise ValueError(f"{source}: no [seta] table")
     seta = seta_from_table(data["seta"], source)
@@ -218,14 +161,14 @@ def parse_scene(data: dict, source: str = "<scene>") -> Scene:
     kw: dict[str, Any] = dict(seta=seta, contact=contact, source=source)
 
     w = f"{source}: [models]"
-    t = _check_keys(data.get("models", {}), {"calibrated", "thesis"}, w)
-    kw["calibrated"] = _names(t, "calibrated", w, MODELS, Scene.calibrated)
+    t = check_keys(data.get("models", {}), {"calibrated", "thesis"}, w)
+    kw["calibrated"] = get_names(t, "calibrated", w, MODELS, Scene.calibrated)
     want_thesis = t.get("thesis", True)
     if not isinstance(want_thesis, bool):
         raise ValueError(f"{w}: key 'thesis' = {want_thesis!r}: must be true or false")
 
     w = f"{source}: [thesis]"
-    t = _check_keys(data.get("thesis", {}), {"theta0_deg", "lam", "k_c", "eta", "k_t"}, w)
+    t = check_keys(data.get("thesis", {}), {"theta0_deg", "lam", "k_c", "eta", "k_t"}, w)
     d = ThesisParameters()
     kw["thesis"] = ThesisParameters(
         theta0=math.radians(get_number(t, "theta0_deg", w, math.degrees(d.theta0), lo=0.0, hi=90.0, lo_open=True)),
@@ -236,14 +179,14 @@ def parse_scene(data: dict, source: str = "<scene>") -> Scene:
     ) if want_thesis else None
 
     w = f"{source}: [outputs]"
-    t = _check_keys(data.get("outputs", {}), {"wanted"}, w)
-    outputs = _names(t, "wanted", w, OUTPUTS, Scene.outputs)
+    t = check_keys(data.get("outputs", {}), {"wanted"}, w)
+    outputs = get_names(t, "wanted", w, OUTPUTS, Scene.outputs)
     if kw["thesis"] is None:
         outputs = tuple(o for o in outputs if o != "thesis_region") if "wanted" not in t else outputs
     kw["outputs"] = outputs
 
     w = f"{source}: [fe]"
-    t = _check_keys(data.get("fe", {}), {"order", "elements", "fit_levels", "fit_max_rotation_deg"}, w)
+    t = check_keys(data.get("fe", {}), {"order", "elements", "fit_levels", "fit_max_rotation_deg"}, w)
     d = FESettings()
     elements = t.get("elements", d.elements)
     if elements is not None:
@@ -257,15 +200,15 @@ def parse_scene(data: dict, source: str = "<scene>") -> Scene:
         raise ValueError(f"{w}: {exc}") from exc
 
     w = f"{source}: [region]"
-    t = _check_keys(data.get("region", {}), {"n", "f_n_min"}, w)
+    t = check_keys(data.get("region", {}), {"n", "f_n_min"}, w)
     kw["region_n"] = get_number(t, "n", w, Scene.region_n, lo=8, hi=20000, integer=True)
     kw["f_n_min"] = get_number(t, "f_n_min", w, Scene.f_n_min, lo=-10.0, hi=0.99)
 
     w = f"{source}: [energy]"
-    t = _check_keys(data.get("energy", {}), {"f_t", "f_n", "n"}, w)
-    kw["energy_f_t"] = _pair(t, "f_t", w, Scene.energy_f_t)
-    kw["energy_f_n"] = _pair(t, "f_n", w, Scene.energy_f_n)
-    kw["energy_n"] = _pair(t, "n", w, Scene.energy_n, integer=True)
+    t = check_keys(data.get("energy", {}), {"f_t", "f_n", "n"}, w)
+    kw["energy_f_t"] = get_pair(t, "f_t", w, Scene.energy_f_t)
+    kw["energy_f_n"] = get_pair(t, "f_n", w, Scene.energy_f_n)
+    kw["energy_n"] = get_pair(t, "n", w, Scene.energy_n, integer=True)
     for key in ("f_t", "f_n"):
         lo, hi = kw[f"energy_{key}"]
         if not lo < hi:
@@ -274,7 +217,7 @@ def parse_scene(data: dict, source: str = "<scene>") -> Scene:
         raise ValueError(f"{w}: key 'n' = {list(kw['energy_n'])}: each must be in [2, 2000]")
 
     w = f"{source}: [model_error]"
-    t = _check_keys(data.get("model_error", {}), {"meshes", "rays", "beam", "workers"}, w)
+    t = check_keys(data.get("model_error", {}), {"meshes", "rays", "beam", "workers"}, w)
     d = ModelErrorSettings()
     meshes = t.get("meshes", [list(m) for m in d.meshes])
     if not (isinstance(meshes, list) and meshes and all(isinstance(m, list) for m in meshes)):

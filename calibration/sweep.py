@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from reduced._io import json_text
+from common.io import json_text
 
 #: swept parameter -> (meaning, unit, allowed range)
 PARAMETERS = {
@@ -95,7 +95,7 @@ class SweepSpec:
 
 def sweep_spec(scene) -> SweepSpec:
     """Parse the scene's ``[sweep]`` table (see the module docstring); errors name the key and the file."""
-    from .scene import get_number
+    from common.toml import get_number
 
     table = scene.sweep
     where = f"{scene.source}: [sweep]"
@@ -229,7 +229,7 @@ def run_sweep(scene, out_dir, *, workers: int | None = None, scheduler: str | No
     progress : callable or None
         ``progress("sweep", done, total)`` after each point.
     """
-    from reduced._io import write_text
+    from common.io import write_text
 
     if scene.sweep is None:
         raise ValueError(f"{scene.source}: no [sweep] table")
@@ -306,7 +306,7 @@ def _outcome(fut) -> dict:
 
 
 def _finish(scene, spec, jobs, results, n_resumed, n_computed, out_dir) -> SweepResult:
-    from reduced._io import write_text
+    from common.io import write_text
 
     points = []
     maps = {m: np.full(spec.shape, np.nan) for m in METRICS}

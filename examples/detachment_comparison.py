@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from reduced._io import write_text
+from common.io import write_text
 
 SETAE = {
     "default (h = 4.2 µm)": dict(height=4.2e-6),
@@ -42,7 +42,7 @@ def linear_traction(x, F_n, M_c, w, b):
 
 def pairs(rows):
     """Metrics between the three levels: ``(name_a, name_b, metrics)`` for reduced/1-D, 1-D/2-D, reduced/2-D."""
-    from calibration.model_error import compare_regions
+    from reduced.metrics import compare_regions
 
     by = {r.name: r for r in rows}
     reduced, beam, fe = by["two-spring + extension"], by.get("1-D beam + pad"), rows[-1]
@@ -54,7 +54,7 @@ def pairs(rows):
 
 
 def _atomic_savefig(fig, path: Path):
-    from reduced._io import atomic
+    from common.io import atomic
 
     atomic(path, lambda tmp: fig.savefig(tmp, dpi=110, format="png"))
 

@@ -64,7 +64,7 @@ if __name__ == "__main__":
         + "\n".join(f"| {f} | {p:.4f} | {a:.4f} |" for f, p, a in stiff),
     ])
     out = Path(__file__).resolve().parents[1] / "docs" / "bench" / "detachment_mesh_study.md"
-    from reduced._io import write_text
+    from common.io import write_text
 
     write_text(out, text + "\n")
     print(text)

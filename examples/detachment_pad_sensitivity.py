@@ -20,7 +20,9 @@ if __name__ == "__main__":
 
     import numpy as np
 
-    from calibration.model_error import BeamPad, compare_regions, ray_targets, reduced_models, reduced_polygon
+    from calibration.model_error import reduced_models
+    from fem.beampad import BeamPad
+    from reduced.metrics import compare_regions, ray_targets, reduced_polygon
     from fem import Contact, Seta
     from fem.continuum import ContinuumSetup, Interface, MeshSpec, MicroSeta, micro_contact
     from fem.continuum.detachment import adhesion_region
@@ -45,6 +47,6 @@ if __name__ == "__main__":
             f"window f_n >= -0.5; 1-D beam + pad area {compare_regions(beam, beam)['area']:.4f}).\n\n"
             + "\n".join(rows) + "\n")
     out = Path(__file__).resolve().parents[1] / "docs" / "bench" / "detachment_pad_sensitivity.md"
-    from reduced._io import write_text
+    from common.io import write_text
 
     write_text(out, text)

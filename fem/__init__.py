@@ -11,7 +11,7 @@ The solver modules are imported on first use, so ``import fem`` stays light
 from __future__ import annotations
 
 from .errors import ConvergenceError
-from .scene import contact_from_table, load_scene_tables, seta_from_table
+from .tables import contact_from_table, load_scene_tables, seta_from_table
 from .seta import Contact, Seta
 
 _LAZY = {

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import math
 
-from reduced._io import json_text
+from common.io import json_text
 
 
 def add_parsers(sub) -> None:
@@ -42,7 +42,7 @@ def add_parsers(sub) -> None:
 def run_stiffness(args) -> int:
     import time
 
-    from .scene import load_scene_tables
+    from .tables import load_scene_tables
     from .stiffnesses import stiffness
 
     import skfem  # noqa: F401 - imported before timing: ``seconds`` excludes imports
@@ -76,7 +76,7 @@ def run_stiffness(args) -> int:
 
 
 def run_solve(args) -> int:
-    from .scene import load_scene_tables
+    from .tables import load_scene_tables
     from .solver import solve
 
     seta, _ = load_scene_tables(args.scene, require_contact=False)

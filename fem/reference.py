@@ -14,6 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .seta import chord_frame
+
 
 def elastica_tip_load(alpha: float) -> tuple[float, float, float]:
     """Tip of the inextensible elastica under a tip force perpendicular to the straight cantilever.
@@ -55,12 +57,6 @@ def elastica_tip_load(alpha: float) -> tuple[float, float, float]:
     v = 1.0 - 2.0 * (ellipe(m) - ellipeinc(phi1, m)) / math.sqrt(alpha)
     x = math.sqrt(2.0 * math.sin(theta) / alpha)
     return 1.0 - x, v, theta
-
-
-def chord_frame(seta) -> tuple[np.ndarray, np.ndarray]:
-    """Unit vectors of the chord frame: ``e_c`` (root -> tip, tension) and ``e_p`` (the load that raises the seta)."""
-    th = seta.chord_angle
-    return np.array([math.cos(th), -math.sin(th)]), np.array([-math.sin(th), -math.cos(th)])
 
 
 def unit_load_compliance(seta, epsrel: float = 1e-13) -> np.ndarray:

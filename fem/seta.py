@@ -187,6 +187,14 @@ class _Spline:
         return np.vstack([self.xs(t), self.ys(t)])
 
 
+def chord_frame(seta) -> tuple[np.ndarray, np.ndarray]:
+    """Unit vectors of the chord frame, each shape (2,): ``e_c = (cos theta0, -sin theta0)`` (root -> tip: the
+    tension ``T > 0`` stretches the chord) and ``e_p = (-sin theta0, -cos theta0)`` (the tip force ``P > 0`` that
+    raises the seta). ``seta`` is anything with a ``chord_angle`` (rad): a :class:`Seta` or a ``BeamSpec``."""
+    th = seta.chord_angle
+    return np.array([math.cos(th), -math.sin(th)]), np.array([-math.sin(th), -math.cos(th)])
+
+
 @dataclass(frozen=True)
 class Seta:
     """A seta: planar curved beam, clamped at its root, with its section and material.

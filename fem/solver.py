@@ -7,8 +7,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .beam import BeamModel
+from .clamped import make_model, root_dofs, tip_kinematics, tip_load_vector
 from .path import Problem, Settings, follow
-from .tipload import make_model, root_dofs, tip_kinematics, tip_load_vector
 
 TIPS = ("free", "guided", "pinned")
 

@@ -20,10 +20,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .beam import Constraints
+from .clamped import band_row_dot, make_model, root_dofs, tip_kinematics, tip_load_vector
 from .errors import ConvergenceError
 from .path import PathResult, Problem, Settings, _follow_load, _record
-from .reference import chord_frame
-from .tipload import band_row_dot, make_model, root_dofs, tip_kinematics, tip_load_vector
+from .seta import chord_frame
 
 
 @dataclass(frozen=True)
@@ -106,7 +106,7 @@ def stiffness(seta, *, order: int = 3, n_elements: int | None = None) -> Stiffne
         Element order, 1..8. The default P3 (24 elements) reaches about 1e-8 relative even at L/d = 1000;
         P2's round-off grows with refinement on slender setae (1.9e-5 at 128 elements, L/d = 1000).
     n_elements : int or None
-        ``None``: :data:`fem.tipload.DEFAULT_ELEMENTS`.
+        ``None``: :data:`fem.clamped.DEFAULT_ELEMENTS`.
     """
     import skfem  # noqa: F401 - imported before the clock starts: ``seconds`` excludes imports
 

@@ -12,7 +12,7 @@ import os
 
 import numpy as np
 
-from reduced._io import atomic as _atomic_write
+from common.io import atomic as _atomic_write
 
 FIELDS = ("rotation", "axial_force", "shear_force", "bending_moment", "curvature", "axial_strain", "shear_strain",
           "thickness")

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from . import _validate
+from common import validate
 from .branch import radial_branch
 from .equilibrium import Equilibrium
 from .mechanics import chord_strain, is_stuck, root_displacement
@@ -44,7 +44,7 @@ class SetaModel:
             the surface or fold over) have NaN state and ``stuck = False``; loads whose path from zero
             snapped are flagged in ``snapped`` with the first fold in ``snap_load/snap_from/snap_to``.
         """
-        ft, fn = _validate.loads(f_t, f_n)
+        ft, fn = validate.loads(f_t, f_n)
         branch = radial_branch(self._spring, self.theta0, ft, fn, self._k_t)
         shape = ft.shape
         return self._state(ft, fn, branch.dtheta.reshape(shape), branch.tangent.reshape(shape),

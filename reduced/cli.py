@@ -65,7 +65,7 @@ def build_model(args):
 
 def run_region(args) -> int:
     from reduced import export
-    from reduced._io import write_text
+    from common.io import write_text
     from reduced.figures._draw import region_figure
 
     model = build_model(args)

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from ._io import json_text
+from common.io import json_text
 
 
 def model_parameters(model) -> dict:

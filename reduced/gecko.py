@@ -6,9 +6,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from . import _validate
+from common import validate
 from ._base import SetaModel
-from .springs import LinearSpring
+from .spring_laws import LinearSpring
 
 
 @dataclass(frozen=True)
@@ -36,20 +36,20 @@ class GeckoSeta(SetaModel):
     k_t: float = math.inf
 
     def __post_init__(self):
-        object.__setattr__(self, "theta0", _validate.canting_angle(self.theta0))
-        object.__setattr__(self, "lam", _validate.positive("lam", self.lam))
-        object.__setattr__(self, "k_c", _validate.positive("k_c", self.k_c))
+        object.__setattr__(self, "theta0", validate.canting_angle(self.theta0))
+        object.__setattr__(self, "lam", validate.positive("lam", self.lam))
+        object.__setattr__(self, "k_c", validate.positive("k_c", self.k_c))
         if (self.eta is None) == (self.k_g is None):
             raise ValueError(f"give exactly one of eta and k_g; got eta = {self.eta!r}, k_g = {self.k_g!r}")
         if self.eta is not None:
-            eta = _validate.positive("eta", self.eta)
+            eta = validate.positive("eta", self.eta)
             object.__setattr__(self, "eta", eta)
             object.__setattr__(self, "k_g", self.k_c / eta)
         else:
-            k_g = _validate.positive("k_g", self.k_g)
+            k_g = validate.positive("k_g", self.k_g)
             object.__setattr__(self, "k_g", k_g)
             object.__setattr__(self, "eta", self.k_c / k_g)
-        object.__setattr__(self, "k_t", _validate.positive("k_t", self.k_t, allow_inf=True))
+        object.__setattr__(self, "k_t", validate.positive("k_t", self.k_t, allow_inf=True))
 
     @property
     def stiffness(self) -> float:

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _validate
+from common import validate
 from .branch import first_root_from, residual
 from .errors import NoEquilibriumError
 
@@ -86,7 +86,7 @@ def follow(model, points, n: int = 200) -> LoadPath:
         The path leaves the admissible states (chord angle in ``(0, pi)``, chord strain above -1); the message
         says where.
     """
-    n = _validate.count("n", n, 1)
+    n = validate.count("n", n, 1)
     verts = _vertices(points)
     t = np.concatenate([np.linspace(i, i + 1, n + 1)[:-1] for i in range(len(verts) - 1)] + [[len(verts) - 1.0]])
     loads = _at(verts, t)

@@ -29,10 +29,10 @@ from functools import cached_property
 
 import numpy as np
 
-from . import _validate
+from common import validate
 from .branch import certified, radial_branch, residual, sampled_first_root
 from .mechanics import axial_load, moment_limit
-from .springs import CubicSpring
+from .spring_laws import CubicSpring
 
 _LINEAR_METHOD = ("closed form: m_c = +-(1 - f_n)/(6 lam) gives dtheta explicitly, f_t from the {kind} "
                   "moment balance; every point certified on the branch from zero load")
@@ -152,8 +152,8 @@ def normal_load_samples(n: int, f_n_min: float) -> np.ndarray:
 
 def adhesion_region(model, n: int = 400, f_n_min: float = -0.5) -> AdhesionRegion:
     """Adhesion region of ``model`` at ``n`` normal loads from ``f_n_min`` (< 1) to 1."""
-    n = _validate.count("n", n, 3)
-    f_n_min = _validate.real("f_n_min", f_n_min)
+    n = validate.count("n", n, 3)
+    f_n_min = validate.real("f_n_min", f_n_min)
     if not -100.0 <= f_n_min < 1:
         raise ValueError(f"f_n_min = {f_n_min!r}, but it must be in [-100, 1): no load with f_n >= 1 sticks, and "
                          "a pad pressed a hundred times its pull-off force is outside the model")

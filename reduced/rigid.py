@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _validate
+from common import validate
 from ._base import SetaModel
 from .equilibrium import Equilibrium
 from .mechanics import is_stuck, load_moment
@@ -27,8 +27,8 @@ class RigidSeta(SetaModel):
     lam: float
 
     def __post_init__(self):
-        object.__setattr__(self, "theta0", _validate.canting_angle(self.theta0))
-        object.__setattr__(self, "lam", _validate.positive("lam", self.lam))
+        object.__setattr__(self, "theta0", validate.canting_angle(self.theta0))
+        object.__setattr__(self, "lam", validate.positive("lam", self.lam))
 
     #: total angular stiffness (infinite) and share of the bending moment the pad carries
     stiffness = math.inf
@@ -37,7 +37,7 @@ class RigidSeta(SetaModel):
     def equilibrium(self, f_t, f_n) -> Equilibrium:
         """The state at ``(f_t, f_n)``: ``m_c = f_n cos theta0 - f_t sin theta0`` (Eq. 1 with the
         physical sign), no rotation, no strain, no stored energy; always stable."""
-        ft, fn = _validate.loads(f_t, f_n)
+        ft, fn = validate.loads(f_t, f_n)
         zero = np.zeros_like(ft)
         m_c = load_moment(ft, fn, self.theta0)
         nan = np.full_like(ft, np.nan)

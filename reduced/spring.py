@@ -6,9 +6,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from . import _validate
+from common import validate
 from ._base import SetaModel
-from .springs import CubicSpring, LinearSpring
+from .spring_laws import CubicSpring, LinearSpring
 
 
 @dataclass(frozen=True)
@@ -34,14 +34,14 @@ class SpringSeta(SetaModel):
     k: object
 
     def __post_init__(self):
-        object.__setattr__(self, "theta0", _validate.canting_angle(self.theta0))
-        object.__setattr__(self, "lam", _validate.positive("lam", self.lam))
+        object.__setattr__(self, "theta0", validate.canting_angle(self.theta0))
+        object.__setattr__(self, "lam", validate.positive("lam", self.lam))
         if isinstance(self.k, (tuple, list)):
             if len(self.k) != 3:
                 raise ValueError(f"k = {self.k!r}: a nonlinear stiffness is a triple (k1, k2, k3), got {len(self.k)} values")
-            k1 = _validate.real("k1", self.k[0])
-            k2 = _validate.real("k2", self.k[1])
-            k3 = _validate.real("k3", self.k[2])
+            k1 = validate.real("k1", self.k[0])
+            k2 = validate.real("k2", self.k[1])
+            k3 = validate.real("k3", self.k[2])
             if k1 < 0 or k3 < 0:
                 raise ValueError(f"k = {self.k!r}: k1 and k3 must be >= 0 (a non-positive stiffness at small "
                                  "or large rotation)")
@@ -49,7 +49,7 @@ class SpringSeta(SetaModel):
                 raise ValueError(f"k = {self.k!r}: k1 and k3 cannot both be 0 (no stiffness at all)")
             object.__setattr__(self, "k", (k1, k2, k3))
         else:
-            object.__setattr__(self, "k", _validate.positive("k", self.k))
+            object.__setattr__(self, "k", validate.positive("k", self.k))
 
     @property
     def linear(self) -> bool:

@@ -2,7 +2,7 @@
 import argparse
 import json
 
-from fem.continuum.cli import add_parsers
+from calibration.detachment_cli import add_parsers
 
 
 def test_detachment_command(tmp_path, capsys):

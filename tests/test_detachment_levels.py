@@ -11,7 +11,7 @@ import dataclasses
 
 import pytest
 
-from calibration.model_error import BeamPad
+from fem.beampad import BeamPad
 from fem import Contact, Seta
 from fem.continuum import ContinuumModel, ContinuumSetup, Interface, MeshSpec, MicroSeta, micro_contact
 

@@ -1,8 +1,10 @@
-"""Region metrics and the 1-D beam + pad level of calibration.model_error."""
+"""Region metrics (reduced.metrics) and the 1-D beam + pad level (fem.beampad)."""
 import numpy as np
 import pytest
 
-from calibration.model_error import BeamPad, compare_regions, ray_targets, reduced_models
+from calibration.model_error import reduced_models
+from fem.beampad import BeamPad
+from reduced.metrics import compare_regions, ray_targets
 
 
 def _square(x0, y0, a):

@@ -102,7 +102,7 @@ def _cantilever(slenderness, quadrature_points=None, order=1, n=40, shear=True):
     EI, GA = seta.EI(0)[0], seta.GA(0)[0]
     P = 1e-6 * EI / L**2
     model = BeamModel(seta, order=order, n_elements=n, quadrature_points=quadrature_points)
-    from fem.tipload import tip_load_vector
+    from fem.clamped import tip_load_vector
 
     cons = Constraints(model, model.vertex_dofs(0.0))
     _, ab = model._assemble(np.zeros(model.n))
@@ -137,7 +137,7 @@ def test_curved_p2_reduced_has_no_membrane_locking():
     # a slender (L/d = 1000) 60 deg arc: P2 reduced integration matches the unit-load compliance; P2 with
     # 4-point full integration is too stiff (membrane locking)
     from fem.reference import unit_load_compliance
-    from fem.tipload import tip_load_vector
+    from fem.clamped import tip_load_vector
 
     seta = Seta(length=1.0, diameter=1e-3, modulus=1.0)
     C = unit_load_compliance(seta)

@@ -98,7 +98,7 @@ def test_outputs_get_the_usual_file_permissions(tmp_path):
     """Atomic writes go through a 0600 temporary file; the result must be readable like any plain file."""
     import stat
 
-    from reduced._io import _umask, write_text
+    from common.io import _umask, write_text
 
     p = write_text(str(tmp_path / "x.txt"), "hello")
     assert stat.S_IMODE(os.stat(p).st_mode) == 0o666 & ~_umask()

@@ -20,7 +20,7 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
-from reduced._io import atomic, write_text
+from common.io import atomic, write_text
 
 
 def _atomic_write_text(path: Path, text: str) -> None:

@@ -32,12 +32,12 @@ def draw_region(ax, region, color, label, ls="-", lw=1.6, fill=True):
 
 
 def save(fig, path: str) -> str:
-    """Write the figure atomically (``reduced._io``) and close it."""
+    """Write the figure atomically (``common.io``) and close it."""
     import io
 
     import matplotlib.pyplot as plt
 
-    from .._io import write_bytes
+    from common.io import write_bytes
 
     buf = io.BytesIO()
     try:

@@ -1,4 +1,5 @@
-"""Chord-frame tip loads and tip kinematics of a root-clamped seta (docs/model.md sign conventions).
+"""The root-clamped seta on the beam model: its discretisation (:func:`make_model`, :data:`DEFAULT_ELEMENTS`),
+dead chord-frame tip loads, the root dofs, tip kinematics and reactions (docs/model.md sign conventions).
 
 Chord frame: ``e_c = (cos theta0, -sin theta0)`` points from root to tip (tension ``T > 0`` stretches the
 chord), ``e_p = (-sin theta0, -cos theta0)`` is the tip force ``P > 0`` that raises the seta (increases the
@@ -7,11 +8,10 @@ The model's rotation ``phi`` is counter-clockwise, so the seta-sense tip rotatio
 """
 from __future__ import annotations
 
-
 import numpy as np
 
 from .beam import BeamModel, chord_angle_of
-from .reference import chord_frame
+from .seta import chord_frame
 
 #: default elements per order: about 1e-8 relative on the tapered default seta's stiffnesses (P1: ~6e-6;
 #: bench/bench_fem_error_time.py measures the error of every order and mesh)

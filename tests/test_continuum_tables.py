@@ -2,7 +2,7 @@
 import pytest
 
 from fem import Contact, Seta
-from fem.continuum.scene import continuum_from_table
+from fem.continuum.tables import continuum_from_table
 
 SETA = Seta(section="rectangle", depth=4.2e-6, height=4.2e-6)
 

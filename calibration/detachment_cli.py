@@ -1,16 +1,17 @@
 """``seta detachment``: the 2-D continuum adhesion region of a scene's seta (issue 5).
 
-Registered through :func:`add_parsers` (list ``"fem.continuum.cli"`` in ``calibration/cli.py``'s
-``_COMMAND_MODULES``). The scene needs ``[seta]`` (``section = "rectangle"``) and ``[contact]``; an
-optional ``[continuum]`` table sets the interface, pad, root and mesh (:mod:`fem.continuum.scene`).
-This module is the only place in ``fem.continuum`` that prints.
+Registered through :func:`add_parsers` (listed in ``calibration/cli.py``'s ``_COMMAND_MODULES``). The scene
+needs ``[seta]`` (``section = "rectangle"``) and ``[contact]``; an optional ``[continuum]`` table sets the
+interface, pad, root and mesh (:mod:`fem.continuum.tables`). It lives in calibration/ because it joins both
+ends of the pipeline: the rays pass through points of the calibrated two-spring region (:mod:`reduced`), the
+boundary points come from the 2-D model (:mod:`fem.continuum`).
 """
 from __future__ import annotations
 
 import sys
 import time
 
-from reduced._io import json_text, write_text
+from common.io import json_text, write_text
 
 
 def add_parsers(sub) -> None:
@@ -30,11 +31,13 @@ def add_parsers(sub) -> None:
 
 
 def run_detachment(args) -> int:
-    from calibration.model_error import ray_targets, reduced_models, reduced_polygon
-    from fem.scene import load_scene_tables, read_toml
+    from common.toml import read_toml
+    from fem.continuum.detachment import adhesion_region
+    from fem.continuum.tables import continuum_from_table
+    from fem.tables import load_scene_tables
+    from reduced.metrics import ray_targets, reduced_polygon
 
-    from .detachment import adhesion_region
-    from .scene import continuum_from_table
+    from .model_error import reduced_models
 
     if args.rays < 3:
         raise ValueError(f"--rays = {args.rays}: must be >= 3")
@@ -54,8 +57,8 @@ def run_detachment(args) -> int:
                                                                                            region.f_n)]
         write_text(args.csv, "\n".join(rows) + "\n")
     if args.vtk:
-        from .model import ContinuumModel
-        from .vtk import ray_path, write_series
+        from fem.continuum.model import ContinuumModel
+        from fem.continuum.vtk import ray_path, write_series
 
         model = ContinuumModel(setup)
         print(f"wrote {write_series(model, ray_path(model, (1.0, 1.0)), args.vtk, 'ray')}")
