@@ -28,8 +28,6 @@ import numpy as np
 
 from reduced.metrics import compare_regions, ray_targets, reduced_polygon
 
-HIERARCHY = ("rigid", "single spring (k = k_f)", "two-spring", "two-spring + extension", "1-D beam + pad")
-
 
 def reduced_models(seta, contact) -> dict:
     """The reduced models calibrated from the same seta (``fem.stiffness``), keyed by hierarchy name."""

@@ -104,7 +104,6 @@ class BeamModel:
         self.M0 = self.EI_ref / L  # N m
         self._setup_dofs()
         sq = np.asarray(self.basis.global_coordinates())[0]  # (ne, nq), scaled s
-        self.s_q = sq
         self.w_q = self.basis.dx  # (ne, nq) quadrature weights times Jacobian (scaled)
         self.N_q, self.dN_q = self._shape(self.basis)
         self.sections = Sections(
@@ -135,7 +134,6 @@ class BeamModel:
         order = np.argsort(key, kind="stable")
         rank = np.empty(nd, dtype=int)
         rank[order] = np.arange(nd)
-        self.n_scalar = nd
         self.n = NF * nd
         self._rank = rank
         self.vertex_s = self.mesh.p[0].copy()  # scaled
@@ -206,7 +204,6 @@ class BeamModel:
         bw = int(np.abs(I - J).max())
         self.kl = self.ku = bw
         self.band_rows = 2 * bw + bw + 1
-        self._I, self._J = I, J
         self._band_flat = ((bw + bw + I - J) * self.n + J).ravel()
         self._band_size = self.band_rows * self.n
 
@@ -237,10 +234,10 @@ class BeamModel:
 
     def internal_force(self, U: np.ndarray) -> np.ndarray:
         """Internal force vector ``dE/dU``, (n,) internal units."""
-        r, _ = self._assemble(U, tangent=False)
+        r, _ = self.assemble(U, tangent=False)
         return r
 
-    def _assemble(self, U: np.ndarray, tangent: bool = True):
+    def assemble(self, U: np.ndarray, tangent: bool = True):
         """Internal forces (n,) and, if asked, the tangent in band storage (band_rows, n)."""
         N, dN, w, S = self.N_q, self.dN_q, self.w_q, self.sections
         eps, gam, kap, c, s, _, _, _ = self._strains(U, N, dN, self.t0_q, self.psi0_q)

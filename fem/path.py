@@ -150,7 +150,7 @@ class Problem:
 
     def tangent(self, U):
         """Factorised constrained tangent at U and dU/dlam (the tangent predictor)."""
-        _, ab = self.model._assemble(U)
+        _, ab = self.model.assemble(U)
         fac = self.cons.factorise(ab)
         rhs = self.F.copy()
         if np.any(self.g_fixed):
@@ -172,7 +172,7 @@ class Problem:
             self._uv = Constraints(self.model, np.concatenate([self.cons.fixed, phi]))
         R, _ = self.residual(U, lam)
         R[~self._uv.free] = 0.0
-        _, ab = self.model._assemble(U)
+        _, ab = self.model.assemble(U)
         try:
             return U - self._uv.factorise(ab).solve(R)
         except np.linalg.LinAlgError:
@@ -208,7 +208,7 @@ class Problem:
         """The factorised tangent at ``U`` for iteration ``it``; a failed step if iterations ran out or diverged."""
         if it == self.settings.max_iter or res > 1e6:
             raise _Failed(f"residual {res:.3g} after {it} iterations")
-        _, ab = self.model._assemble(U)
+        _, ab = self.model.assemble(U)
         try:
             return self.cons.factorise(ab)
         except np.linalg.LinAlgError as exc:
@@ -241,7 +241,9 @@ class Problem:
         raise _Failed("unreachable")
 
 
-def _record(result: PathResult, U, lam, dv, fac, it, res, inc, method):
+def record_step(result: PathResult, U, lam, dv, fac, it, res, inc, method):
+    """Append a converged state to ``result`` (its log line and, at a change of the tangent's determinant sign,
+    the classified event); ``fac`` is the factorised tangent, ``dv`` the tangent direction ``dU/dlam``."""
     k = len(result.log)
     result.U.append(U)
     result.lam.append(lam)
@@ -306,10 +308,10 @@ def follow(problem: Problem, lam_end: float | None = 1.0, steps: int = 1, method
     result = PathResult()
     U = np.zeros(m.n)
     fac, v, _ = problem.tangent(U)
-    _record(result, U, 0.0, v, fac, 0, 0.0, 0.0, "load")
+    record_step(result, U, 0.0, v, fac, 0, 0.0, 0.0, "load")
     if method in ("load", "auto"):
         # in "auto" mode a limit point is handed to the arc-length method early (a step 1e-3 of the nominal one)
-        ok = _follow_load(problem, result, lam_end, steps,
+        ok = follow_load(problem, result, lam_end, steps,
                           min_step=problem.settings.min_step if method == "load" else max(1e-3, problem.settings.min_step))
         if ok:
             return result
@@ -335,7 +337,9 @@ def follow(problem: Problem, lam_end: float | None = 1.0, steps: int = 1, method
     return result
 
 
-def _follow_load(problem: Problem, result: PathResult, lam_end: float, steps: int, min_step: float | None = None) -> bool:
+def follow_load(problem: Problem, result: PathResult, lam_end: float, steps: int, min_step: float | None = None) -> bool:
+    """Continue ``result`` under load control from its last state to ``lam_end`` in ``steps`` steps (halved on
+    failure down to ``min_step``); False if it could not get there (the states reached stay recorded)."""
     s = problem.settings
     min_step = s.min_step if min_step is None else min_step
     dmax = (lam_end - result.lam[-1]) / steps
@@ -370,7 +374,7 @@ def _follow_load(problem: Problem, result: PathResult, lam_end: float, steps: in
                 return False
             continue
         lam_new = lam + dlam if abs(lam + dlam - lam_end) > 1e-14 * max(1, abs(lam_end)) else lam_end
-        _record(result, Un, lam_new, vn, fac, it, res, dlam, "load")
+        record_step(result, Un, lam_new, vn, fac, it, res, dlam, "load")
         if it <= 4:
             dlam = math.copysign(min(abs(dlam) * s.grow, abs(dmax)), dmax)
         if len(result.log) > 100000:
@@ -420,9 +424,9 @@ def _follow_arc(problem, result, lam_end, dl0, max_steps, stop, psi, dl_max):
                 if dl < s.min_step * dl0:
                     raise ConvergenceError(f"could not land on the target load factor {lam_end:g}", lam) from None
                 continue
-            _record(result, Uf, lam_end, vf, facf, itf, resf, dl * a, "arc")
+            record_step(result, Uf, lam_end, vf, facf, itf, resf, dl * a, "arc")
             return
-        _record(result, Un, lamn, vn, fac, it, res, dl, "arc")
+        record_step(result, Un, lamn, vn, fac, it, res, dl, "arc")
         prev_dU, prev_dlam = Un - U, lamn - lam
         if stop is not None and stop(lamn, Un):
             return

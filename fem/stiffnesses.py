@@ -22,7 +22,7 @@ import numpy as np
 from .beam import Constraints
 from .clamped import band_row_dot, make_model, root_dofs, tip_kinematics, tip_load_vector
 from .errors import ConvergenceError
-from .path import PathResult, Problem, Settings, _follow_load, _record
+from .path import PathResult, Problem, Settings, follow_load, record_step
 from .seta import chord_frame
 
 
@@ -115,7 +115,7 @@ def stiffness(seta, *, order: int = 3, n_elements: int | None = None) -> Stiffne
     L, F0, M0 = model.L, model.F0, model.M0
     L0 = seta.chord_length
     e_c, e_p = chord_frame(seta)
-    _, ab = model._assemble(np.zeros(model.n))
+    _, ab = model.assemble(np.zeros(model.n))
     tip = model.vertex_dofs(seta.length)
     cons = Constraints(model, root_dofs(model))
     fac = cons.factorise(ab)
@@ -217,12 +217,12 @@ def stiffness_path(seta, case: str, levels, *, order: int = 2, n_elements: int |
         sel = np.sort(lv[np.sign(lv) == sign] * sign) * sign  # from zero outward
         if sel.size == 0:
             continue
-        res = PathResult()  # one path from zero outward; _follow_load continues it level by level
+        res = PathResult()  # one path from zero outward; follow_load continues it level by level
         fac, v, _ = problem.tangent(np.zeros(model.n))
-        _record(res, np.zeros(model.n), 0.0, v, fac, 0, 0.0, 0.0, "load")
+        record_step(res, np.zeros(model.n), 0.0, v, fac, 0, 0.0, 0.0, "load")
         for level in sel:
             lam = level / scale
-            if not _follow_load(problem, res, lam, steps):
+            if not follow_load(problem, res, lam, steps):
                 reached = res.lam[-1] * scale
                 unit_name = "N m" if case == "moment" else "N"
                 raise ConvergenceError(f"{case} path: load control stopped at {reached:.6g} {unit_name}, before the "
@@ -248,7 +248,7 @@ def _path_row(model, seta, problem, case, lam, U, dv, F_unit, tip, root) -> dict
     X, Y = -d[0], d[1]
     dT = np.array([dv[tip[0]], dv[tip[1]]]) * L
     dth_dlam = (X * (-dT[1]) - Y * dT[0]) / (X * X + Y * Y)
-    _, ab = model._assemble(U)
+    _, ab = model.assemble(U)
     # reactions (CCW, N m) and their rates: residual rows of the unconstrained system at the held dofs
     fint = model.internal_force(U)
     M_g = float(fint[root[2]]) * M0

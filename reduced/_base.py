@@ -3,6 +3,7 @@ model's spring law (``reduced.branch``), so that each model file only states its
 from __future__ import annotations
 
 import math
+from typing import Protocol
 
 import numpy as np
 
@@ -10,22 +11,45 @@ from common import validate
 from .branch import radial_branch
 from .equilibrium import Equilibrium
 from .mechanics import chord_strain, is_stuck, root_displacement
+from .spring_laws import SpringLaw
+
+
+class FlexibleSeta(Protocol):
+    """The contract between a flexible reduced model and the solvers that serve every model
+    (:mod:`reduced.branch`, :mod:`reduced.path`, :mod:`reduced.region`, the equilibrium below)."""
+
+    theta0: float  #: canting angle, rad
+    lam: float  #: aspect ratio ``L0 / w``
+
+    @property
+    def spring_law(self) -> SpringLaw:
+        """The moment–rotation law ``g(dtheta)`` resisting the chord rotation (``k dtheta`` for linear springs)."""
+
+    @property
+    def tensile_stiffness(self) -> float:
+        """``k_t`` of the chord strain ``eps = (f_t cos theta + f_n sin theta) / k_t``; ``inf``: inextensible."""
+
+    @property
+    def pad_share(self) -> float:
+        """The fraction of the bending moment carried at the pad, ``m_c = pad_share * g`` (1 with a free root)."""
 
 
 class SetaModel:
-    """Base of the flexible models; subclasses are frozen dataclasses with ``theta0`` and ``lam`` and
-    define ``_spring`` (the moment–rotation law ``g``), ``_k_t`` and ``_share`` (``m_c = share * g``)."""
+    """Base of the flexible models (:class:`FlexibleSeta`); subclasses are frozen dataclasses with ``theta0`` and
+    ``lam`` and define ``spring_law``; the defaults here are an inextensible seta with a free root."""
 
     theta0: float
     lam: float
 
     # --- the mechanics each model states ---------------------------------------------------------
     @property
-    def _k_t(self) -> float:
+    def tensile_stiffness(self) -> float:
+        """``inf``: inextensible."""
         return math.inf
 
     @property
-    def _share(self) -> float:
+    def pad_share(self) -> float:
+        """1: the whole moment at the pad (free root)."""
         return 1.0
 
     # --- equilibrium -----------------------------------------------------------------------------
@@ -45,7 +69,7 @@ class SetaModel:
             snapped are flagged in ``snapped`` with the first fold in ``snap_load/snap_from/snap_to``.
         """
         ft, fn = validate.loads(f_t, f_n)
-        branch = radial_branch(self._spring, self.theta0, ft, fn, self._k_t)
+        branch = radial_branch(self.spring_law, self.theta0, ft, fn, self.tensile_stiffness)
         shape = ft.shape
         return self._state(ft, fn, branch.dtheta.reshape(shape), branch.tangent.reshape(shape),
                            branch.snapped.reshape(shape), branch.snap_load.reshape(shape),
@@ -56,13 +80,13 @@ class SetaModel:
                bifurcated=None) -> Equilibrium:
         """Every derived field from the chord rotation."""
         theta = self.theta0 + dtheta
-        eps = chord_strain(ft, fn, theta, self._k_t) if math.isfinite(self._k_t) else np.zeros_like(theta)
-        g = self._spring.moment(dtheta)
-        m_c = self._share * g
+        eps = chord_strain(ft, fn, theta, self.tensile_stiffness) if math.isfinite(self.tensile_stiffness) else np.zeros_like(theta)
+        g = self.spring_law.moment(dtheta)
+        m_c = self.pad_share * g
         m_g = g - m_c
-        energy = self._spring.energy(dtheta)
-        if math.isfinite(self._k_t):
-            energy = energy + 0.5 * self._k_t * eps * eps
+        energy = self.spring_law.energy(dtheta)
+        if math.isfinite(self.tensile_stiffness):
+            energy = energy + 0.5 * self.tensile_stiffness * eps * eps
         u_t, u_n = root_displacement(theta, eps, self.theta0)
         # an equilibrium needs a chord angle in (0, pi) (the solver's range) and a chord of positive length
         with np.errstate(invalid="ignore"):

@@ -57,13 +57,16 @@ class GeckoSeta(SetaModel):
         return self.k_c + self.k_g
 
     @property
-    def _spring(self):
+    def spring_law(self) -> LinearSpring:
+        """``(k_c + k_g) dtheta``."""
         return LinearSpring(self.stiffness)
 
     @property
-    def _k_t(self) -> float:
+    def tensile_stiffness(self) -> float:
+        """``k_t``."""
         return self.k_t
 
     @property
-    def _share(self) -> float:
+    def pad_share(self) -> float:
+        """``eta / (1 + eta) = k_c / (k_c + k_g)``."""
         return self.eta / (1.0 + self.eta)

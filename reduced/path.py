@@ -106,7 +106,7 @@ def follow(model, points, n: int = 200) -> LoadPath:
         k = int(bad[0])
         raise NoEquilibriumError(
             f"the chord strain reaches -1 near t = {t[k]:.6g}, (f_t, f_n) = ({loads[k, 0]:.6g}, {loads[k, 1]:.6g}): "
-            f"the compressive load exceeds the tensile stiffness k_t = {model._k_t:g}")
+            f"the compressive load exceeds the tensile stiffness k_t = {model.tensile_stiffness:g}")
     du_t, du_n = np.diff(state.u_t), np.diff(state.u_n)
     fm = 0.5 * (loads[1:] + loads[:-1])
     work = np.concatenate([[0.0], np.cumsum(fm[:, 0] * du_t + fm[:, 1] * du_n)])
@@ -120,7 +120,7 @@ def _states(model, loads, x):
     ``stable``)."""
     if math.isinf(model.stiffness):
         return model.equilibrium(loads[:, 0], loads[:, 1])
-    _, tangent = residual(x, loads[:, 0], loads[:, 1], model.theta0, model._k_t, model._spring)
+    _, tangent = residual(x, loads[:, 0], loads[:, 1], model.theta0, model.tensile_stiffness, model.spring_law)
     nan = np.full(x.size, np.nan)
     return model._state(loads[:, 0], loads[:, 1], x, tangent, np.zeros(x.size, bool), nan, nan, nan)
 
@@ -136,7 +136,7 @@ def _step(model, x_prev, load):
     """The state after moving the load to ``load`` from an equilibrium at rotation ``x_prev``."""
     if math.isinf(model.stiffness):
         return 0.0
-    return first_root_from(model._spring, model.theta0, load[0], load[1], model._k_t, x_prev)
+    return first_root_from(model.spring_law, model.theta0, load[0], load[1], model.tensile_stiffness, x_prev)
 
 
 def _continue(model, x0, start, end, depth=0):

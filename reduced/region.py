@@ -158,7 +158,7 @@ def adhesion_region(model, n: int = 400, f_n_min: float = -0.5) -> AdhesionRegio
         raise ValueError(f"f_n_min = {f_n_min!r}, but it must be in [-100, 1): no load with f_n >= 1 sticks, and "
                          "a pad pressed a hundred times its pull-off force is outside the model")
     f_n = normal_load_samples(n, f_n_min)
-    if isinstance(getattr(model, "_spring", None), CubicSpring):
+    if isinstance(getattr(model, "spring_law", None), CubicSpring):
         return _cubic_region(model, f_n)
     return _linear_region(model, f_n)
 
@@ -181,7 +181,7 @@ def boundary_load(f_n, dtheta, moment, theta0, k_t):
 
 def _linear_region(model, f_n) -> AdhesionRegion:
     m_star = moment_limit(f_n, model.lam)
-    k_t = model._k_t
+    k_t = model.tensile_stiffness
     sides = []
     for sign in (1.0, -1.0):
         m_c = np.where(m_star >= 0, sign * m_star, np.nan)
@@ -189,7 +189,7 @@ def _linear_region(model, f_n) -> AdhesionRegion:
             dtheta = np.zeros_like(f_n)
             moment = m_c
         else:
-            moment = m_c / model._share
+            moment = m_c / model.pad_share
             dtheta = moment / model.stiffness
         f_t = boundary_load(f_n, dtheta, moment, model.theta0, k_t)
         inside = (model.theta0 + dtheta > 0) & (model.theta0 + dtheta < math.pi)
@@ -221,7 +221,7 @@ def _open_side(model, f_n, sign, beyond):
 
 def _on_branch(model, f_t, f_n, dtheta, ok):
     """Keep the boundary points that are the states reached from zero load (certified, else re-solved)."""
-    spring, k_t = model._spring, model._k_t
+    spring, k_t = model.spring_law, model.tensile_stiffness
     lo, hi = np.minimum(0, dtheta), np.maximum(0, dtheta)
     ft, fn = np.nan_to_num(f_t), np.broadcast_to(f_n, f_t.shape)
     good = ok & certified(lo, hi, ft, fn, model.theta0, k_t, spring)
@@ -242,7 +242,7 @@ def _on_branch(model, f_t, f_n, dtheta, ok):
 
 
 def _cubic_region(model, f_n) -> AdhesionRegion:
-    spring = model._spring
+    spring = model.spring_law
     lo = np.full(f_n.shape, np.nan)
     hi = np.full(f_n.shape, np.nan)
     dlo = np.full(f_n.shape, np.nan)

@@ -32,7 +32,7 @@ class RigidSeta(SetaModel):
 
     #: total angular stiffness (infinite) and share of the bending moment the pad carries
     stiffness = math.inf
-    _share = 1.0
+    pad_share = 1.0
 
     def equilibrium(self, f_t, f_n) -> Equilibrium:
         """The state at ``(f_t, f_n)``: ``m_c = f_n cos theta0 - f_t sin theta0`` (Eq. 1 with the

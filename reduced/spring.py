@@ -64,7 +64,8 @@ class SpringSeta(SetaModel):
         return self.k[0] if self.linear else math.nan
 
     @property
-    def _spring(self):
+    def spring_law(self):
+        """``k dtheta``, or Eq. 5's cubic law."""
         if self.linear:
             return LinearSpring(self.stiffness)
         return CubicSpring(*self.k, theta0=self.theta0)

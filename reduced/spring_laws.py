@@ -6,8 +6,29 @@ bounds the branch solver uses to certify that a root is the first one and that n
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
+
+
+class SpringLaw(Protocol):
+    """What the branch solver (:mod:`reduced.branch`) needs of a moment–rotation law; ``x`` is the chord
+    rotation ``dtheta`` (rad), a float or an array, and every method is elementwise."""
+
+    def moment(self, x):
+        """``g(x)``, dimensionless moment."""
+
+    def tangent(self, x):
+        """``g'(x)``."""
+
+    def energy(self, x):
+        """``G(x) = int_0^x g``."""
+
+    def tangent_min(self, lo, hi):
+        """A lower bound of ``g'`` on ``[lo, hi]`` (certifies that no fold lies in the interval)."""
+
+    def rotation_bound(self, m):
+        """Largest ``|x|`` with ``|g(x)| <= m`` (``inf`` when there is no cheap bound)."""
 
 
 @dataclass(frozen=True)

@@ -26,7 +26,7 @@ def test_tangent_matches_finite_differences_of_residual(order):
     # the exact second variation (consistent tangent) against central differences, O(h^2) ~ 1e-11 relative
     model = BeamModel(TAPERED, order=order, n_elements=3)
     U = 0.1 * np.random.default_rng(order).standard_normal(model.n)  # large rotations and stretches
-    _, ab = model._assemble(U)
+    _, ab = model.assemble(U)
     K = band_to_sparse(model, ab).toarray()
     Kfd = _fd_tangent(model, U)
     assert np.abs(K - Kfd).max() <= 1e-8 * np.abs(K).max()
@@ -48,7 +48,7 @@ def test_curved_reference_is_stress_free(seta):
     # r0' is the exact tangent at the quadrature points, so the unloaded state has zero strain to round-off
     model = BeamModel(seta, order=3, n_elements=6)
     r = model.internal_force(np.zeros(model.n))
-    _, ab = model._assemble(np.zeros(model.n))
+    _, ab = model.assemble(np.zeros(model.n))
     assert np.abs(r).max() <= 1e-12 * np.abs(ab).max()
     sol = solve(seta, steps=1)  # zero load: zero displacement, no iterations needed
     assert abs(sol.chord_rotation) < 1e-15 and np.all(sol.tip_displacement == 0.0)
@@ -60,7 +60,7 @@ def test_det_sign_matches_dense_determinant():
     cons = Constraints(model, model.vertex_dofs(0.0))
     for seed in range(6):
         U = 0.6 * np.random.default_rng(seed).standard_normal(model.n)
-        _, ab = model._assemble(U)
+        _, ab = model.assemble(U)
         K = band_to_sparse(model, ab).toarray()
         K[cons.fixed, :] = 0.0
         K[:, cons.fixed] = 0.0
@@ -105,7 +105,7 @@ def _cantilever(slenderness, quadrature_points=None, order=1, n=40, shear=True):
     from fem.clamped import tip_load_vector
 
     cons = Constraints(model, model.vertex_dofs(0.0))
-    _, ab = model._assemble(np.zeros(model.n))
+    _, ab = model.assemble(np.zeros(model.n))
     U = cons.factorise(ab).solve(tip_load_vector(model, seta, 0.0, P / 1.0, 0.0) * 1.0)
     v = -U[model.dof("v", L)] * L
     exact = P * L**3 / (3 * EI) + P * L / GA  # Timoshenko cantilever, bending + shear
@@ -145,7 +145,7 @@ def test_curved_p2_reduced_has_no_membrane_locking():
     for nq in (2, 4):
         model = BeamModel(seta, order=2, n_elements=8, quadrature_points=nq)
         cons = Constraints(model, model.vertex_dofs(0.0))
-        _, ab = model._assemble(np.zeros(model.n))
+        _, ab = model.assemble(np.zeros(model.n))
         U = cons.factorise(ab).solve(tip_load_vector(model, seta, 0.0, model.F0, 0.0))
         e_p = np.array([-math.sin(seta.chord_angle), -math.cos(seta.chord_angle)])
         d = model.vertex_dofs(seta.length)

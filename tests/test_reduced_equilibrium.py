@@ -17,7 +17,7 @@ def _moment_balance(model, e):
     """|g(dtheta) - M_F| at every admissible state."""
     theta = model.theta0 + e.dtheta
     mf = load_moment(e.f_t, e.f_n, theta, e.eps)
-    g = model._spring.moment(e.dtheta)
+    g = model.spring_law.moment(e.dtheta)
     return np.abs(g - mf)[e.admissible]
 
 
@@ -121,7 +121,7 @@ def test_fig_3_4a_spring_folds_and_the_snap_is_reported():
     from reduced.branch import residual
 
     x, s = e.snap_from[0], e.snap_load[0]
-    r, slope = residual(x, 0.3, 0.0, TH0, math.inf, m._spring, s=s)
+    r, slope = residual(x, 0.3, 0.0, TH0, math.inf, m.spring_law, s=s)
     assert 0 < s < 1 and abs(r) < 1e-12 and abs(slope) < 1e-6
     assert e.snap_to[0] < -0.5 and e.dtheta[0] <= e.snap_to[0] + 1e-12
 

@@ -87,7 +87,7 @@ def test_path_states_report_their_stability():
     assert np.all(p.stable)
     from reduced.branch import residual
 
-    _, dr = residual(p.dtheta, p.f_t, p.f_n, TH0, 5.0, model._spring)
+    _, dr = residual(p.dtheta, p.f_t, p.f_n, TH0, 5.0, model.spring_law)
     np.testing.assert_array_equal(p.stable, dr > 0)
 
 

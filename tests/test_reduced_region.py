@@ -204,7 +204,7 @@ def test_fold_locus_loads_are_folds():
     from reduced.region import _fold_locus
 
     model = SpringSeta(TH0, LAM, (0.0375, 1.0, 1.0))
-    sp = model._spring
+    sp = model.spring_law
     f_n = np.array([-0.3, -0.1, 0.0])
     loci = _fold_locus(sp, TH0, f_n)
     assert [len(ft) for ft in loci] == [1, 1, 2]
@@ -263,7 +263,7 @@ def test_boundary_against_an_independent_scalar_solver(model):
     from scipy.optimize import brentq
 
     def state(ft, fn):
-        K, kt, share = model.stiffness, model._k_t, model._share
+        K, kt, share = model.stiffness, model.tensile_stiffness, model.pad_share
 
         def r(x):
             th = model.theta0 + x

@@ -23,8 +23,6 @@ import numpy as np
 from .errors import ConvergenceError
 from .model import ContinuumModel, ContinuumSetup
 
-STATUSES = ("detached", "open", "failed")
-
 
 @dataclass(frozen=True)
 class RayResult:
