@@ -247,41 +247,39 @@ class BeamModel:
         fv = w * (Nf * s + V * c)
         fp0 = w * (Nf * gam - V * (1.0 + eps))
         fp1 = w * M
-        re = np.stack(
-            [
-                np.einsum("eiq,eq->ei", dN, fu),
-                np.einsum("eiq,eq->ei", dN, fv),
-                np.einsum("eiq,eq->ei", N, fp0) + np.einsum("eiq,eq->ei", dN, fp1),
-            ],
-            axis=1,
-        )  # (ne, 3, nloc)
+        # (ne, nloc, nq) @ (ne, nq, 1): one batched matrix product per field
+        re = np.stack([dN @ fu[:, :, None], dN @ fv[:, :, None], N @ fp0[:, :, None] + dN @ fp1[:, :, None]],
+                      axis=1)  # (ne, 3, nloc, 1)
         r = np.bincount(self.gdofs.ravel(), re.ravel(), minlength=self.n)
         if not tangent:
             return r, None
-        # B[a, f] for strain a (eps, gam, kap) and field f: coefficients of (N_i, dN_i)
-        # material part  sum_a D_a B_a B_a ; geometric part  N d2eps + V d2gam (exact second variation)
+        return r, self._tangent_band(N, dN, w, S, eps, gam, c, s, Nf, V)
+
+    def _tangent_band(self, N, dN, w, S, eps, gam, c, s, Nf, V) -> np.ndarray:
+        """Exact second variation in band storage: material part ``B^T D B`` plus the geometric part."""
         ne, nloc, nq = N.shape
-        z = np.zeros_like(c)
-        # coefficient arrays of dN and N for each (strain, field)
-        Bd = np.array([[c, s, z], [-s, c, z], [z, z, np.ones_like(c)]])  # multiplies dN_i
-        Bn = np.array([[z, z, gam], [z, z, -(1.0 + eps)], [z, z, z]])  # multiplies N_i
-        D = np.stack([S.EA, S.GA, S.EI]) * w  # (3, ne, nq)
-        # B_a,f,i(e,q) = Bd[a,f] dN_i + Bn[a,f] N_i  -> (a, f, e, i, q)
-        B = Bd[:, :, :, None, :] * dN[None, None] + Bn[:, :, :, None, :] * N[None, None]
-        Ke = np.einsum("aeq,afeiq,agejq->efigj", D, B, B)
-        # geometric stiffness
+        # B[e, (field, i), (strain, q)]: the strain variations (eps, gam, kap) per unit nodal value (field, i).
+        # The material part is then one batched matrix product over (strain, q) per element; a three-operand
+        # einsum of the same contraction (no contraction order) costs ~20x more at these sizes.
+        B = np.zeros((ne, NF, nloc, 3, nq))
+        cd, sd = c[:, None, :] * dN, s[:, None, :] * dN
+        B[:, 0, :, 0], B[:, 1, :, 0], B[:, 2, :, 0] = cd, sd, gam[:, None, :] * N
+        B[:, 0, :, 1], B[:, 1, :, 1], B[:, 2, :, 1] = -sd, cd, -(1.0 + eps)[:, None, :] * N
+        B[:, 2, :, 2] = dN
+        B = B.reshape(ne, NF * nloc, 3 * nq)
+        D = np.stack([S.EA * w, S.GA * w, S.EI * w], axis=1).reshape(ne, 1, 3 * nq)
+        Ke = np.matmul(B * D, B.transpose(0, 2, 1)).reshape(ne, NF, nloc, NF, nloc)
+        # geometric part: N d2eps + V d2gam
+        Nt = N.transpose(0, 2, 1)
         g_up = -w * (Nf * s + V * c)  # (u_i, phi_j): dN_i N_j
         g_vp = w * (Nf * c - V * s)  # (v_i, phi_j)
         g_pp = -w * (Nf * (1.0 + eps) + V * gam)  # (phi_i, phi_j): N_i N_j
-        dNN = np.einsum("eiq,ejq,eq->eij", dN, N, g_up)
-        Ke[:, 0, :, 2, :] += dNN
-        Ke[:, 2, :, 0, :] += dNN.transpose(0, 2, 1)
-        dNN = np.einsum("eiq,ejq,eq->eij", dN, N, g_vp)
-        Ke[:, 1, :, 2, :] += dNN
-        Ke[:, 2, :, 1, :] += dNN.transpose(0, 2, 1)
-        Ke[:, 2, :, 2, :] += np.einsum("eiq,ejq,eq->eij", N, N, g_pp)
-        ab = np.bincount(self._band_flat, Ke.ravel(), minlength=self._band_size).reshape(self.band_rows, self.n)
-        return r, ab
+        for f, g in ((0, g_up), (1, g_vp)):
+            dNN = (dN * g[:, None, :]) @ Nt
+            Ke[:, f, :, 2, :] += dNN
+            Ke[:, 2, :, f, :] += dNN.transpose(0, 2, 1)
+        Ke[:, 2, :, 2, :] += (N * g_pp[:, None, :]) @ Nt
+        return np.bincount(self._band_flat, Ke.ravel(), minlength=self._band_size).reshape(self.band_rows, self.n)
 
     # ---- output fields ------------------------------------------------------------------------
     def fields(self, U: np.ndarray) -> dict:
