@@ -20,6 +20,13 @@ from .errors import ConvergenceError
 #: a load step whose Newton solution is farther than JUMP x (predictor increment) from its predictor is refused
 JUMP = 2.0
 
+#: a Newton iteration whose correction is not below CONTRACTION x the previous one counts as wandering: a step
+#: that wanders more than ``Settings.step_iter`` times is refused.  Iterations that contract are not counted: on
+#: stiff problems (EA L^2/EI = 1e10, 1024 elements) the linear solve carries a relative error of a few per cent
+#: (condition number ~1e16), Newton then converges linearly at that rate, and the iteration count alone depended
+#: on round-off (468 assemblies instead of 37 after a change of summation order in the assembly)
+CONTRACTION = 0.5
+
 #: relative residual above which a Newton iterate is followed by the (u, v) relaxation (see Problem.relax_displacements)
 RELAX_ABOVE = 1e-2
 
@@ -64,6 +71,20 @@ class _Failed(Exception):
 
 
 @dataclass(frozen=True)
+class Newton:
+    """A converged Newton solve: the state, iterations, final relative residual, the tangent at the state in
+    band storage when the last residual check assembled it (else None), the iterations that did not contract
+    the correction by :data:`CONTRACTION` (``wandering``), and the load factor (arc-length corrector)."""
+
+    U: np.ndarray
+    iterations: int
+    residual: float
+    ab: np.ndarray | None
+    wandering: int
+    lam: float | None = None
+
+
+@dataclass(frozen=True)
 class Settings:
     """Path-following controls.
 
@@ -81,8 +102,10 @@ class Settings:
     grow : float
         Step growth factor after a fast (<= 4 iterations) step.
     step_iter : int
-        A load-control step that needs more Newton iterations than this is refused and halved: a Newton
-        iteration that wanders that long can settle on another branch.
+        A load-control step whose Newton iteration fails more than this many times to contract its correction
+        (by :data:`CONTRACTION`) is refused and halved: a Newton iteration that wanders that long can settle on
+        another branch.  Contracting iterations do not count (their number depends on round-off on stiff
+        problems, not on the step).
     bracket : float
         A load-control step across which the tangent determinant changes sign is halved until it is at most
         ``bracket`` times the nominal step (the change then either disappears — the big step had jumped to
@@ -95,7 +118,7 @@ class Settings:
     max_iter: int = 30
     min_step: float = 1e-5
     grow: float = 1.5
-    step_iter: int = 12
+    step_iter: int = 6
     bracket: float = 1e-3
 
     def __post_init__(self):
@@ -148,9 +171,12 @@ class Problem:
         """Round-off level of the residual at state U (absolute, internal units)."""
         return 100.0 * self._stiff * max(1.0, float(np.abs(U).max()) / self._h_min)
 
-    def tangent(self, U):
-        """Factorised constrained tangent at U and dU/dlam (the tangent predictor)."""
-        _, ab = self.model.assemble(U)
+    def tangent(self, U, ab=None):
+        """Factorised constrained tangent at U and dU/dlam (the tangent predictor).
+
+        ``ab``: the tangent at ``U`` in band storage if already assembled (:meth:`newton` returns it)."""
+        if ab is None:
+            _, ab = self.model.assemble(U)
         fac = self.cons.factorise(ab)
         rhs = self.F.copy()
         if np.any(self.g_fixed):
@@ -170,62 +196,69 @@ class Problem:
         if self._uv is None:
             phi = np.arange(2, self.model.n, 3)
             self._uv = Constraints(self.model, np.concatenate([self.cons.fixed, phi]))
-        R, _ = self.residual(U, lam)
+        fint, ab = self.model.assemble(U)
+        R = fint - lam * self.F
         R[~self._uv.free] = 0.0
-        _, ab = self.model.assemble(U)
         try:
             return U - self._uv.factorise(ab).solve(R)
         except np.linalg.LinAlgError:
             return U
 
-    def newton(self, U, lam):
-        """Newton at a fixed load factor from U (prescribed values already set). Returns (U, iterations, res)."""
+    def newton(self, U, lam) -> Newton:
+        """Newton at a fixed load factor from U (prescribed values already set); one assembly per iteration.
+
+        Raises ``_Failed`` when the iterations run out or diverge."""
         s = self.settings
+        prev, wandering = math.inf, 0
         for it in range(s.max_iter + 1):
-            R, ok, res = self._residual_check(U, lam)
+            R, ok, res, ab = self._linearise(U, lam)
             if ok:
-                return U, it, res
-            fac = self._factorised_tangent(U, it, res)
-            dU = fac.solve(R)
-            U = U - dU
+                return Newton(U, it, res, ab, wandering)
+            fac = self._factorise(ab, it, res)
+            Un = U - fac.solve(R)
             if res > RELAX_ABOVE:
-                U = self.relax_displacements(U, lam)
-            if self.small(dU, U) and np.abs(R).max() <= self.floor(U):
+                Un = self.relax_displacements(Un, lam)
+            step = float(np.abs(Un - U).max())
+            wandering += step > CONTRACTION * prev
+            prev, U = step, Un
+            if self.small(step, U) and np.abs(R).max() <= self.floor(U):
                 # the residual sits at its round-off floor (~ eps GA |U| / h, large for slender beams): the
                 # correction is what measures the error that is left
-                return U, it + 1, res
+                return Newton(U, it + 1, res, None, wandering)
         raise _Failed("unreachable")
 
-    def _residual_check(self, U, lam):
-        """Residual at ``(U, lam)``, whether it meets the tolerance, and its relative size."""
-        R, fint = self.residual(U, lam)
+    def _linearise(self, U, lam):
+        """Residual at ``(U, lam)``, whether it meets the tolerance, its relative size and the tangent (band)."""
+        fint, ab = self.model.assemble(U)
+        R = fint - lam * self.F
+        R[~self.cons.free] = 0.0
         if not np.all(np.isfinite(R)):
             raise _Failed("non-finite residual")
         ok, res = self.converged(R, lam, fint)
-        return R, ok, res
+        return R, ok, res, ab
 
-    def _factorised_tangent(self, U, it, res):
-        """The factorised tangent at ``U`` for iteration ``it``; a failed step if iterations ran out or diverged."""
+    def _factorise(self, ab, it, res):
+        """The factorised tangent for iteration ``it``; a failed step if iterations ran out or diverged."""
         if it == self.settings.max_iter or res > 1e6:
             raise _Failed(f"residual {res:.3g} after {it} iterations")
-        _, ab = self.model.assemble(U)
         try:
             return self.cons.factorise(ab)
         except np.linalg.LinAlgError as exc:
             raise _Failed(str(exc)) from exc
 
-    def small(self, dU, U) -> bool:
-        """Newton correction below ``utol`` relative to the state (the state's error after applying it)."""
-        return float(np.abs(dU).max()) <= self.settings.utol * float(np.abs(U).max()) + 1e-300
+    def small(self, step: float, U) -> bool:
+        """Newton correction (max norm) below ``utol`` relative to the state (the state's error after applying it)."""
+        return step <= self.settings.utol * float(np.abs(U).max()) + 1e-300
 
-    def arc_corrector(self, U, lam, dU_p, dlam_p, psi=0.0):
+    def arc_corrector(self, U, lam, dU_p, dlam_p, psi=0.0) -> Newton:
         """Riks normal-plane corrector: iterate on (U, lam) keeping the correction normal to the predictor."""
         s = self.settings
+        prev, wandering = math.inf, 0
         for it in range(s.max_iter + 1):
-            R, ok, res = self._residual_check(U, lam)
+            R, ok, res, ab = self._linearise(U, lam)
             if ok and it > 0:
-                return U, lam, it, res
-            fac = self._factorised_tangent(U, it, res)
+                return Newton(U, it, res, ab, wandering, lam)
+            fac = self._factorise(ab, it, res)
             rhs = np.column_stack([-R, np.where(self.cons.free, self.F, 0.0)])
             sol = fac.solve(rhs)
             dR, dT = sol[:, 0], sol[:, 1]
@@ -235,9 +268,12 @@ class Problem:
             dl = -(dU_p @ dR) / den
             U = U + dR + dl * dT
             lam = lam + dl
-            if (it > 0 and self.small(dR + dl * dT, U) and abs(dl) <= self.settings.utol * abs(lam)
+            step = float(np.abs(dR + dl * dT).max())
+            wandering += step > CONTRACTION * prev
+            prev = step
+            if (it > 0 and self.small(step, U) and abs(dl) <= self.settings.utol * abs(lam)
                     and np.abs(R).max() <= self.floor(U)):
-                return U, lam, it + 1, res
+                return Newton(U, it + 1, res, None, wandering, lam)
         raise _Failed("unreachable")
 
 
@@ -357,14 +393,16 @@ def follow_load(problem: Problem, result: PathResult, lam_end: float, steps: int
         Up[~free] = (lam + dlam) * problem.g_fixed[~free]
         try:
             Up = problem.relax_displacements(Up, lam + dlam)
-            Un, it, res = problem.newton(Up, lam + dlam)
+            nw = problem.newton(Up, lam + dlam)
+            Un, it, res = nw.U, nw.iterations, nw.residual
             if np.abs(Un - Up).max() > JUMP * np.abs(Up - U).max():
                 # Newton landed far from the predicted state: possibly on another branch past a limit point
                 # (a snap that must not be jumped silently); retry with a smaller step
                 raise _Failed("converged far from the predictor")
-            if it > s.step_iter:
-                raise _Failed(f"{it} Newton iterations: the step is too large to trust the branch")
-            fac, vn, _ = problem.tangent(Un)
+            if nw.wandering > s.step_iter:
+                raise _Failed(f"{nw.wandering} of {it} Newton iterations did not contract: the step is too large "
+                              "to trust the branch")
+            fac, vn, _ = problem.tangent(Un, nw.ab)
             if fac.det_sign != result.log[-1].det_sign and abs(dlam) > s.bracket * abs(dmax):
                 # the stability changed across the step: bracket the change (a big step can jump branches)
                 raise _Failed("tangent determinant changed sign across the step")
@@ -399,10 +437,11 @@ def _follow_arc(problem, result, lam_end, dl0, max_steps, stop, psi, dl_max):
         dlam_p *= direction
         dU_p = dlam_p * v
         try:
-            Un, lamn, it, res = problem.arc_corrector(U + dU_p, lam + dlam_p, dU_p, dlam_p, psi)
+            nw = problem.arc_corrector(U + dU_p, lam + dlam_p, dU_p, dlam_p, psi)
+            Un, lamn, it, res = nw.U, nw.lam, nw.iterations, nw.residual
             if np.abs(Un - U - dU_p).max() > JUMP * np.abs(dU_p).max():
                 raise _Failed("the corrector left the neighbourhood of the predictor")
-            fac, vn, _ = problem.tangent(Un)
+            fac, vn, _ = problem.tangent(Un, nw.ab)
         except (_Failed, np.linalg.LinAlgError):
             dl *= 0.5
             if dl < s.min_step * dl0:
@@ -415,10 +454,11 @@ def _follow_arc(problem, result, lam_end, dl0, max_steps, stop, psi, dl_max):
             a = (lam_end - lam) / (lamn - lam)
             Ui = U + a * (Un - U)
             try:
-                Uf, itf, resf = problem.newton(Ui, lam_end)
+                nf = problem.newton(Ui, lam_end)
+                Uf, itf, resf = nf.U, nf.iterations, nf.residual
                 if np.abs(Uf - Ui).max() > JUMP * np.abs(Un - U).max():
                     raise _Failed("the final correction left the path")  # landed on another branch
-                facf, vf, _ = problem.tangent(Uf)
+                facf, vf, _ = problem.tangent(Uf, nf.ab)
             except (_Failed, np.linalg.LinAlgError):
                 dl *= 0.5
                 if dl < s.min_step * dl0:
