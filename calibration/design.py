@@ -36,7 +36,7 @@ import numpy as np
 
 from fem.errors import ConvergenceError
 
-from .sweep import PARAMETERS, modified, region_closed
+from .sweep import PARAMETERS, modified
 
 TARGETS = ("eta", "k_c", "k_g", "k_t")
 OBJECTIVES = ("targets", "robustness")
@@ -184,7 +184,7 @@ class _Problem:
             region = model.adhesion_region(n=self.scene.region_n, f_n_min=self.scene.f_n_min)
             out["area"], out["robustness"] = float(region.area), float(region.robustness)
             out["detach_energy"] = detach_energy(model, region, self.spec.low_force)
-            out["closed"] = region_closed(region)
+            out["closed"] = region.closed
         self.history.append((p, out))
         return out
 
@@ -219,7 +219,7 @@ def _halton(n: int, d: int) -> np.ndarray:
 
 def _robust_cost(out: dict, spec: DesignSpec) -> float:
     """-robustness, plus the penalty ``10 (U / U_max - 1)`` where the detachment energy exceeds its limit;
-    +1 for a region open at some ``0 <= f_n < 1`` (its robustness is not meaningful, :func:`region_closed`)."""
+    +1 for a region open at some ``0 <= f_n < 1`` (its robustness is not meaningful, ``AdhesionRegion.closed``)."""
     if not out["closed"]:
         return 1.0
     cost = -out["robustness"]

@@ -162,19 +162,6 @@ def fe_model_error(scene, cache: Cache, counter: dict | None = None) -> ModelErr
     return ModelError(tuple(rows), info)
 
 
-def root_load_to_chord(seta, f_t: float, f_n: float, force_scale: float) -> tuple[float, float]:
-    """Chord-frame tip loads ``(T, P)`` (N) of the FE model equivalent to the root load ``(f_t, f_n)``.
-
-    The FE seta is clamped at the root; pulling the root by ``(-F_t, F_n)`` with the tip held is the same as
-    pushing the tip by ``(F_t, -F_n)`` with the root held (docs/model.md sign conventions), so
-    ``T = F_t cos theta0 + F_n sin theta0`` (Eq. 10's axial load) and ``P = F_n cos theta0 - F_t sin theta0``."""
-    from fem.seta import chord_frame
-
-    e_c, e_p = chord_frame(seta)
-    tip = np.array([f_t, -f_n]) * force_scale
-    return float(tip @ e_c), float(tip @ e_p)
-
-
 def _vtk_load(region) -> tuple[float, float]:
     """The load whose path is shown as deformed shapes: pure shear pull (f_n = 0) to the detachment boundary."""
     i = int(np.argmin(np.abs(region.f_n)))
@@ -236,8 +223,11 @@ def compute(scene, *, cache: Cache | None = None, progress=None) -> Results:
             (a, b), (c, d), (nt, nn) = scene.energy_f_t, scene.energy_f_n, scene.energy_n
             out["energy"] = out["models"]["gecko"].energy_map(np.linspace(a, b, nt), np.linspace(c, d, nn))
         elif name == "vtk":
+            from fem.seta import root_load_to_chord
+
             f_t, f_n = _vtk_load(out["regions"]["gecko"])
-            T, P = root_load_to_chord(scene.seta, f_t, f_n, scene.contact.force_scale)
+            Fu = scene.contact.force_scale
+            T, P = root_load_to_chord(scene.seta, f_t * Fu, f_n * Fu)
             out["solution"] = fe_shapes(scene, T, P, cache, counter)
             out["vtk_load"] = (f_t, f_n)
         elif name == "model_error":

@@ -32,8 +32,6 @@ def summary(res) -> dict:
     """JSON-ready summary of :class:`calibration.pipeline.Results` (the numbers of the report)."""
     from reduced.export import model_parameters
 
-    from .sweep import region_closed
-
     sc = res.scene
     doc: dict = {"scene": sc.source, "outputs": list(sc.outputs), "computed": list(res.computed),
                  "fe_calls": dict(res.fe_calls), "cache_hits": dict(res.cache_hits),
@@ -50,7 +48,7 @@ def summary(res) -> dict:
         doc["regions"] = {}
         for name, r in res.regions.items():
             d = {"parameters": model_parameters(r.model), "area": float(r.area), "method": r.method,
-                 "closed": region_closed(r), "max_rotation_deg": math.degrees(r.max_rotation),
+                 "closed": r.closed, "max_rotation_deg": math.degrees(r.max_rotation),
                  "max_strain": r.max_strain}
             if sc.wants("robustness"):
                 d["robustness"] = float(r.robustness)

@@ -141,16 +141,6 @@ def sweep_spec(scene) -> SweepSpec:
     return spec
 
 
-def region_closed(region) -> bool:
-    """True if both boundary points exist at every sampled ``0 <= f_n < 1``.
-
-    False where the pad would need a chord rotation outside ``0 < theta < pi`` to detach (the seta lies flat first,
-    e.g. when ``1/(6 lam k_c)``, the rotation at the ``f_n = 0`` boundary, exceeds ``theta0``): the region is open
-    there, its sampled area is a lower bound and its robustness is not meaningful."""
-    pos = (region.f_n >= 0) & (region.f_n < 1)
-    return region.closed and bool(np.all(np.isfinite(region.f_t_min[pos]) & np.isfinite(region.f_t_max[pos])))
-
-
 def evaluate_point(seta, contact, order: int, elements, region_n: int, f_n_min: float) -> dict:
     """Calibrate one seta and measure its two-spring region: the sweep's unit of work (a pure function).
 
@@ -169,7 +159,7 @@ def evaluate_point(seta, contact, order: int, elements, region_n: int, f_n_min: 
         return {"error": f"{type(exc).__name__}: {exc}"}
     return {"eta": cal.eta, "k_c": cal.k_c, "k_g": cal.k_g, "k_t": cal.k_t, "lam": cal.lam, "area": float(region.area),
             "robustness": rob, "beta_f": cal.beta_f, "beta_m": cal.beta_m,
-            "closed": float(region_closed(region)),
+            "closed": float(region.closed),
             # chord rotation at the f_n = 0 boundary, m_c = k_c dtheta = 1/(6 lam) (Eq. 3, 8)
             "detach_rotation_deg": math.degrees(1.0 / (6.0 * cal.lam * cal.k_c))}
 

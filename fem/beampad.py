@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import ConvergenceError
+from .seta import root_load_to_chord
 
 
 def _first_crossing(g, t_guess, t_max=20.0, max_step=0.3, rtol=1e-4):
@@ -41,11 +42,9 @@ class BeamPad:
         Raises fem.ConvergenceError where the beam cannot be loaded there along a stable path."""
         from .solver import solve
 
-        th, Fu = self.seta.theta0, self.contact.force_scale
-        Ft, Fn = f_t * Fu, f_n * Fu
-        # the surface's force on the tip is -(root load) = (F_t, -F_n), in the chord frame:
-        tension = Ft * np.cos(th) + Fn * np.sin(th)
-        shear = -Ft * np.sin(th) + Fn * np.cos(th)  # along (-sin, -cos): raises the seta
+        Fu = self.contact.force_scale
+        # the surface's force on the tip is -(root load) = (F_t, -F_n), in the chord frame
+        tension, shear = root_load_to_chord(self.seta, f_t * Fu, f_n * Fu)
         # load control only: a limit point or a bifurcation on the way is a failed ray, not a state to pass
         sol = solve(self.seta, tension=tension, shear=shear, tip="guided", steps=self.steps, method="load")
         if sol.events:

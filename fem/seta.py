@@ -11,7 +11,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from typing import Any, Callable, Union
+from typing import Any, Callable, Protocol, Union, runtime_checkable
 
 import numpy as np
 
@@ -187,12 +187,67 @@ class _Spline:
         return np.vstack([self.xs(t), self.ys(t)])
 
 
+@runtime_checkable
+class Centreline(Protocol):
+    """The geometry every fem model reads from a seta (module docstring for the frame); lengths in the model's
+    unit (m for :class:`Seta`), angles in rad, ``s`` an array of arc lengths from 0 (root) to ``length`` (tip).
+    :class:`Seta`, ``fem.beamspec.BeamSpec``, ``fem.continuum.ArcStrip`` and ``fem.continuum.MicroSeta`` have it."""
+
+    @property
+    def length(self) -> float:
+        """Arc length of the centreline."""
+
+    @property
+    def chord_length(self) -> float:
+        """``L0``, distance root -> tip."""
+
+    @property
+    def theta0(self) -> float:
+        """Chord angle from the surface, rad."""
+
+    def position(self, s) -> np.ndarray:
+        """Centreline points, shape (2, len(s)), tip at the origin."""
+
+    def tangent_angle(self, s) -> np.ndarray:
+        """Direction of increasing ``s``, rad, shape (len(s),)."""
+
+
+@runtime_checkable
+class BeamSeta(Centreline, Protocol):
+    """What the curved-beam model (:mod:`fem.beam`, :mod:`fem.stiffnesses`, :mod:`fem.solver`) reads: the
+    centreline and the section stiffnesses along it, each shape (len(s),). :class:`Seta` and ``BeamSpec``."""
+
+    @property
+    def chord_angle(self) -> float:
+        """Same as ``theta0``, rad."""
+
+    def EA(self, s) -> np.ndarray:
+        """Axial stiffness, N."""
+
+    def GA(self, s) -> np.ndarray:
+        """Shear stiffness (with the shear coefficient), N."""
+
+    def EI(self, s) -> np.ndarray:
+        """Bending stiffness, N m^2."""
+
+
 def chord_frame(seta) -> tuple[np.ndarray, np.ndarray]:
     """Unit vectors of the chord frame, each shape (2,): ``e_c = (cos theta0, -sin theta0)`` (root -> tip: the
     tension ``T > 0`` stretches the chord) and ``e_p = (-sin theta0, -cos theta0)`` (the tip force ``P > 0`` that
-    raises the seta). ``seta`` is anything with a ``chord_angle`` (rad): a :class:`Seta` or a ``BeamSpec``."""
+    raises the seta). ``seta`` is a :class:`BeamSeta` (only its ``chord_angle``, rad, is read)."""
     th = seta.chord_angle
     return np.array([math.cos(th), -math.sin(th)]), np.array([-math.sin(th), -math.cos(th)])
+
+
+def root_load_to_chord(seta, F_t, F_n) -> tuple[float, float]:
+    """Chord-frame tip loads ``(T, P)`` (N) of the root-clamped FE seta equivalent to the root load ``(F_t, F_n)`` (N).
+
+    Pulling the root by ``(-F_t, F_n)`` with the tip held is the same as pushing the tip by ``(F_t, -F_n)`` with
+    the root held (docs/model.md sign conventions), so ``T = F_t cos theta0 + F_n sin theta0`` (Eq. 10's axial
+    load) and ``P = F_n cos theta0 - F_t sin theta0`` (``M_F / L0``)."""
+    e_c, e_p = chord_frame(seta)
+    tip = np.array([F_t, -F_n], dtype=float)
+    return float(tip @ e_c), float(tip @ e_p)
 
 
 @dataclass(frozen=True)

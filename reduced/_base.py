@@ -3,7 +3,7 @@ model's spring law (``reduced.branch``), so that each model file only states its
 from __future__ import annotations
 
 import math
-from typing import Protocol
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 
@@ -14,6 +14,7 @@ from .mechanics import chord_strain, is_stuck, root_displacement
 from .spring_laws import SpringLaw
 
 
+@runtime_checkable
 class FlexibleSeta(Protocol):
     """The contract between a flexible reduced model and the solvers that serve every model
     (:mod:`reduced.branch`, :mod:`reduced.path`, :mod:`reduced.region`, the equilibrium below)."""

@@ -76,8 +76,25 @@ class AdhesionRegion:
 
     @property
     def closed(self) -> bool:
-        """True if no side is open at any sampled ``f_n < 1`` (see ``open_min``, ``open_max``)."""
-        return not bool(np.any((self.open_min | self.open_max)[self.f_n < 1]))
+        """True if no side is open at any sampled ``f_n < 1`` (``open_min``, ``open_max``) and both boundary
+        points exist at every sampled ``0 <= f_n < 1``.
+
+        A boundary point is missing there when the pad would need a chord rotation outside ``0 < theta < pi`` or
+        a chord of non-positive length to let go (the seta lies flat, stands over or its chord collapses first,
+        e.g. when ``1/(6 lam k_c)``, the rotation at the ``f_n = 0`` boundary, exceeds ``theta0``), or when the
+        boundary is not the state reached from zero (the radial branch snaps first). Either way the sampled
+        points do not bound the region there: ``area`` is ``inf`` and ``robustness`` NaN (the sampled polygon
+        would only give lower bounds). Below ``f_n = 0`` a row may rightly hold no stuck load at all (the
+        compressed seta buckles: the bottom of thesis Fig. 3.6)."""
+        flagged = bool(np.any((self.open_min | self.open_max)[self.f_n < 1]))
+        return not flagged and not self._unbounded_above_zero
+
+    @property
+    def _unbounded_above_zero(self) -> bool:
+        """True if a side is open or has no boundary point at some sampled ``0 <= f_n < 1``."""
+        part = (self.f_n >= 0) & (self.f_n < 1)
+        bounded = np.isfinite(self.f_t_min) & np.isfinite(self.f_t_max) & ~self.open_min & ~self.open_max
+        return not bool(np.all(bounded[part]))
 
     @cached_property
     def area(self) -> float:
@@ -97,8 +114,7 @@ class AdhesionRegion:
 
         if self.f_n[0] > 0:  # the definition needs the whole f_n >= 0 part: sample it afresh
             return self.model.adhesion_region(n=self.f_n.size, f_n_min=0.0)._robust
-        part = (self.f_n >= 0) & (self.f_n < 1)
-        if np.any((self.open_min | self.open_max)[part]):
+        if self._unbounded_above_zero:
             return math.nan, (math.nan, math.nan)
         keep = (self.f_n >= 0) & np.isfinite(self.f_t_min) & np.isfinite(self.f_t_max)
         return largest_inscribed_circle(self.f_n[keep], self.f_t_min[keep], self.f_t_max[keep])
@@ -107,7 +123,7 @@ class AdhesionRegion:
     def robustness(self) -> float:
         """Radius of the largest circle inside the region's ``f_n >= 0`` part (Fig. 3.2b); computed on
         first access (from a fresh sampling from ``f_n = 0`` when ``f_n_min > 0``). NaN when that part is
-        open (unbounded in ``f_t``): the sampled polygon does not hold the circle then."""
+        open or lacks a boundary point (see ``closed``): the sampled polygon does not hold the circle then."""
         return self._robust[0]
 
     @property

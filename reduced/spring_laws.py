@@ -6,11 +6,12 @@ bounds the branch solver uses to certify that a root is the first one and that n
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 
 
+@runtime_checkable
 class SpringLaw(Protocol):
     """What the branch solver (:mod:`reduced.branch`) needs of a moment–rotation law; ``x`` is the chord
     rotation ``dtheta`` (rad), a float or an array, and every method is elementwise."""

@@ -83,3 +83,33 @@ def test_no_import_cycle_between_modules():
         if m not in state:
             visit(m)
     assert not cycles, cycles
+
+
+def test_the_setae_have_the_geometry_their_models_read():
+    from fem.beamspec import BeamSpec
+    from fem.continuum import ArcStrip, MicroSeta
+    from fem.continuum.geometry import Strip
+    from fem.seta import BeamSeta, Centreline, Seta
+
+    seta = Seta(section="rectangle", depth=4.2e-6, height=4.2e-6, diameter=None)
+    for obj in (seta, BeamSpec(seta, EI_=1e-12)):
+        assert isinstance(obj, BeamSeta)
+    for obj in (ArcStrip(), MicroSeta(seta)):
+        assert isinstance(obj, Strip) and not isinstance(obj, BeamSeta)  # no section stiffnesses: not a beam
+    assert not isinstance(object(), Centreline)
+
+
+def test_the_reduced_models_state_the_contract_the_solvers_read():
+    import math
+
+    from reduced import GeckoSeta, RigidSeta, SpringSeta
+    from reduced._base import FlexibleSeta
+    from reduced.spring_laws import SpringLaw
+
+    flexible = (GeckoSeta(0.7, 10.0, 0.05, eta=0.1, k_t=5.0), SpringSeta(0.7, 10.0, 0.05),
+                SpringSeta(0.7, 10.0, (0.05, 0.01, 0.02)))
+    for model in flexible:
+        assert isinstance(model, FlexibleSeta) and isinstance(model.spring_law, SpringLaw)
+    assert flexible[0].pad_share == 0.1 / 1.1 and flexible[0].tensile_stiffness == 5.0
+    assert flexible[1].pad_share == 1.0 and flexible[1].tensile_stiffness == math.inf  # free root, inextensible
+    assert not isinstance(RigidSeta(0.7, 10.0), FlexibleSeta)  # no bending: no spring law

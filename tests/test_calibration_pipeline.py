@@ -10,7 +10,7 @@ import fem.solver
 import fem.stiffnesses
 from calibration.cache import Cache, cache_key
 from calibration.cli import main
-from calibration.pipeline import compute, root_load_to_chord, run
+from calibration.pipeline import compute, run
 from calibration.scene import default_scene, load_scene
 from fem import Seta
 from reduced._base import SetaModel
@@ -119,14 +119,6 @@ def test_corrupt_cache_entry_is_a_miss(tmp_path, fe_counter):
         open(f, "w").write("{not json")
     res, _ = run(load_scene(path), tmp_path / "b", cache_dir=tmp_path / "c")
     assert fe_counter["stiffness"] == 2 and res.cache_hits == {}
-
-
-def test_root_load_to_chord_matches_eq10_and_the_moment():
-    s = Seta()
-    T, P = root_load_to_chord(s, 0.3, 0.2, 2.0)
-    c, sn = np.cos(s.chord_angle), np.sin(s.chord_angle)
-    assert T == pytest.approx(2.0 * (0.3 * c + 0.2 * sn))  # Eq. 10's axial load
-    assert P == pytest.approx(2.0 * (0.2 * c - 0.3 * sn))  # docs/model.md: M_F / L0 = f_n cos - f_t sin
 
 
 def test_seta_run_default_scene(tmp_path, capsys):

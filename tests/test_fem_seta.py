@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from fem import Contact, Seta, contact_from_table, load_scene_tables, seta_from_table
-from fem.seta import cowper_shear_coefficient
+from fem.seta import cowper_shear_coefficient, root_load_to_chord
 
 # a spiral-free loop: 1.25 turns of a circle, every turn between points 30 deg
 LOOP = [(math.cos(a), math.sin(a)) for a in np.radians(np.arange(0, 451, 30))]
@@ -171,3 +171,13 @@ def test_scene_missing_keys():
         contact_from_table({"sigma_ad": 1e6, "pad_width": 1e-5}, "c.toml")
     with pytest.raises(ValueError, match="c.toml.*sigma_ad"):
         contact_from_table({"sigma_ad": -1e6, "pad_width": 1e-5, "pad_depth": 1e-6}, "c.toml")
+
+
+def test_root_load_to_chord_matches_eq10_and_the_moment():
+    """T = Eq. 10's axial load; P = M_F / L0 = f_n cos - f_t sin (docs/model.md)."""
+    s = Seta()
+    T, P = root_load_to_chord(s, 0.3 * 2.0, 0.2 * 2.0)
+    c, sn = np.cos(s.chord_angle), np.sin(s.chord_angle)
+    tol = 1e-14  # round-off only: two products and a sum, scaled before rather than after
+    assert T == pytest.approx(2.0 * (0.3 * c + 0.2 * sn), rel=tol, abs=0)
+    assert P == pytest.approx(2.0 * (0.2 * c - 0.3 * sn), rel=tol, abs=0)

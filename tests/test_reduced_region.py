@@ -282,3 +282,18 @@ def test_boundary_against_an_independent_scalar_solver(model):
         h = 1e-6 * max(1.0, abs(hi - lo))
         assert state(lo + h, fn) and state(hi - h, fn)
         assert not state(lo - h, fn) and not state(hi + h, fn)
+
+
+def test_a_side_without_boundary_point_is_not_closed_even_unflagged():
+    """theta0 = 0.3, stiff springs, k_t = 5: at f_n = 0 the pushed seta (f_t < 0) stays stuck until its chord would
+    collapse (1 + eps -> 0 near f_t = -k_t / cos theta0 = -5.2), so that side has no boundary point although it is not
+    flagged open. Such a region is not closed and has no finite area or robustness (the row would count as width 0, a lower bound
+    presented as the area: the earlier rule, which read the open flags only, called it closed)."""
+    model = GeckoSeta(0.3, 3.0, 0.5, eta=0.05, k_t=5.0)
+    r = model.adhesion_region(n=60)
+    at0 = r.f_n == 0
+    assert np.isnan(r.f_t_min[at0][0]) and np.isfinite(r.f_t_max[at0][0])
+    assert not (r.open_min | r.open_max)[r.f_n < 1].any()  # unflagged: the flags alone would call it closed
+    e = model.equilibrium(np.array([-3.0, -10.0]), 0.0)
+    assert e.stuck[0] and 1 + e.eps[0] < 0.5 and not e.admissible[1]  # stuck, then the chord collapses
+    assert not r.closed and math.isinf(r.area) and math.isnan(r.robustness)

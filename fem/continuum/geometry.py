@@ -11,8 +11,20 @@ tip; the chord from tip to root makes the angle ``theta0`` with the surface, so 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
 
 import numpy as np
+
+from ..seta import Centreline
+
+
+@runtime_checkable
+class Strip(Centreline, Protocol):
+    """What the continuum mesher reads (module docstring): the centreline and the in-plane thickness along it,
+    shape (len(s),). :class:`ArcStrip` and :class:`~fem.continuum.units.MicroSeta` (a rectangle ``fem.Seta``)."""
+
+    def thickness(self, s) -> np.ndarray:
+        """In-plane thickness ``h(s)``."""
 
 
 @dataclass(frozen=True)
