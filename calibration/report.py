@@ -209,7 +209,10 @@ def write_outputs(res, out_dir) -> dict:
         files["energy_data"] = write_bytes(p("energy.npz"), _npz_bytes(
             f_t=e.f_t, f_n=e.f_n, energy=e.energy, stuck=e.stuck, u_t=e.u_t, u_n=e.u_n, dtheta=e.dtheta))
     if res.solution is not None:
-        files["vtk_series"] = res.solution.write_vtk(p("vtk"))
+        from fem.vtk import write_series
+
+        files["vtk_series"] = write_series(res.solution.states, sc.seta, p("vtk"), pad_width=sc.contact.pad_width,
+                                           root_load=res.vtk_load)
         files["shapes_figure"] = shapes_figure(res.solution, p("shapes.png"))
     if res.model_error is not None:
         from .model_error import markdown_table

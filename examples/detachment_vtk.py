@@ -2,8 +2,8 @@
 
 Run ``python examples/detachment_vtk.py [folder]`` (default ``./detachment_vtk``): writes
 ``ray_0000.vtu ...`` and ``ray.pvd`` for the default seta loaded along ``(f_t, f_n) ~ (1, 1)``
-in 10 steps, the last just past detachment. Open ``ray.pvd`` in ParaView; colour by
-``von_mises`` (cells) or ``adhesive_stress`` (points, on the pad's underside).
+in 10 steps, the last just past detachment. Open it in ParaView with ``File > Load State`` on
+``ray_state.py`` (warped, coloured by ``von_mises_MPa``; docs/paraview.md).
 """
 from __future__ import annotations
 

@@ -82,11 +82,13 @@ class Solution:
             "notes": list(self.notes),
         }
 
-    def write_vtk(self, directory) -> str:
-        """One ``.vtu`` per load step and a ``.pvd`` series in ``directory``; returns the ``.pvd`` path."""
+    def write_vtk(self, directory, *, pad_width: float | None = None) -> str:
+        """The ParaView series of the path in ``directory`` (:mod:`fem.vtk`); returns the ``.pvd`` path.
+
+        ``pad_width`` (m): of the drawn pad (default ``fem.Contact()``'s)."""
         from .vtk import write_series
 
-        return write_series(self.states, self.seta, directory)
+        return write_series(self.states, self.seta, directory, pad_width=pad_width, loads=self.loads)
 
     def plot(self, path, *, steps=None) -> str:
         """Off-screen PNG of the deformed shapes (pyvista; matplotlib if rendering fails); returns the path."""

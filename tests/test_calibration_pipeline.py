@@ -140,13 +140,14 @@ def test_seta_run_default_scene(tmp_path, capsys):
     assert summary["regions"]["gecko"]["robustness"] > 0
     html = (out / "report.html").read_text()
     assert html.count("data:image/png;base64,") >= 4  # figures embedded
-    # the .pvd series reads back: one .vtu per load step, with the displacement field
-    import meshio
+    # the .pvd series reads back: the seta block per load step, with the displacement field and the root load
+    import pyvista as pv
 
-    vtus = sorted(glob.glob(str(out / "vtk" / "*.vtu")))
+    vtus = sorted(glob.glob(str(out / "vtk" / "seta_*_seta.vtu")))
     assert len(vtus) == summary["deformed_shapes"]["steps"]
-    last = meshio.read(vtus[-1])
-    assert last.points.shape[0] > 10 and np.abs(np.asarray(next(iter(last.point_data.values())))).max() > 0
+    last = pv.read(vtus[-1])
+    assert last.n_points > 10 and np.abs(last.point_data["displacement_um"]).max() > 0
+    assert last.field_data["f_t"][0] == summary["deformed_shapes"]["root_load"]["f_t"]
     # same numbers as `seta calibrate --json` (and the stiffness keys of `seta stiffness --json`)
     assert main(["calibrate", "--json"]) == 0
     cal = json.loads(capsys.readouterr().out)

@@ -26,7 +26,7 @@ def test_vtk_example_writes_a_series(tmp_path):
     from fem.continuum import MeshSpec
 
     pvd = ex.series(tmp_path, n_steps=2, mesh=MeshSpec(12, 2, 2))
-    assert pvd.exists() and len(list(tmp_path.glob("ray_*.vtu"))) == 2
+    assert pvd.exists() and len(list(tmp_path.glob("ray_*_seta.vtu"))) == 2
 
 
 def test_pairs_compare_the_three_levels():
