@@ -25,7 +25,7 @@ is drawn (the beam model has none: a rigid pad of width ``w`` and thickness ``w 
 default). The 2-D continuum (:mod:`fem.continuum.vtk`) is shifted up by its pad thickness so that its pad's
 underside, the bonded face, lies on ``y = 0``.
 
-Each file is written atomically (``reduced._io.atomic``); the ``.pvd`` index last, so a reader never sees an
+Each file is written atomically (``common.io.atomic``); the ``.pvd`` index last, so a reader never sees an
 index that lists a missing file; files of an earlier, longer series with the same stem are removed.
 """
 from __future__ import annotations

@@ -53,7 +53,10 @@ def _pvbatch(pvd, tmp_path):
     cmd = [PVBATCH, str(script), os.path.join(folder, f"{stem}_state.py"), str(png), str(out)]
     if not os.environ.get("DISPLAY") and shutil.which("xvfb-run"):
         cmd = ["xvfb-run", "-a", *cmd]
-    run = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    for _ in range(2):  # xvfb-run -a can lose the race for a display number to another Xvfb starting at once
+        run = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+        if run.returncode == 0 and out.exists():
+            break
     assert run.returncode == 0 and out.exists(), run.stdout[-2000:] + run.stderr[-2000:]
     return json.loads(out.read_text()), mpimg.imread(png)[:, :, :3]
 
