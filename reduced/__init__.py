@@ -4,7 +4,8 @@ Models (frozen dataclasses, angles in radians, everything dimensionless):
 
 * :class:`RigidSeta` — no bending;
 * :class:`SpringSeta` — one torsional spring, linear ``k`` or nonlinear ``(k1, k2, k3)`` (Eq. 4-5);
-* :class:`GeckoSeta` — tip and root springs ``k_c``, ``k_g`` and tensile stiffness ``k_t`` (Eq. 6-10).
+* :class:`GeckoSeta` — tip and root springs ``k_c``, ``k_g`` and tensile stiffness ``k_t`` (Eq. 6-10);
+* :class:`CoupledSeta` — the guided beam's own response (all couplings, large rotation), tabulated from fem/.
 
 Each has ``equilibrium(f_t, f_n)``, ``adhesion_region(n, f_n_min)``, ``energy_map(f_t, f_n)`` and
 ``load_path(points)``. Conventions: ``f_t > 0`` pulls the root toward the gecko, ``f_n > 0`` pulls it
@@ -12,6 +13,7 @@ off the surface, ``dtheta > 0`` raises the seta, the pad stays stuck iff ``f_n +
 
 ``import reduced`` needs only numpy (no matplotlib, pyvista or scikit-fem).
 """
+from .coupled import CoupledSeta
 from .energy import EnergyMap
 from .equilibrium import Equilibrium
 from .gecko import GeckoSeta
@@ -20,4 +22,4 @@ from .region import AdhesionRegion
 from .rigid import RigidSeta
 from .spring import SpringSeta
 
-__all__ = ["AdhesionRegion", "EnergyMap", "Equilibrium", "GeckoSeta", "LoadPath", "RigidSeta", "SpringSeta"]
+__all__ = ["AdhesionRegion", "CoupledSeta", "EnergyMap", "Equilibrium", "GeckoSeta", "LoadPath", "RigidSeta", "SpringSeta"]

@@ -1,0 +1,460 @@
+"""The coupled reduced seta: the guided curved beam's own response, tabulated once, evaluated in microseconds.
+
+The pad of a stuck seta is held parallel to the surface and its root section is clamped, so the seta is a
+*guided* beam: for given root loads ``f = (f_t, f_n)`` its state is fixed, and three numbers matter to the
+adhesion region and the energy: the pad moment ``m_c(f)`` and the root displacement ``u(f) = (u_t, u_n)``.
+The two-spring model (:class:`reduced.GeckoSeta`) gives them from two rotational springs and a linear chord
+spring; it drops the tension–moment coupling of a curved seta and its straightening under tension.
+:class:`CoupledSeta` keeps both by construction:
+
+* **exact in the linear limit**: ``m_c = a . f + O(|f|^2)`` and ``u = C f + O(|f|^2)`` with ``a`` and the
+  symmetric ``C`` those of the linear guided beam (the Schur complement of the full 3x3 chord-frame tip
+  compliance with the tip rotation held: docs/reduced.md);
+* **large rotation and straightening**: the remainders ``dm = m_c - a . f`` and ``dW = W* - f . C f / 2`` (``W*``
+  the complementary energy ``int u . df``) are tabulated along rays of load directions ``phi`` from the
+  large-deflection beam (fem/, through :mod:`calibration.coupled`), each ray on its own radial grid uniform in
+  ``s = asinh(r / r_s)``; between grid points a cubic Hermite in ``s``, between rays a cubic Hermite in ``phi``
+  that uses only the two rays on either side (local: a ray that ends early or a sharp change of the response
+  with direction spoils nothing beyond its neighbours, and rays can be added where they are needed). ``dW``
+  (tabulated as ``dW / r``) carries its exact derivatives from the beam (``dW_r = u . e_r - (C f) . e_r``,
+  ``dW_phi = r (u . e_phi - (C f) . e_phi)``); ``dm``'s slopes are finite differences;
+* **energy-consistent**: ``u`` is the gradient of the interpolated complementary energy ``W*(f)``, so the stored
+  energy ``U = f . u - W*`` equals the work ``int f . du`` along *any* stuck path exactly (path independence
+  holds for the interpolant, not only approximately);
+* **honest at its edges**: each tabulated ray ends where the beam detached (plus a margin), met a limit point
+  (a fold: the seta snaps), left the admissible chord angles, or failed; a load between two rays is covered as
+  far as both reach; loads beyond are not computed and are reported as such (``admissible = False`` with the
+  reason in :meth:`CoupledSeta.coverage`), never extrapolated silently.
+
+A :class:`CoupledSeta` without a table is the *linear* coupled guided beam (a baseline of the model-error
+studies). ``import reduced`` stays numpy + scipy.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from common import validate as _validate
+from .equilibrium import Equilibrium
+
+#: why a tabulated ray ends (:attr:`ResponseTable.ends`)
+RAY_ENDS = ("detached", "window", "fold", "inadmissible", "failed")
+
+#: most false-position steps that refine a boundary point inside one radial grid cell
+_REFINE = 30
+
+#: radii per ray at which the criterion is sampled before a crossing is refined
+_NODES = 48
+
+
+_FIELDS = ("gw", "gw_s", "gw_p", "dm", "dm_p")
+
+
+@dataclass(frozen=True, eq=False)
+class ResponseTable:
+    """The nonlinear remainder of the guided beam's response along load rays.
+
+    Attributes
+    ----------
+    phi : (n_phi,) load directions, rad, ascending within one turn, ``f = r (cos phi, sin phi)`` (denser where
+        the response turns fast with direction: the calibration adds rays where held-out rays disagree)
+    r_end : (n_phi,) the largest load magnitude computed on each ray; ray ``j``'s radial grid is ``n_r`` points
+        uniform in ``s = asinh(r / r_scale)`` from 0 to ``asinh(r_end[j] / r_scale)``
+    gw, gw_s, gw_p : (n_phi, n_r) ``g = dW / r`` (``O(r^2)``, so that ``dW = r g`` is ``O(r^3)`` and its
+        gradient ``O(r^2)`` inside the first grid cell too) and its derivatives in ``s`` and ``phi``
+    dm, dm_p : (n_phi, n_r) ``dm`` and its derivative in ``phi``
+    ends : (n_phi,) why each ray ends, one of :data:`RAY_ENDS`
+    r_scale : radial stretch ``r_s``
+    error : a-posteriori errors on rays held out of the table (filled by the calibration)
+    """
+
+    phi: np.ndarray
+    r_end: np.ndarray
+    gw: np.ndarray
+    gw_s: np.ndarray
+    gw_p: np.ndarray
+    dm: np.ndarray
+    dm_p: np.ndarray
+    ends: tuple
+    r_scale: float
+    error: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        phi = np.asarray(self.phi, float)
+        n_phi = phi.size
+        if n_phi < 8:
+            raise ValueError(f"table of {n_phi} directions, expected at least 8")
+        if not (np.all(np.diff(phi) > 0) and phi[-1] - phi[0] < 2 * math.pi and
+                np.diff(np.append(phi, phi[0] + 2 * math.pi)).max() < 1.0):
+            raise ValueError("phi, expected ascending directions within one turn, none more than 1 rad apart")
+        n_r = np.shape(self.gw)[-1] if np.ndim(self.gw) == 2 else 0
+        if n_r < 4:
+            raise ValueError(f"gw has shape {np.shape(self.gw)}, expected ({n_phi}, n_r >= 4)")
+        for name in _FIELDS:
+            a = np.asarray(getattr(self, name), float)
+            if a.shape != (n_phi, n_r) or not np.all(np.isfinite(a)):
+                raise ValueError(f"{name} has shape {a.shape}, expected finite ({n_phi}, {n_r})")
+            object.__setattr__(self, name, a)
+        r_end = np.asarray(self.r_end, float)
+        if r_end.shape != (n_phi,) or not np.all(np.isfinite(r_end) & (r_end > 0)):
+            raise ValueError(f"r_end, expected {n_phi} finite magnitudes > 0")
+        if len(self.ends) != n_phi or any(e not in RAY_ENDS for e in self.ends):
+            raise ValueError(f"ends, expected {n_phi} entries from {RAY_ENDS}")
+        if not (math.isfinite(self.r_scale) and self.r_scale > 0):
+            raise ValueError(f"r_scale = {self.r_scale!r}, expected a finite number > 0")
+        object.__setattr__(self, "phi", phi)
+        object.__setattr__(self, "r_end", r_end)
+        object.__setattr__(self, "ends", tuple(self.ends))
+
+    @property
+    def n_r(self) -> int:
+        return self.gw.shape[1]
+
+    def as_dict(self) -> dict:
+        """JSON-ready (lists of floats)."""
+        d = {name: getattr(self, name).tolist() for name in ("phi", "r_end", *_FIELDS)}
+        return {**d, "ends": list(self.ends), "r_scale": float(self.r_scale), "error": dict(self.error)}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "ResponseTable":
+        return cls(*(np.asarray(d[k], float) for k in ("phi", "r_end", *_FIELDS)), tuple(d["ends"]),
+                   float(d["r_scale"]), dict(d.get("error", {})))
+
+
+def _hermite(t):
+    """Cubic Hermite basis at ``t`` in [0, 1]: values ``(h00, h10, h01, h11)`` and their ``t``-derivatives."""
+    t2, t3 = t * t, t * t * t
+    return ((2 * t3 - 3 * t2 + 1, t3 - 2 * t2 + t, -2 * t3 + 3 * t2, t3 - t2),
+            (6 * t2 - 6 * t, 3 * t2 - 4 * t + 1, -6 * t2 + 6 * t, 3 * t2 - 2 * t))
+
+
+def _fd_slopes(y, h):
+    """Derivative estimates along the last axis of samples ``y`` with spacing ``h`` (broadcast): centred inside,
+    second-order one-sided at the ends."""
+    d = np.empty_like(y)
+    d[..., 1:-1] = (y[..., 2:] - y[..., :-2]) / (2 * h)
+    d[..., 0] = (-3 * y[..., 0] + 4 * y[..., 1] - y[..., 2]) / (2 * h[..., 0] if np.ndim(h) else 2 * h)
+    d[..., -1] = (3 * y[..., -1] - 4 * y[..., -2] + y[..., -3]) / (2 * h[..., 0] if np.ndim(h) else 2 * h)
+    return d
+
+
+class _Interpolant:
+    """Evaluation of a :class:`ResponseTable`: cubic Hermite in ``s`` along each ray, then in ``phi`` between the
+    two rays on either side of the load."""
+
+    def __init__(self, table: ResponseTable):
+        self.table, self.n, self.n_r = table, table.phi.size, table.n_r
+        self.r_scale, self.r_end, self.ends = table.r_scale, table.r_end, table.ends
+        self.phi0 = float(table.phi[0])
+        self.nodes = np.append(table.phi, table.phi[0] + 2 * math.pi)
+        self.s_end = np.arcsinh(table.r_end / table.r_scale)
+        self.h = self.s_end / (self.n_r - 1)  # (n_phi,) radial step of each ray, in s
+        hs = self.h[:, None]
+        self.slope = {"gw": table.gw_s.copy(), "gw_p": _fd_slopes(table.gw_p, hs), "dm": _fd_slopes(table.dm, hs),
+                      "dm_p": _fd_slopes(table.dm_p, hs)}
+        for m in self.slope.values():
+            m[:, 0] = 0.0  # every remainder is O(r^2) at zero load: no slope there (the exact linear limit)
+
+    def wrap(self, phi):
+        """Directions mapped into ``[phi0, phi0 + 2 pi)``."""
+        return self.phi0 + np.mod(phi - self.phi0, 2 * math.pi)
+
+    def bracket(self, phi):
+        """The rays ``j0, j1`` on either side of each (wrapped) direction and the fraction ``t`` between them."""
+        x = self.wrap(phi)
+        j0 = np.clip(np.searchsorted(self.nodes, x, side="right") - 1, 0, self.n - 1)
+        width = self.nodes[j0 + 1] - self.nodes[j0]
+        return j0, (j0 + 1) % self.n, (x - self.nodes[j0]) / width, width
+
+    def reach(self, phi):
+        """Computed load magnitude in direction ``phi`` (the smaller end of the two rays around it, or the ray's
+        own end on a tabulated ray) and the index of the ray that sets it."""
+        j0, j1, t, _ = self.bracket(phi)
+        first = np.where(self.r_end[j0] <= self.r_end[j1], j0, j1)
+        first = np.where(t <= 1e-12, j0, np.where(t >= 1 - 1e-12, j1, first))
+        return self.r_end[first], first
+
+    def _radial(self, j, s, names, deriv):
+        """Fields ``names`` of rays ``j`` at ``s`` (clipped to each ray's grid), and with ``deriv`` their
+        ``s``-derivatives."""
+        x = np.clip(s / self.h[j], 0.0, self.n_r - 1)
+        i = np.minimum(np.floor(x).astype(int), self.n_r - 2)
+        t = x - i
+        (h00, h10, h01, h11), (d00, d10, d01, d11) = _hermite(t)
+        hj = self.h[j]
+        out = {}
+        for name in names:
+            y = getattr(self.table, name)
+            m = self.slope[name]
+            y0, y1, m0, m1 = y[j, i], y[j, i + 1], m[j, i] * hj, m[j, i + 1] * hj
+            out[name] = h00 * y0 + h10 * m0 + h01 * y1 + h11 * m1
+            if deriv:
+                out[name + "'"] = (d00 * y0 + d10 * m0 + d01 * y1 + d11 * m1) / hj
+        return out
+
+    def moment(self, r, phi):
+        """``dm`` at ``(r, phi)``."""
+        j0, j1, t, width = self.bracket(phi)
+        s = np.arcsinh(r / self.r_scale)
+        a, b = self._radial(j0, s, ("dm", "dm_p"), False), self._radial(j1, s, ("dm", "dm_p"), False)
+        (h00, h10, h01, h11), _ = _hermite(t)
+        return h00 * a["dm"] + h10 * width * a["dm_p"] + h01 * b["dm"] + h11 * width * b["dm_p"]
+
+    def fields(self, r, phi):
+        """``dm``, ``dW`` and the polar components of ``grad dW`` (``d dW/dr``, ``(1/r) d dW/d phi``) at ``(r, phi)``."""
+        j0, j1, t, width = self.bracket(phi)
+        s = np.arcsinh(r / self.r_scale)
+        names = ("gw", "gw_p", "dm", "dm_p")
+        a, b = self._radial(j0, s, names, True), self._radial(j1, s, names, True)
+        (h00, h10, h01, h11), (d00, d10, d01, d11) = _hermite(t)
+        dm = h00 * a["dm"] + h10 * width * a["dm_p"] + h01 * b["dm"] + h11 * width * b["dm_p"]
+        g = h00 * a["gw"] + h10 * width * a["gw_p"] + h01 * b["gw"] + h11 * width * b["gw_p"]
+        g_s = h00 * a["gw'"] + h10 * width * a["gw_p'"] + h01 * b["gw'"] + h11 * width * b["gw_p'"]
+        g_p = (d00 * a["gw"] + d01 * b["gw"]) / width + d10 * a["gw_p"] + d11 * b["gw_p"]
+        # dW = r g: d dW/dr = g + r g_r, (1/r) d dW/d phi = g_phi
+        return dm, r * g, g + r * g_s / np.sqrt(r * r + self.r_scale ** 2), g_p
+
+
+@dataclass(frozen=True, eq=False)
+class CoupledSeta:
+    """The guided seta with all its couplings and its large-rotation response (module docstring).
+
+    Parameters
+    ----------
+    theta0 : canting angle, rad, in (0, pi/2]
+    lam : aspect ratio ``L0 / w`` > 0
+    compliance : (2, 2) symmetric positive definite linear guided compliance, ``u = C f`` (units of ``L0`` per
+        ``sigma_ad w b``)
+    moment_gain : (2,) linear pad moment per unit load, ``m_c = a . f`` (units of ``L0``)
+    table : :class:`ResponseTable` or None
+        The nonlinear remainder; ``None`` gives the linear coupled guided beam.
+    source : free-form provenance (the FE settings that produced the table)
+
+    Methods ``equilibrium``, ``adhesion_region``, ``energy_map`` and ``load_path`` have the meaning they have
+    for the other reduced models (docs/model.md conventions).
+    """
+
+    theta0: float
+    lam: float
+    compliance: np.ndarray
+    moment_gain: np.ndarray
+    table: ResponseTable | None = None
+    source: dict = field(default_factory=dict, repr=False)
+
+    def __post_init__(self):
+        object.__setattr__(self, "theta0", _validate.canting_angle(self.theta0))
+        object.__setattr__(self, "lam", _validate.positive("lam", self.lam))
+        C = np.asarray(self.compliance, dtype=float)
+        if C.shape != (2, 2) or not np.all(np.isfinite(C)):
+            raise ValueError(f"compliance has shape {C.shape}, expected a finite (2, 2) array")
+        if abs(C[0, 1] - C[1, 0]) > 1e-9 * np.abs(C).max():
+            raise ValueError(f"compliance = {C.tolist()}, expected a symmetric matrix (Maxwell-Betti)")
+        C = 0.5 * (C + C.T)
+        if np.linalg.eigvalsh(C).min() <= 0:
+            raise ValueError(f"compliance = {C.tolist()}, expected a positive definite matrix")
+        a = np.asarray(self.moment_gain, dtype=float)
+        if a.shape != (2,) or not np.all(np.isfinite(a)):
+            raise ValueError(f"moment_gain = {self.moment_gain!r}, expected 2 finite numbers")
+        if self.table is not None and not isinstance(self.table, ResponseTable):
+            raise ValueError(f"table = {type(self.table).__name__}, expected a ResponseTable or None")
+        object.__setattr__(self, "compliance", C)
+        object.__setattr__(self, "moment_gain", a)
+        object.__setattr__(self, "_splines", None if self.table is None else _Interpolant(self.table))
+
+    # --- the response fields -------------------------------------------------------------------------
+    @property
+    def linear(self) -> "CoupledSeta":
+        """The same seta without the nonlinear table: the linear coupled guided beam."""
+        return CoupledSeta(self.theta0, self.lam, self.compliance, self.moment_gain, None, self.source)
+
+    def response(self, f_t, f_n) -> dict:
+        """Pad moment, root displacement, complementary energy and coverage at loads ``(f_t, f_n)``.
+
+        Returns a dict of arrays of the broadcast shape: ``m_c``, ``u_t``, ``u_n``, ``w`` (``W*``), ``covered``
+        (the load lies within the computed part of its ray) and ``reach`` (that ray's computed magnitude).
+        """
+        ft, fn = _validate.loads(f_t, f_n)
+        return self._response(ft, fn)
+
+    def _response(self, ft, fn) -> dict:
+        C, a = self.compliance, self.moment_gain
+        u_t = C[0, 0] * ft + C[0, 1] * fn
+        u_n = C[1, 0] * ft + C[1, 1] * fn
+        m_c = a[0] * ft + a[1] * fn
+        w = 0.5 * (ft * u_t + fn * u_n)
+        if self._splines is None:
+            return {"m_c": m_c, "u_t": u_t, "u_n": u_n, "w": w, "covered": np.ones(ft.shape, bool),
+                    "reach": np.full(ft.shape, math.inf)}
+        sp = self._splines
+        r = np.hypot(ft, fn)
+        phi = sp.wrap(np.arctan2(fn, ft))
+        dm, dw, dw_r, d_t = sp.fields(r, phi)
+        # u = grad W* in polar components: radial dW_r, tangential (1/r) dW_phi
+        c, si = np.cos(phi), np.sin(phi)
+        reach, _ = sp.reach(phi)
+        return {"m_c": m_c + dm, "u_t": u_t + dw_r * c - d_t * si, "u_n": u_n + dw_r * si + d_t * c,
+                "w": w + dw, "covered": r <= reach * (1 + 1e-12), "reach": reach}
+
+    def coverage(self, f_t, f_n) -> np.ndarray:
+        """Why a load is not covered: '' where it is, else the end of the ray it lies beyond
+        (:data:`RAY_ENDS`: 'detached' — the pad had let go well before; 'fold' — the seta snapped; ...)."""
+        ft, fn = _validate.loads(f_t, f_n)
+        if self._splines is None:
+            return np.full(ft.shape, "", dtype=object)
+        sp = self._splines
+        reach, first = sp.reach(np.arctan2(fn, ft))
+        out = np.array([sp.ends[j] for j in first.ravel()], dtype=object).reshape(ft.shape)
+        out[np.hypot(ft, fn) <= reach * (1 + 1e-12)] = ""
+        return out
+
+    # --- equilibrium --------------------------------------------------------------------------------
+    def equilibrium(self, f_t, f_n) -> Equilibrium:
+        """The guided seta at loads ``(f_t, f_n)`` (see :class:`reduced.Equilibrium`).
+
+        ``stuck`` means stuck along the whole proportional path from zero (the same definition as the FE
+        levels' ray regions; a pad that let go on the way does not re-attach). Loads beyond the computed part
+        of their ray have NaN fields and ``admissible = False``; those beyond a fold are ``snapped``.
+        """
+        ft, fn = _validate.loads(f_t, f_n)
+        resp = self._response(ft, fn)
+        x = (np.cos(self.theta0) + resp["u_t"], np.sin(self.theta0) + resp["u_n"])
+        chord = np.hypot(*x)
+        theta = np.arctan2(x[1], x[0])
+        admissible = resp["covered"] & (theta > 0) & (theta < math.pi) & (chord > 0)
+        r_det = self._first_detachment(np.arctan2(fn, ft))
+        r = np.hypot(ft, fn)
+        stuck = admissible & (r < r_det) & (fn < 1.0)
+        eps, dtheta = chord - 1.0, theta - self.theta0
+        m_c = resp["m_c"]
+        m_g = chord * (fn * np.cos(theta) - ft * np.sin(theta)) - m_c
+        energy = ft * resp["u_t"] + fn * resp["u_n"] - resp["w"]
+        keep = np.where(admissible, 1.0, np.nan)
+        snapped = np.zeros(ft.shape, bool)
+        snap_load = np.full(ft.shape, np.nan)
+        if self._splines is not None:
+            reach, first = self._splines.reach(np.arctan2(fn, ft))
+            folds = np.array([e == "fold" for e in self._splines.ends])[first] & ~resp["covered"]
+            snapped = folds
+            snap_load = np.where(folds, reach / np.where(r > 0, r, 1.0), np.nan)
+        nan = np.full(ft.shape, np.nan)
+        return Equilibrium(ft, fn, dtheta * keep, eps * keep, m_c * keep, m_g * keep, energy * keep,
+                           resp["u_t"] * keep, resp["u_n"] * keep, stuck, admissible, admissible, snapped,
+                           snap_load, nan, nan, np.zeros(ft.shape, bool))
+
+    def criterion(self, f_t, f_n) -> np.ndarray:
+        """``f_n + 6 lam |m_c|`` at the loads (the pad lets go where it reaches 1, Eq. 2-3)."""
+        ft, fn = _validate.loads(f_t, f_n)
+        return fn + 6.0 * self.lam * np.abs(self._response(ft, fn)["m_c"])
+
+    # --- rays and the region -------------------------------------------------------------------------
+    def _first_detachment(self, phi) -> np.ndarray:
+        """Load magnitude at which proportional loading in direction ``phi`` first meets the criterion;
+        ``inf`` where it does not within the computed part of the ray."""
+        return self.detachment_along(phi)[0]
+
+    def detachment_along(self, phi, r_max: float = 20.0):
+        """First detachment along rays ``f = r (cos phi, sin phi)``.
+
+        Returns ``(r_det, status)``: ``r_det`` (same shape as ``phi``; ``inf`` where the pad does not let go
+        within the ray's computed part) and ``status`` — 'detached', or the ray's end
+        ('fold', 'inadmissible', 'failed', 'window') where it did not.
+        """
+        phi = np.asarray(phi, dtype=float)
+        shape = phi.shape
+        phi = phi.ravel()
+        c, s = np.cos(phi), np.sin(phi)
+        if self._splines is None:
+            return self._linear_detachment(c, s, r_max, shape)
+        sp = self._splines
+        reach, first = sp.reach(phi)
+        order = np.argsort(sp.wrap(phi))
+        back = np.argsort(order)
+        ph, cs, sn, reach_o = sp.wrap(phi)[order], c[order], s[order], reach[order]
+        # the criterion at _NODES radii of every ray up to its reach (uniform in s)
+        frac = np.linspace(0.0, 1.0, _NODES)[None, :]
+        r_nodes = sp.r_scale * np.sinh(np.arcsinh(reach_o / sp.r_scale)[:, None] * frac)  # (n, _NODES)
+        ones = np.ones_like(frac)
+        crit = self._criterion_on_rays(r_nodes, ph[:, None] * ones, cs[:, None] * ones, sn[:, None] * ones)
+        hit = crit >= 1.0
+        has = hit.any(axis=1)
+        k = np.argmax(hit, axis=1)
+        idx = np.arange(phi.size)
+        lo = np.where(k > 0, r_nodes[idx, np.maximum(k - 1, 0)], 0.0)
+        hi = r_nodes[idx, k]
+        end_hit = np.zeros(phi.size, bool)
+        found = has | end_hit
+        r = self._refine(lo[found], hi[found], ph[found], cs[found], sn[found])
+        r_det = np.full(phi.size, np.inf)
+        r_det[found] = r
+        r_det = r_det[back]
+        status = np.where(found[back], "detached", np.asarray(sp.ends, dtype=object)[first]).astype(object)
+        return r_det.reshape(shape), status.reshape(shape)
+
+    def _criterion_on_rays(self, r, ph, cs, sn):
+        """``f_n + 6 lam |m_c|`` at magnitudes ``r`` on rays of (wrapped) direction ``ph``, cosine ``cs``, sine ``sn``."""
+        m_c = r * (self.moment_gain[0] * cs + self.moment_gain[1] * sn) + self._splines.moment(r, ph)
+        return r * sn + 6.0 * self.lam * np.abs(m_c)
+
+    def _refine(self, lo, hi, ph, cs, sn):
+        """The crossing of the criterion with 1 inside ``[lo, hi]`` (below at ``lo``, above at ``hi``): Illinois
+        false position, to 1e-12 of the bracket or 30 steps, then the upper end (a stuck load is below it)."""
+        f_lo = self._criterion_on_rays(lo, ph, cs, sn) - 1.0
+        f_hi = self._criterion_on_rays(hi, ph, cs, sn) - 1.0
+        side = np.zeros(lo.size, int)
+        for _ in range(_REFINE):
+            width = hi - lo
+            if lo.size == 0 or np.all(width <= 1e-12 * np.maximum(hi, 1e-300)):
+                break
+            with np.errstate(invalid="ignore", divide="ignore"):
+                x = hi - f_hi * width / (f_hi - f_lo)
+            x = np.where(np.isfinite(x) & (x > lo) & (x < hi), x, 0.5 * (lo + hi))
+            fx = self._criterion_on_rays(x, ph, cs, sn) - 1.0
+            up = fx >= 0.0
+            hi, f_hi = np.where(up, x, hi), np.where(up, fx, f_hi)
+            lo, f_lo = np.where(up, lo, x), np.where(up, f_lo, fx)
+            # Illinois: halve the weight of an end that stayed twice in a row
+            f_lo = np.where(up & (side == 1), 0.5 * f_lo, f_lo)
+            f_hi = np.where(~up & (side == -1), 0.5 * f_hi, f_hi)
+            side = np.where(up, 1, -1)
+        return hi
+
+    def _linear_detachment(self, c, s, r_max, shape):
+        a = self.moment_gain
+        denom = s + 6.0 * self.lam * np.abs(a[0] * c + a[1] * s)
+        r_det = np.where(denom > 0, 1.0 / np.where(denom > 0, denom, 1.0), np.inf)
+        status = np.where(np.isfinite(r_det), "detached", "window").astype(object)
+        return r_det.reshape(shape), status.reshape(shape)
+
+    def adhesion_region(self, n: int = 400, f_n_min: float = -0.5, rays: int | None = None):
+        """The region of loads that stay stuck along their proportional path from zero.
+
+        Parameters
+        ----------
+        n : rows in ``f_n`` of the returned :class:`reduced.AdhesionRegion` (from ``f_n_min`` to 1)
+        f_n_min : lower end of the window, in [-100, 1)
+        rays : load directions sampled (default ``max(4 n, 720)``), uniform in angle
+
+        The boundary is the first detachment along each ray (false position to 1e-12 on the interpolated
+        field); rows are the scan lines of that polygon (several intervals where it is not
+        convex). A ray that ends at a fold or at an inadmissible state before its pad lets go leaves the region
+        uncertified on that side, and the region says so (``open_min``/``open_max``).
+        """
+        from .coupled_region import region_from_rays
+
+        n = _validate.count("n", n, 2)
+        rays = max(4 * n, 720) if rays is None else _validate.count("rays", rays, 16)
+        return region_from_rays(self, n, _validate.real("f_n_min", f_n_min), rays)
+
+    def energy_map(self, f_t, f_n):
+        """Stored energy on the grid ``f_t`` x ``f_n`` (see :func:`reduced.energy.energy_map`)."""
+        from .energy import energy_map
+
+        return energy_map(self, f_t, f_n)
+
+    def load_path(self, points, n: int = 200):
+        """The state along a polyline load path from zero (see :func:`reduced.coupled_region.follow`)."""
+        from .coupled_region import follow
+
+        return follow(self, points, n)

@@ -1,0 +1,160 @@
+"""Regions and load paths of :class:`reduced.CoupledSeta`: the first detachment along rays, scanned into rows,
+and the state followed along a polyline (the state is elastic and path-independent inside the table, so a path
+is the state at each sample; what depends on the path is where the pad first lets go)."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from common import validate as _validate
+from .errors import NoEquilibriumError
+from .path import LoadPath, _at, _vertices
+from .region import AdhesionRegion, normal_load_samples
+
+_METHOD = ("first detachment along {rays} load rays on the tabulated guided-beam response (false position to 1e-12"
+           "); rows are scan lines of that polygon{notes}")
+
+
+def ray_polygon(model, rays: int) -> tuple[np.ndarray, np.ndarray]:
+    """Boundary ``(m, 2)`` of ``(f_t, f_n)`` from ``rays`` uniform directions, plus rays that home in on the top of
+    the region (its tongue along the line where the pad moment vanishes, whose tip reaches ``f_n = 1``), and each
+    ray's status.
+
+    A ray on which the pad does not let go within the computed part contributes the last computed load (the
+    polygon is then uncertified there: its status says why)."""
+    phi = np.linspace(-math.pi, math.pi, rays, endpoint=False)
+    r_det, status = model.detachment_along(phi)
+    phi, r_det, status = _home_in_on_top(model, phi, r_det, status)
+    if model.table is not None:
+        reach, _ = model._splines.reach(phi)
+        r_det = np.where(np.isfinite(r_det), r_det, reach)
+    return np.column_stack([r_det * np.cos(phi), r_det * np.sin(phi)]), status
+
+
+def _home_in_on_top(model, phi, r_det, status, rounds: int = 4, per_round: int = 24):
+    """Add rays around the boundary point of largest ``f_n`` (``rounds`` zooms of ``per_round`` rays each): the
+    tongue's tip is narrower than any uniform ray spacing."""
+    extra_phi, extra_r, extra_s = [phi], [r_det], [status]
+    f_n = np.where(status == "detached", r_det * np.sin(phi), -np.inf)
+    k = int(np.argmax(f_n))
+    if not np.isfinite(f_n[k]):
+        return phi, r_det, status
+    step = phi[1] - phi[0]
+    lo, hi = phi[k] - step, phi[k] + step
+    for _ in range(rounds):
+        p = np.linspace(lo, hi, per_round + 2)[1:-1]
+        r, st = model.detachment_along(p)
+        extra_phi.append(p), extra_r.append(r), extra_s.append(st)
+        f = np.where(st == "detached", r * np.sin(p), -np.inf)
+        j = int(np.argmax(f))
+        d = p[1] - p[0]
+        lo, hi = p[j] - d, p[j] + d
+    phi, r_det, status = (np.concatenate(x) for x in (extra_phi, extra_r, extra_s))
+    order = np.argsort(np.mod(phi + math.pi, 2 * math.pi))
+    return phi[order], r_det[order], status[order]
+
+
+def _scan_rows(poly: np.ndarray, f_n: np.ndarray):
+    """Crossings of the closed polygon with the lines ``f_n = y``: ``x`` (rows, k) sorted with NaN padding and, for
+    each crossing, the index of the polygon edge that made it (-1 for padding)."""
+    x0, y0 = poly[:, 0], poly[:, 1]
+    x1, y1 = np.roll(x0, -1), np.roll(y0, -1)
+    y = f_n[:, None]
+    hit = (y0[None, :] <= y) != (y1[None, :] <= y)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        xs = np.where(hit, x0 + (y - y0) * (x1 - x0) / (y1 - y0), np.inf)
+    order = np.argsort(xs, axis=1)
+    k = int(hit.sum(axis=1).max()) if hit.size else 0
+    order = order[:, :k]
+    xs = np.take_along_axis(xs, order, axis=1)
+    edges = np.where(np.isfinite(xs), order, -1)
+    return np.where(np.isfinite(xs), xs, np.nan), edges
+
+
+def region_from_rays(model, n: int, f_n_min: float, rays: int) -> AdhesionRegion:
+    """The :class:`reduced.AdhesionRegion` of ``model`` from the first detachment along ``rays`` directions."""
+    if not -100.0 <= f_n_min < 1:
+        raise ValueError(f"f_n_min = {f_n_min!r}, but it must be in [-100, 1)")
+    window = model.source.get("f_n_min") if model.table is not None else None
+    if window is not None and f_n_min < window - 1e-12:
+        raise ValueError(f"f_n_min = {f_n_min!r}, but this CoupledSeta was tabulated down to f_n = {window:g} only "
+                         "(calibrate it with a lower f_n_min)")
+    poly, status = ray_polygon(model, rays)
+    uncertified = status != "detached"
+    f_n = normal_load_samples(n, f_n_min)
+    xs, edges = _scan_rows(poly, f_n)
+    count = np.sum(np.isfinite(xs), axis=1)
+    ok = (count >= 2) & (f_n < 1.0)
+    idx = np.arange(f_n.size)
+    lo = np.where(ok, xs[:, 0] if xs.shape[1] else np.nan, np.nan)
+    hi = np.where(ok, xs[idx, np.maximum(count - 1, 0)] if xs.shape[1] else np.nan, np.nan)
+    edge_bad = uncertified | np.roll(uncertified, -1)  # an edge touching an uncertified vertex
+    open_lo = ok & edge_bad[edges[:, 0]] if xs.shape[1] else np.zeros(f_n.size, bool)
+    open_hi = ok & edge_bad[edges[idx, np.maximum(count - 1, 0)]] if xs.shape[1] else np.zeros(f_n.size, bool)
+    intervals = tuple(tuple((float(a), float(b)) for a, b in zip(xs[i, 0:count[i]:2], xs[i, 1:count[i]:2]))
+                      if ok[i] else () for i in range(f_n.size))
+    dth_lo, dth_hi = _rotation(model, lo, f_n), _rotation(model, hi, f_n)
+    counts = {s: int(np.sum(status == s)) for s in sorted(set(status.tolist())) if s != "detached"}
+    notes = "".join(f"; {k} rays {v} of {rays} (uncertified there)" for k, v in counts.items())
+    return AdhesionRegion(f_n, lo, hi, dth_lo, dth_hi, _METHOD.format(rays=rays, notes=notes), model, intervals,
+                          open_lo, open_hi)
+
+
+def _rotation(model, f_t, f_n):
+    """Chord rotation at loads (NaN where ``f_t`` is NaN or the load is not covered)."""
+    ok = np.isfinite(f_t)
+    out = np.full(f_t.shape, np.nan)
+    if ok.any():
+        resp = model._response(f_t[ok], f_n[ok])
+        theta = np.arctan2(math.sin(model.theta0) + resp["u_n"], math.cos(model.theta0) + resp["u_t"])
+        out[ok] = np.where(resp["covered"], theta - model.theta0, np.nan)
+    return out
+
+
+def follow(model, points, n: int = 200) -> LoadPath:
+    """The state along the polyline ``points`` (``(m, 2)`` of ``(f_t, f_n)``) from zero, ``n`` samples per segment.
+
+    The work is the trapezoidal ``int f . du``; the pad lets go where the criterion first reaches 1 along the
+    path (bisection to 1e-10 in the path parameter). A path that leaves the tabulated loads while the pad is
+    still stuck raises :class:`reduced.errors.NoEquilibriumError` naming where; after the pad let go, states
+    beyond the table are NaN.
+    """
+    n = _validate.count("n", n, 1)
+    verts = _vertices(points)
+    t = np.concatenate([np.linspace(i, i + 1, n + 1)[:-1] for i in range(len(verts) - 1)] + [[len(verts) - 1.0]])
+    loads = _at(verts, t)
+    crit = model.criterion(loads[:, 0], loads[:, 1])
+    e = model.equilibrium(loads[:, 0], loads[:, 1])
+    lost = np.flatnonzero((crit >= 1.0) | (loads[:, 1] >= 1.0))
+    k_lost = int(lost[0]) if lost.size else t.size
+    bad = np.flatnonzero(~e.admissible[:k_lost])
+    if bad.size:
+        k = int(bad[0])
+        why = model.coverage(loads[k, 0], loads[k, 1]).item() or "an inadmissible chord angle"
+        raise NoEquilibriumError(f"the load path leaves the tabulated loads near t = {t[k]:.6g}, (f_t, f_n) = "
+                                 f"({loads[k, 0]:.6g}, {loads[k, 1]:.6g}) while the pad is stuck (ray end: {why})")
+    stuck = np.arange(t.size) < k_lost
+    du_t, du_n = np.diff(e.u_t), np.diff(e.u_n)
+    fm = 0.5 * (loads[1:] + loads[:-1])
+    work = np.concatenate([[0.0], np.cumsum(fm[:, 0] * du_t + fm[:, 1] * du_n)])
+    detach_t, detach_load = math.nan, (math.nan, math.nan)
+    if lost.size:
+        detach_t, detach_load = _bisect(model, verts, t, k_lost)
+    return LoadPath(loads[:, 0], loads[:, 1], t, e.dtheta, e.eps, e.m_c, e.energy, e.u_t, e.u_n, stuck,
+                    e.admissible, work, detach_t, detach_load, ())
+
+
+def _bisect(model, verts, t, k):
+    if k == 0:
+        return 0.0, (0.0, 0.0)
+    a, b = t[k - 1], t[k]
+    while b - a > 1e-10:
+        m = 0.5 * (a + b)
+        load = _at(verts, np.array([m]))[0]
+        if load[1] < 1.0 and model.criterion(load[0], load[1]) < 1.0:
+            a = m
+        else:
+            b = m
+    load = _at(verts, np.array([0.5 * (a + b)]))[0]
+    return float(0.5 * (a + b)), (float(load[0]), float(load[1]))
