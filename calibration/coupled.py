@@ -77,16 +77,15 @@ def guided_ray(seta, contact, phi: float, r_max: float, *, steps: int, order: in
     before it ('fold'), a chord angle outside ``(0, pi)`` ('inadmissible'), a solver failure at the last
     converged load ('failed').
     """
-    from fem import ConvergenceError, solve
+    from fem import ConvergenceError
+    from fem.guided import guided_path
 
     Fu, L0 = contact.force_scale, seta.chord_length
     lam = L0 / contact.pad_width
     T, P = chord_loads(seta, r_max * math.cos(phi), r_max * math.sin(phi), Fu)
     end = "window"
     try:
-        sol = solve(seta, tension=T, shear=P, tip="guided", steps=steps, method="load", order=order,
-                    n_elements=n_elements)
-        states, events = sol.states, sol.events
+        path = guided_path(seta, T, P, steps=steps, order=order, n_elements=n_elements)
     except ConvergenceError as exc:
         reached = max(float(exc.load_factor), 0.0)
         if reached <= 0.05:
@@ -94,15 +93,14 @@ def guided_ray(seta, contact, phi: float, r_max: float, *, steps: int, order: in
         ray = guided_ray(seta, contact, phi, 0.98 * reached * r_max, steps=steps, order=order,
                          n_elements=n_elements, margin=margin, keep_to=keep_to)
         return ray if ray.end == "detached" else replace(ray, end="failed")
-    lf = np.array([s.load_factor for s in states])
+    lf = path.load_factor
     keep = np.ones(lf.size, bool)
-    if events:
-        keep = lf < events[0].between[1]
+    if path.events:
+        keep = lf < path.events[0].between[1]
         end = "fold"
-    disp = np.array([s.displacement[:, -1] for s in states])
-    m_c = np.array([s.bending_moment[-1] for s in states]) / (L0 * Fu)
+    m_c = path.pad_moment / (L0 * Fu)
     r = lf * r_max
-    u_t, u_n = disp[:, 0] / L0, -disp[:, 1] / L0
+    u_t, u_n = path.tip_displacement[:, 0] / L0, -path.tip_displacement[:, 1] / L0
     theta = np.arctan2(math.sin(seta.theta0) + u_n, math.cos(seta.theta0) + u_t)
     bad = (theta <= 0) | (theta >= math.pi)
     if bad.any():
@@ -183,7 +181,9 @@ class CoupledSettings:
     max_rays : most tabulated directions
     min_gap : narrowest angle between tabulated rays that is still bisected (rad)
     tol : largest allowed error of the criterion ``f_n + 6 lam |m_c|`` on a held-out ray, up to its detachment
-    tol_u : largest allowed error of the root displacement there, units of ``L0``
+    tol_u : largest allowed error of the root displacement there, units of ``L0`` (on rays that end in release;
+        where a ray ends in a collapse or fold the displacement runs away and its error is reported, not chased)
+    tol_boundary : largest allowed relative error of the load where a held-out ray stops being stuck
     steps : load steps per ray (the beam's own path control halves them where needed)
     margin : each ray is kept to ``margin`` times its own or its neighbours' detachment load
     n_r : radial grid points of the table; r_scale : radial stretch (``None``: from the linear limit)
@@ -193,17 +193,18 @@ class CoupledSettings:
 
     rays: int = 24
     max_rays: int = 160
-    min_gap: float = math.radians(0.5)
+    min_gap: float = math.radians(1.0)
     tol: float = 0.01
     tol_u: float = 0.005
-    steps: int = 40
+    tol_boundary: float = 0.01
+    steps: int = 24
     margin: float = 1.3
     n_r: int = 40
     r_scale: float | None = None
     f_n_min: float = -0.5
     r_cap: float = 5.0
-    order: int = 2
-    n_elements: int | None = 32
+    order: int = 3
+    n_elements: int | None = 16
 
     def __post_init__(self):
         from common import validate
@@ -217,6 +218,7 @@ class CoupledSettings:
             validate.count("n_elements", self.n_elements, 1)
         validate.positive("tol", self.tol)
         validate.positive("tol_u", self.tol_u)
+        validate.positive("tol_boundary", self.tol_boundary)
         if not validate.real("margin", self.margin) >= 1.0:
             raise ValueError(f"margin = {self.margin!r}, expected a number >= 1")
         if not -100.0 <= validate.real("f_n_min", self.f_n_min) < 1.0:
@@ -286,19 +288,22 @@ def _table(rays: list, C, a, settings, lam):
 
 
 def _check(model, ray: RayStates, lam: float) -> dict:
-    """Errors of ``model`` on a held-out FE ray, on its stuck states (criterion, displacement, detachment load)."""
+    """Errors of ``model`` on a held-out FE ray, over its stuck states: criterion, root displacement (``L0``) and
+    the relative error of where the ray stops being stuck (its detachment, or the fold or inadmissible state
+    that ends it; the last 20 % before such an end, where the response runs away, are left out of the first two)."""
     r_det = first_crossing(ray, lam)
-    upto = ray.r <= r_det if math.isfinite(r_det) else np.ones(ray.r.size, bool)
+    r_stop = r_det if math.isfinite(r_det) else float(ray.r[-1])
+    upto = ray.r <= r_stop * (1.0 if math.isfinite(r_det) else 0.8)
     ft, fn = ray.r[upto] * math.cos(ray.phi), ray.r[upto] * math.sin(ray.phi)
     resp = model.response(ft, fn)
     ok = resp["covered"]
     d_crit = 6.0 * lam * np.abs(resp["m_c"] - ray.m_c[upto])[ok]
     d_u = np.hypot(resp["u_t"] - ray.u_t[upto], resp["u_n"] - ray.u_n[upto])[ok]
-    r_model = float(model.detachment_along(np.array([ray.phi]))[0][0])
-    rel = abs(r_model - r_det) / r_det if math.isfinite(r_det) and math.isfinite(r_model) else (
-        0.0 if r_model == r_det else math.inf)
+    r_model, _ = model.detachment_along(np.array([ray.phi]))
+    r_model = float(r_model[0]) if math.isfinite(r_model[0]) else float(model._splines.reach(np.array([ray.phi]))[0][0])
     return {"criterion": float(d_crit.max()) if d_crit.size else 0.0,
-            "u": float(d_u.max()) if d_u.size else 0.0, "detachment": rel}
+            "u": float(d_u.max()) if d_u.size else 0.0, "boundary": abs(r_model - r_stop) / r_stop,
+            "stops": "detached" if math.isfinite(r_det) else ray.end}
 
 
 def calibrate_coupled(seta, contact, settings: CoupledSettings = CoupledSettings(), progress=None):
@@ -343,13 +348,15 @@ def calibrate_coupled(seta, contact, settings: CoupledSettings = CoupledSettings
                 checked[m] = _follow(seta, contact, m, settings, lam, C, a)
                 n_fe += 1
         errors = {m: _check(model, checked[m], lam) for m in mids}
-        bad = [m for m in mids if errors[m]["criterion"] > settings.tol or errors[m]["u"] > settings.tol_u]
+        bad = [m for m in mids if errors[m]["criterion"] > settings.tol or errors[m]["boundary"] > settings.tol_boundary
+               or (errors[m]["u"] > settings.tol_u and errors[m]["stops"] == "detached")]
         # a gap narrower than min_gap that still misses is a change of the response with direction that rays do
         # not resolve (the compressed seta buckling one way or the other): reported, not chased
         refine = [m for m in bad if mids[m] > settings.min_gap]
         if progress:
             at = max(errors, key=lambda m: errors[m]["criterion"])
-            progress(f"coupled seta: {len(rays)} rays tabulated, {len(mids)} held out, largest criterion error "
+            progress(f"coupled seta: {len(rays)} rays tabulated, {len(mids)} held out ({n_fe} FE rays, "
+                     f"{time.perf_counter() - t0:.1f} s), largest criterion error "
                      f"{errors[at]['criterion']:.2g} at {math.degrees(at):.1f} deg (tolerance {settings.tol:g}), "
                      f"largest displacement error {max(e['u'] for e in errors.values()):.2g} L0 "
                      f"({settings.tol_u:g}); {len(refine)} gaps to refine")
@@ -359,13 +366,15 @@ def calibrate_coupled(seta, contact, settings: CoupledSettings = CoupledSettings
             rays[m] = checked.pop(m)
     unresolved = sorted(m for m in bad if m not in refine) if not refine else sorted(bad)
     good = [e for m, e in errors.items() if m not in unresolved]
-    worst = {k: max((e[k] for e in good), default=0.0) for k in ("criterion", "u", "detachment")}
+    worst = {k: max((e[k] for e in good), default=0.0) for k in ("criterion", "u", "boundary")}
+    worst["u_where_released"] = max((e["u"] for e in good if e["stops"] == "detached"), default=0.0)
     table = model.table
     object.__setattr__(table, "error", {
         **worst, "held_out_rays": len(mids), "tol": settings.tol, "tol_u": settings.tol_u,
         "converged": not refine,
         "unresolved_deg": [round(math.degrees(m), 3) for m in unresolved],
-        "unresolved_criterion": max((errors[m]["criterion"] for m in unresolved), default=0.0)})
+        "unresolved_criterion": max((errors[m]["criterion"] for m in unresolved), default=0.0),
+        "unresolved_boundary": max((errors[m]["boundary"] for m in unresolved), default=0.0)})
     source = {"f_n_min": settings.f_n_min, "rays": len(rays), "fe_rays": n_fe, "steps": settings.steps,
               "order": settings.order, "n_elements": settings.n_elements, "seconds": time.perf_counter() - t0}
     return CoupledSeta(seta.theta0, lam, C, a, table, source)

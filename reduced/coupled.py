@@ -45,8 +45,8 @@ RAY_ENDS = ("detached", "window", "fold", "inadmissible", "failed")
 #: most false-position steps that refine a boundary point inside one radial grid cell
 _REFINE = 30
 
-#: radii per ray at which the criterion is sampled before a crossing is refined
-_NODES = 48
+#: magnitudes per ray at which the criterion is sampled before a crossing is refined
+_NODES = 20
 
 
 _FIELDS = ("gw", "gw_s", "gw_p", "dm", "dm_p")
@@ -217,6 +217,38 @@ class _Interpolant:
         return dm, r * g, g + r * g_s / np.sqrt(r * r + self.r_scale ** 2), g_p
 
 
+class _RayMoment:
+    """``dm`` along fixed query rays: the bracketing rays and the angular Hermite weights computed once, so that
+    each evaluation at new magnitudes is a few gathers and products (the region's inner loop)."""
+
+    def __init__(self, sp: _Interpolant, phi):
+        j0, j1, t, width = sp.bracket(phi)
+        (h00, h10, h01, h11), _ = _hermite(t)
+        self.sp, self.n_r, self.r_scale = sp, sp.n_r, sp.r_scale
+        self.w = (h00, h10 * width, h01, h11 * width)
+        self.base = (j0 * sp.n_r, j1 * sp.n_r)
+        self.h = (sp.h[j0], sp.h[j1])
+        self.flat = [(sp.table.dm.ravel(), sp.slope["dm"].ravel()), (sp.table.dm_p.ravel(), sp.slope["dm_p"].ravel())]
+
+    def __call__(self, r, sel=slice(None)):
+        """``dm`` at magnitudes ``r`` (shape (n,) or (n, k), one row per query ray; ``sel`` picks the rays)."""
+        s = np.arcsinh(r / self.r_scale)
+        extra = (sel,) + (None,) * (np.ndim(r) - 1)
+        total = 0.0
+        for side in (0, 1):
+            h = self.h[side][extra]
+            x = np.minimum(np.maximum(s / h, 0.0), self.n_r - 1)
+            i = np.minimum(x.astype(int), self.n_r - 2)
+            t = x - i
+            t2 = t * t
+            t3 = t2 * t
+            b00, b10, b01, b11 = 2 * t3 - 3 * t2 + 1, (t3 - 2 * t2 + t) * h, 3 * t2 - 2 * t3, (t3 - t2) * h
+            k = self.base[side][extra] + i
+            for (y, m), w in zip(self.flat, self.w[2 * side:2 * side + 2]):
+                total = total + w[extra] * (b00 * y[k] + b10 * m[k] + b01 * y[k + 1] + b11 * m[k + 1])
+        return total
+
+
 @dataclass(frozen=True, eq=False)
 class CoupledSeta:
     """The guided seta with all its couplings and its large-rotation response (module docstring).
@@ -369,56 +401,55 @@ class CoupledSeta:
             return self._linear_detachment(c, s, r_max, shape)
         sp = self._splines
         reach, first = sp.reach(phi)
-        order = np.argsort(sp.wrap(phi))
-        back = np.argsort(order)
-        ph, cs, sn, reach_o = sp.wrap(phi)[order], c[order], s[order], reach[order]
-        # the criterion at _NODES radii of every ray up to its reach (uniform in s)
+        dm = _RayMoment(sp, phi)
+        gain = self.moment_gain[0] * c + self.moment_gain[1] * s
+
+        def crit(r, sel=slice(None)):
+            ex = (sel,) + (None,) * (np.ndim(r) - 1)
+            return r * s[ex] + 6.0 * self.lam * np.abs(r * gain[ex] + dm(r, sel))
+
+        # the criterion at _NODES magnitudes of every ray up to its reach (uniform in s), then the first crossing
         frac = np.linspace(0.0, 1.0, _NODES)[None, :]
-        r_nodes = sp.r_scale * np.sinh(np.arcsinh(reach_o / sp.r_scale)[:, None] * frac)  # (n, _NODES)
-        ones = np.ones_like(frac)
-        crit = self._criterion_on_rays(r_nodes, ph[:, None] * ones, cs[:, None] * ones, sn[:, None] * ones)
-        hit = crit >= 1.0
-        has = hit.any(axis=1)
+        r_nodes = sp.r_scale * np.sinh(np.arcsinh(reach / sp.r_scale)[:, None] * frac)  # (n, _NODES)
+        hit = crit(r_nodes) >= 1.0
+        found = hit.any(axis=1)
         k = np.argmax(hit, axis=1)
         idx = np.arange(phi.size)
-        lo = np.where(k > 0, r_nodes[idx, np.maximum(k - 1, 0)], 0.0)
-        hi = r_nodes[idx, k]
-        end_hit = np.zeros(phi.size, bool)
-        found = has | end_hit
-        r = self._refine(lo[found], hi[found], ph[found], cs[found], sn[found])
+        lo, hi = r_nodes[idx, np.maximum(k - 1, 0)], r_nodes[idx, k]
         r_det = np.full(phi.size, np.inf)
-        r_det[found] = r
-        r_det = r_det[back]
-        status = np.where(found[back], "detached", np.asarray(sp.ends, dtype=object)[first]).astype(object)
+        r_det[found] = self._refine(crit, lo, hi, found)[found]
+        status = np.where(found, "detached", np.asarray(sp.ends, dtype=object)[first]).astype(object)
         return r_det.reshape(shape), status.reshape(shape)
 
-    def _criterion_on_rays(self, r, ph, cs, sn):
-        """``f_n + 6 lam |m_c|`` at magnitudes ``r`` on rays of (wrapped) direction ``ph``, cosine ``cs``, sine ``sn``."""
-        m_c = r * (self.moment_gain[0] * cs + self.moment_gain[1] * sn) + self._splines.moment(r, ph)
-        return r * sn + 6.0 * self.lam * np.abs(m_c)
-
-    def _refine(self, lo, hi, ph, cs, sn):
-        """The crossing of the criterion with 1 inside ``[lo, hi]`` (below at ``lo``, above at ``hi``): Illinois
-        false position, to 1e-12 of the bracket or 30 steps, then the upper end (a stuck load is below it)."""
-        f_lo = self._criterion_on_rays(lo, ph, cs, sn) - 1.0
-        f_hi = self._criterion_on_rays(hi, ph, cs, sn) - 1.0
-        side = np.zeros(lo.size, int)
+    @staticmethod
+    def _refine(crit, lo, hi, active):
+        """The crossing of ``crit`` with 1 inside ``[lo, hi]`` (below at ``lo``, at or above at ``hi``) on the active
+        rays: Illinois false position until the step is below 1e-13 of the load or _REFINE steps; returns the upper
+        end (a stuck load lies below it)."""
+        out = np.where(active, hi, np.inf)
+        sel = np.flatnonzero(active)
+        lo, hi = lo[sel], hi[sel]
+        f_lo, f_hi = crit(lo, sel) - 1.0, crit(hi, sel) - 1.0
+        side = np.zeros(sel.size, int)
         for _ in range(_REFINE):
-            width = hi - lo
-            if lo.size == 0 or np.all(width <= 1e-12 * np.maximum(hi, 1e-300)):
+            if sel.size == 0:
                 break
             with np.errstate(invalid="ignore", divide="ignore"):
-                x = hi - f_hi * width / (f_hi - f_lo)
+                x = hi - f_hi * (hi - lo) / (f_hi - f_lo)
             x = np.where(np.isfinite(x) & (x > lo) & (x < hi), x, 0.5 * (lo + hi))
-            fx = self._criterion_on_rays(x, ph, cs, sn) - 1.0
+            fx = crit(x, sel) - 1.0
             up = fx >= 0.0
+            moved = np.where(up, hi - x, x - lo)
             hi, f_hi = np.where(up, x, hi), np.where(up, fx, f_hi)
             lo, f_lo = np.where(up, lo, x), np.where(up, f_lo, fx)
             # Illinois: halve the weight of an end that stayed twice in a row
             f_lo = np.where(up & (side == 1), 0.5 * f_lo, f_lo)
             f_hi = np.where(~up & (side == -1), 0.5 * f_hi, f_hi)
             side = np.where(up, 1, -1)
-        return hi
+            out[sel] = hi
+            going = (moved > 1e-13 * hi) & (np.abs(fx) > 1e-14)
+            sel, lo, hi, f_lo, f_hi, side = sel[going], lo[going], hi[going], f_lo[going], f_hi[going], side[going]
+        return out
 
     def _linear_detachment(self, c, s, r_max, shape):
         a = self.moment_gain
@@ -434,7 +465,8 @@ class CoupledSeta:
         ----------
         n : rows in ``f_n`` of the returned :class:`reduced.AdhesionRegion` (from ``f_n_min`` to 1)
         f_n_min : lower end of the window, in [-100, 1)
-        rays : load directions sampled (default ``max(4 n, 720)``), uniform in angle
+        rays : load directions sampled uniformly in angle (default 720, every half degree), plus 96 that home in
+            on the top of the region
 
         The boundary is the first detachment along each ray (false position to 1e-12 on the interpolated
         field); rows are the scan lines of that polygon (several intervals where it is not
@@ -444,7 +476,7 @@ class CoupledSeta:
         from .coupled_region import region_from_rays
 
         n = _validate.count("n", n, 2)
-        rays = max(4 * n, 720) if rays is None else _validate.count("rays", rays, 16)
+        rays = 720 if rays is None else _validate.count("rays", rays, 16)
         return region_from_rays(self, n, _validate.real("f_n_min", f_n_min), rays)
 
     def energy_map(self, f_t, f_n):

@@ -56,20 +56,21 @@ def _home_in_on_top(model, phi, r_det, status, rounds: int = 4, per_round: int =
 
 
 def _scan_rows(poly: np.ndarray, f_n: np.ndarray):
-    """Crossings of the closed polygon with the lines ``f_n = y``: ``x`` (rows, k) sorted with NaN padding and, for
-    each crossing, the index of the polygon edge that made it (-1 for padding)."""
+    """Crossings of the closed polygon with the lines ``f_n = y`` (``f_n`` ascending), even-odd rule: the row
+    index, ``x`` and polygon edge of every crossing, sorted by row and then ``x``."""
     x0, y0 = poly[:, 0], poly[:, 1]
     x1, y1 = np.roll(x0, -1), np.roll(y0, -1)
-    y = f_n[:, None]
-    hit = (y0[None, :] <= y) != (y1[None, :] <= y)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        xs = np.where(hit, x0 + (y - y0) * (x1 - x0) / (y1 - y0), np.inf)
-    order = np.argsort(xs, axis=1)
-    k = int(hit.sum(axis=1).max()) if hit.size else 0
-    order = order[:, :k]
-    xs = np.take_along_axis(xs, order, axis=1)
-    edges = np.where(np.isfinite(xs), order, -1)
-    return np.where(np.isfinite(xs), xs, np.nan), edges
+    # an edge crosses the rows with min(y0, y1) <= y < max(y0, y1): a contiguous range of the sorted rows
+    i0 = np.searchsorted(f_n, np.minimum(y0, y1), side="left")
+    i1 = np.searchsorted(f_n, np.maximum(y0, y1), side="left")
+    count = np.maximum(i1 - i0, 0)
+    edge = np.repeat(np.arange(poly.shape[0]), count)
+    start = np.repeat(i0 - np.concatenate([[0], np.cumsum(count)[:-1]]), count)
+    row = start + np.arange(edge.size)
+    y = f_n[row]
+    x = x0[edge] + (y - y0[edge]) * (x1[edge] - x0[edge]) / (y1[edge] - y0[edge])
+    order = np.lexsort((x, row))
+    return row[order], x[order], edge[order]
 
 
 def region_from_rays(model, n: int, f_n_min: float, rays: int) -> AdhesionRegion:
@@ -83,17 +84,22 @@ def region_from_rays(model, n: int, f_n_min: float, rays: int) -> AdhesionRegion
     poly, status = ray_polygon(model, rays)
     uncertified = status != "detached"
     f_n = normal_load_samples(n, f_n_min)
-    xs, edges = _scan_rows(poly, f_n)
-    count = np.sum(np.isfinite(xs), axis=1)
+    row, x, edge = _scan_rows(poly, f_n)
+    rows = np.arange(f_n.size)
+    first, end = np.searchsorted(row, rows, side="left"), np.searchsorted(row, rows, side="right")
+    count = end - first
     ok = (count >= 2) & (f_n < 1.0)
-    idx = np.arange(f_n.size)
-    lo = np.where(ok, xs[:, 0] if xs.shape[1] else np.nan, np.nan)
-    hi = np.where(ok, xs[idx, np.maximum(count - 1, 0)] if xs.shape[1] else np.nan, np.nan)
+    last = np.maximum(end - 1, 0)
+    first_c = np.minimum(first, max(x.size - 1, 0))
+    lo = np.where(ok, x[first_c] if x.size else np.nan, np.nan)
+    hi = np.where(ok, x[last] if x.size else np.nan, np.nan)
     edge_bad = uncertified | np.roll(uncertified, -1)  # an edge touching an uncertified vertex
-    open_lo = ok & edge_bad[edges[:, 0]] if xs.shape[1] else np.zeros(f_n.size, bool)
-    open_hi = ok & edge_bad[edges[idx, np.maximum(count - 1, 0)]] if xs.shape[1] else np.zeros(f_n.size, bool)
-    intervals = tuple(tuple((float(a), float(b)) for a, b in zip(xs[i, 0:count[i]:2], xs[i, 1:count[i]:2]))
-                      if ok[i] else () for i in range(f_n.size))
+    open_lo = ok & (edge_bad[edge[first_c]] if x.size else False)
+    open_hi = ok & (edge_bad[edge[last]] if x.size else False)
+    intervals = ()
+    if np.any(ok & (count > 2)):  # a row cut into several stuck intervals: list them all
+        intervals = tuple(tuple(zip(x[a:b:2].tolist(), x[a + 1:b:2].tolist())) if k else ()
+                          for a, b, k in zip(first, end, ok))
     dth_lo, dth_hi = _rotation(model, lo, f_n), _rotation(model, hi, f_n)
     counts = {s: int(np.sum(status == s)) for s in sorted(set(status.tolist())) if s != "detached"}
     notes = "".join(f"; {k} rays {v} of {rays} (uncertified there)" for k, v in counts.items())
