@@ -156,12 +156,53 @@ def peak(trace: PadTrace, sigma_n: np.ndarray) -> float:
     return float(np.max(trace.sample(sigma_n, per_edge=16)[1]))
 
 
-def window_peak(trace: PadTrace, sigma_n: np.ndarray, length: float, n: int = 400) -> float:
-    """Maximum over the pad of the mean normal traction over a window of ``length`` (stress unit)."""
+def _window_starts(trace: PadTrace, length: float, n: int) -> np.ndarray:
     x0, x1 = trace.x[0], trace.x[-1]
     if not 0 < length <= x1 - x0:
         raise ValueError(f"averaging length = {length!r}, allowed in (0, pad width = {x1 - x0:g}]")
-    starts = np.unique(np.concatenate([np.linspace(x0, x1 - length, n),
-                                       trace.x[(trace.x <= x1 - length)]]))
-    mean = (trace.cumulative(sigma_n, starts + length) - trace.cumulative(sigma_n, starts)) / length
-    return float(np.max(mean))
+    return np.unique(np.concatenate([np.linspace(x0, x1 - length, n), trace.x[(trace.x <= x1 - length)]]))
+
+
+def _window_means(trace: PadTrace, values: np.ndarray, starts: np.ndarray, length: float) -> np.ndarray:
+    return (trace.cumulative(values, starts + length) - trace.cumulative(values, starts)) / length
+
+
+def window_peak(trace: PadTrace, sigma_n: np.ndarray, length: float, n: int = 400) -> float:
+    """Maximum over the pad of the mean normal traction over a window of ``length`` (stress unit)."""
+    return float(np.max(_window_means(trace, sigma_n, _window_starts(trace, length, n), length)))
+
+
+def measure_with_gradient(trace: PadTrace, sigma_n: np.ndarray, dsigma: np.ndarray, measure: str,
+                          length: float, n: int = 400):
+    """A detachment measure and its derivatives along given traction rates.
+
+    Parameters
+    ----------
+    trace : PadTrace
+    sigma_n : ndarray, shape (n_nodes,)
+        Nodal normal traction.
+    dsigma : ndarray, shape (k, n_nodes)
+        Rates of the nodal traction (e.g. per unit load along ``k`` directions).
+    measure : {"averaged", "peak"}
+    length : float
+        Window of the ``"averaged"`` measure.
+
+    Returns
+    -------
+    value : float
+        As :func:`window_peak` or :func:`peak`.
+    gradient : ndarray, shape (k,)
+        The rate of the measure: the rate of the mean (or value) at the window (or point) where
+        the maximum is attained (exact wherever that place does not jump).
+    """
+    dsigma = np.atleast_2d(dsigma)
+    if measure == "averaged":
+        starts = _window_starts(trace, length, n)
+        means = _window_means(trace, sigma_n, starts, length)
+        k = int(np.argmax(means))
+        at = starts[k:k + 1]
+        grad = np.array([_window_means(trace, d, at, length)[0] for d in dsigma])
+        return float(means[k]), grad
+    values = trace.sample(sigma_n, per_edge=16)[1]
+    k = int(np.argmax(values))
+    return float(values[k]), np.array([trace.sample(d, per_edge=16)[1][k] for d in dsigma])

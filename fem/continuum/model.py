@@ -18,11 +18,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .cohesive import Interface, PadTrace, interface_matrix, peak, window_peak
+from .cohesive import Interface, PadTrace, interface_matrix, measure_with_gradient, peak, window_peak
 from .errors import ConvergenceError
-from .hyperelastic import (cauchy_stress, deformation_gradient, svk_element_arrays,
-                           von_mises_plane_stress)
+from .hyperelastic import (cauchy_stress, deformation_gradient, svk_element_arrays, gradient_operator,
+                           svk_residual, svk_tangent, von_mises_plane_stress)
 from .mesh import MeshSpec, seta_mesh
+from .sparse import FACTORS, FixedPattern
 
 ROOTS = ("fixed", "free")
 MEASURES = ("averaged", "peak")
@@ -140,6 +141,12 @@ class Equilibrium:
         Newton iterations of the last load step.
     z : ndarray
         Reduced unknowns (free dofs then root-body dofs), for continuation.
+    dz_df : ndarray, shape (2, nz) or None
+        Derivative of ``z`` with respect to the dimensionless load ``(f_t, f_n)`` (rows), from the
+        tangent of the last Newton iteration (the tangent predictor of the next load step).
+    criterion_gradient : ndarray, shape (2,) or None
+        Derivative of ``criterion`` with respect to ``(f_t, f_n)`` (at the window or point where the
+        measure is largest).
     """
 
     f_t: float
@@ -151,31 +158,8 @@ class Equilibrium:
     peak: float
     iterations: int
     z: np.ndarray = field(repr=False)
-
-
-def _permutation_parity(p: np.ndarray) -> int:
-    """+1 for an even permutation, -1 for an odd one (cycle decomposition)."""
-    p = np.asarray(p)
-    seen = np.zeros(p.size, bool)
-    transpositions = 0
-    for i in range(p.size):
-        if not seen[i]:
-            j, length = i, 0
-            while not seen[j]:
-                seen[j] = True
-                j = p[j]
-                length += 1
-            transpositions += length - 1
-    return -1 if transpositions % 2 else 1
-
-
-def _det_sign(lu) -> int:
-    """Sign of det(A) from SuperLU's ``Pr A Pc = L U`` (L has a unit diagonal)."""
-    d = lu.U.diagonal()
-    if np.any(d == 0):
-        return 0
-    neg = int(np.count_nonzero(d < 0))
-    return (-1 if neg % 2 else 1) * _permutation_parity(lu.perm_r) * _permutation_parity(lu.perm_c)
+    dz_df: np.ndarray | None = field(default=None, repr=False)
+    criterion_gradient: np.ndarray | None = field(default=None, repr=False)
 
 
 class ContinuumModel:
@@ -184,10 +168,12 @@ class ContinuumModel:
     Parameters
     ----------
     setup : ContinuumSetup
+    linear_solver : {"ldl", "lu"}
+        Factorisation of the tangent (:mod:`fem.continuum.sparse`): ``"ldl"`` (QDLDL, the
+        default, the faster here) or ``"lu"`` (SuperLU with a precomputed ordering).
     """
 
-    def __init__(self, setup: ContinuumSetup):
-        import scipy.sparse as sp
+    def __init__(self, setup: ContinuumSetup, linear_solver: str = "ldl"):
         from skfem import Basis, ElementQuad2
 
         self.setup = setup
@@ -199,18 +185,12 @@ class ContinuumModel:
         b = self.geometry.pad_depth
         nloc = self.basis.element_dofs.shape[0]
         self.grads = np.array([self.basis.basis[a][0].grad for a in range(nloc)])
+        self._op = gradient_operator(np.transpose(self.grads, (2, 3, 1, 0)))  # (e, q, 4, 2 n_local)
         self.weights = self.basis.dx * self.geometry.depth[:, None]
         self.n_nodes = self.basis.N
         self.ndof = 2 * self.n_nodes
         edofs = self.basis.element_dofs
         self.vdofs = (2 * edofs[:, None, :] + np.arange(2)[None, :, None]).reshape(2 * nloc, -1)
-        rows = np.broadcast_to(self.vdofs.T[:, :, None], (edofs.shape[1], 2 * nloc, 2 * nloc))
-        cols = np.broadcast_to(self.vdofs.T[:, None, :], rows.shape)
-        keys = (rows.astype(np.int64) * self.ndof + cols).ravel()
-        uniq, self._inverse = np.unique(keys, return_inverse=True)
-        self._csr_rows, self._csr_cols = np.divmod(uniq, self.ndof)
-        self._nnz = uniq.size
-        self._indptr = np.concatenate([[0], np.cumsum(np.bincount(self._csr_rows, minlength=self.ndof))])
         self.K_interface = interface_matrix(mesh, setup.interface, b)
         self.trace = PadTrace.from_basis(self.basis)
         root_nodes = np.unique(self.basis.get_dofs("root").flatten())
@@ -225,8 +205,55 @@ class ContinuumModel:
         area = self.basis.dx.sum(axis=1)
         self._unit_strain_force = float(np.sqrt(np.sum(
             (self.geometry.modulus * self.geometry.depth) ** 2 * area)))
-        self._P_free = sp.csr_matrix((np.ones(self.n_free), (self.free, np.arange(self.n_free))),
-                                     shape=(self.ndof, self.nz))
+        if linear_solver not in FACTORS:
+            raise ValueError(f"linear_solver = {linear_solver!r}, allowed {tuple(FACTORS)}")
+        self._factor_type = FACTORS[linear_solver]
+        self._build_reduced_pattern()
+        self._factor = self._factor_type(self.pattern)
+        self._zero_dz_df = None
+
+    def _build_reduced_pattern(self):
+        """Index maps of the reduced system, built once (the sparsity pattern never changes).
+
+        Every nodal dof maps to one reduced unknown: a free dof to itself, a root node's ``x`` and
+        ``y`` to ``U_x`` and ``U_y`` (the 0/1 part ``J0`` of the Jacobian ``du/dz``). With
+        ``root="free"`` the root nodes also move with ``phi``, ``du/dphi = c(phi)``, so
+        ``K_z = J0^T K J0 + (J0^T K c) e_phi^T + e_phi (J0^T K c)^T + (c^T K c + g) e_phi e_phi^T``
+        (``g`` the root forces times ``d^2 u/dphi^2``). Element and interface entries are mapped to
+        their slots in the data array of one permuted CSC matrix (:class:`~.sparse.FixedPattern`).
+        """
+        zmap = np.empty(self.ndof, dtype=np.int64)
+        zmap[self.free] = np.arange(self.n_free)
+        zmap[2 * self.root_nodes] = self.n_free
+        zmap[2 * self.root_nodes + 1] = self.n_free + 1
+        self._zmap = zmap
+        zl = zmap[self.vdofs].T  # (n_elements, 2 n_local)
+        ne, nl = zl.shape
+        er = np.broadcast_to(zl[:, :, None], (ne, nl, nl)).ravel()
+        ec = np.broadcast_to(zl[:, None, :], (ne, nl, nl)).ravel()
+        Ki = self.K_interface.tocoo()
+        rows, cols = [er, zmap[Ki.row]], [ec, zmap[Ki.col]]
+        if self.n_rigid == 3:
+            phi = self.nz - 1
+            is_root = np.zeros(self.ndof, dtype=bool)
+            is_root[2 * self.root_nodes] = is_root[2 * self.root_nodes + 1] = True
+            self._root_elements = np.flatnonzero(is_root[self.vdofs].any(axis=0))
+            coupled = np.unique(np.concatenate([zl[self._root_elements].ravel(), zmap[Ki.row[is_root[Ki.col]]]]))
+            self._phi_coupled = coupled
+            rows += [coupled, np.array([phi])]
+            cols += [np.full(coupled.size, phi), np.array([phi])]
+        ft = self._factor_type
+        self.pattern = FixedPattern.build(self.nz, np.concatenate(rows), np.concatenate(cols), ft.triangle,
+                                          ft.ordering)
+        pat = self.pattern
+        self._element_slots = pat.slots(er, ec)
+        self._interface_data = pat.assemble(pat.slots(zmap[Ki.row], zmap[Ki.col]), Ki.data)
+        self._vdofs_flat = self.vdofs.T.ravel()
+        if self.n_rigid == 3:
+            self._phi_col_slots = pat.slots(self._phi_coupled, np.full(self._phi_coupled.size, phi))
+            self._phi_row_slots = pat.slots(np.full(self._phi_coupled.size, phi), self._phi_coupled)
+            self._phi_slot = int(pat.slots(np.array([phi]), np.array([phi]))[0])
+            self._root_vdofs = self.vdofs[:, self._root_elements]
 
     # ------------------------------------------------------------------ kinematics
     def _root_motion(self, z):
@@ -249,82 +276,95 @@ class ContinuumModel:
         u[2 * self.root_nodes + 1] = ur[1]
         return u
 
-    def _jacobian(self, z):
-        import scipy.sparse as sp
-
-        _, du, _, _ = self._root_motion(z)
-        nr = self.root_nodes.size
-        rows = [2 * self.root_nodes, 2 * self.root_nodes + 1]
-        cols = [np.full(nr, self.n_free), np.full(nr, self.n_free + 1)]
-        vals = [np.ones(nr), np.ones(nr)]
-        if self.n_rigid == 3:
-            rows += [2 * self.root_nodes, 2 * self.root_nodes + 1]
-            cols += [np.full(nr, self.n_free + 2)] * 2
-            vals += [du[0], du[1]]
-        J_root = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                               shape=(self.ndof, self.nz))
-        return self._P_free + J_root
-
     # ------------------------------------------------------------------ assembly
+    def _element_arrays(self, u, with_tangent=True):
+        ue = u[self.vdofs.T]  # (n_elements, 2 n_local)
+        re, work = svk_residual(self._op, ue, self.weights, self.geometry.modulus, self.geometry.poisson)
+        if not with_tangent:
+            return re, None, work
+        return re, svk_tangent(self._op, work, self.weights, self.geometry.modulus, self.geometry.poisson), work
+
     def internal(self, u: np.ndarray, with_tangent: bool = True):
-        """Internal force (2 N,) and tangent (CSR, 2 N x 2 N) of body plus interface at ``u``."""
+        """Internal force (2 N,) and tangent (CSR, 2 N x 2 N) of body plus interface at ``u``.
+
+        A diagnostic on the full dofs; the solver assembles the reduced system directly.
+        """
         import scipy.sparse as sp
 
-        U = u.reshape(-1, 2)
-        u_local = U[self.basis.element_dofs]
-        re, Ke, _ = svk_element_arrays(self.grads, u_local, self.weights, self.geometry.modulus,
-                                       self.geometry.poisson, with_tangent)
-        r = np.bincount(self.vdofs.T.ravel(), weights=re.ravel(), minlength=self.ndof)
+        re, Ke, _ = self._element_arrays(u, with_tangent)
+        r = np.bincount(self._vdofs_flat, weights=re.ravel(), minlength=self.ndof)
         r += self.K_interface @ u
         if not with_tangent:
             return r, None
-        data = np.bincount(self._inverse, weights=Ke.ravel(), minlength=self._nnz)
-        K = sp.csr_matrix((data, self._csr_cols, self._indptr), shape=(self.ndof, self.ndof))
-        return r, K + self.K_interface
+        nl = self.vdofs.shape[0]
+        rows = np.broadcast_to(self.vdofs.T[:, :, None], (self.vdofs.shape[1], nl, nl)).ravel()
+        cols = np.broadcast_to(self.vdofs.T[:, None, :], (self.vdofs.shape[1], nl, nl)).ravel()
+        K = sp.csr_matrix((Ke.ravel(), (rows, cols)), shape=(self.ndof, self.ndof))
+        return r, (K + self.K_interface).tocsr()
 
-    def _reduced(self, z, load):
+    def _reduced_residual(self, z, load):
+        """Reduced residual (nz,), with what :meth:`_reduced_tangent` needs at the same ``z``."""
         u = self.displacement(z)
-        r, K = self.internal(u)
-        J = self._jacobian(z)
-        rz = J.T @ r
-        rz[self.n_free] -= -load[0] * self.force_unit  # F_t > 0 pulls the root toward -x
+        re, _, work = self._element_arrays(u, with_tangent=False)
+        r = np.bincount(self._vdofs_flat, weights=re.ravel(), minlength=self.ndof)
+        r += self.K_interface @ u
+        rz = np.bincount(self._zmap, weights=r, minlength=self.nz)
+        rz[self.n_free] += load[0] * self.force_unit  # F_t > 0 pulls the root toward -x
         rz[self.n_free + 1] -= load[1] * self.force_unit
-        Kz = (J.T @ K @ J).tocsc()
         if self.n_rigid == 3:
-            _, _, ddu, _ = self._root_motion(z)
+            _, du, _, _ = self._root_motion(z)
+            rz[self.nz - 1] = r[2 * self.root_nodes] @ du[0] + r[2 * self.root_nodes + 1] @ du[1]
+        return rz, (z, r, work)
+
+    def _reduced_tangent(self, cache):
+        """Data of the reduced tangent in :attr:`pattern`'s slots, from :meth:`_reduced_residual`'s cache."""
+        z, r, work = cache
+        Ke = svk_tangent(self._op, work, self.weights, self.geometry.modulus, self.geometry.poisson)
+        pat = self.pattern
+        # one slot past the stored entries takes what a triangle pattern drops
+        data = np.bincount(self._element_slots, weights=Ke.ravel(), minlength=pat.nnz + 1)
+        data[:pat.nnz] += self._interface_data
+        if self.n_rigid == 3:
+            _, du, ddu, _ = self._root_motion(z)
+            c = np.zeros(self.ndof)
+            c[2 * self.root_nodes], c[2 * self.root_nodes + 1] = du[0], du[1]
+            kc = np.einsum("emn,ne->em", Ke[self._root_elements], c[self._root_vdofs])
+            Kc = np.bincount(self._root_vdofs.T.ravel(), weights=kc.ravel(), minlength=self.ndof)
+            Kc += self.K_interface @ c
+            column = np.bincount(self._zmap, weights=Kc, minlength=self.nz)[self._phi_coupled]
+            data[self._phi_col_slots] += column  # distinct slots, but for the dropped ones
+            data[self._phi_row_slots] += column
             g = r[2 * self.root_nodes] @ ddu[0] + r[2 * self.root_nodes + 1] @ ddu[1]
-            Kz = Kz.tolil()
-            Kz[self.nz - 1, self.nz - 1] += g
-            Kz = Kz.tocsc()
-        return rz, Kz
+            data[self._phi_slot] += c @ Kc + g
+        return data[:pat.nnz]
 
     def _newton(self, z0, load):
         """Newton iterations at a fixed load.
 
-        Returns ``(z, iterations, det_sign)`` with the sign of the tangent's determinant at the
-        last factorisation, or raises ConvergenceError.
+        Returns ``(z, iterations, factored)``; ``factored`` is True when the model's factor holds the
+        tangent of the last iteration (at the iterate before ``z``, which differs from it by the
+        last, converged correction), False if ``z0`` needed no correction. Raises ConvergenceError.
         """
-        from scipy.sparse.linalg import splu
-
         z = z0.copy()
         history = []
-        sign = 0  # sign of det of the last factorised tangent
+        factored = False
+        # relative to the load unit, but never below the round-off floor of the assembly:
+        # E = (F^T F - I)/2 loses eps absolutely, so nodal forces carry errors ~ eps E b h
+        tol = max(self.setup.rtol * self.force_unit, 1e-13 * self._unit_strain_force)
         for it in range(1, self.setup.max_iter + 1):
-            rz, Kz = self._reduced(z, load)
+            rz, cache = self._reduced_residual(z, load)
             norm = float(np.linalg.norm(rz))
-            # relative to the load unit, but never below the round-off floor of the assembly:
-            # E = (F^T F - I)/2 loses eps absolutely, so nodal forces carry errors ~ eps E b h
-            tol = max(self.setup.rtol * self.force_unit, 1e-13 * self._unit_strain_force)
             history.append(norm)
             if not np.isfinite(norm):
                 break
             if norm <= tol and it > 1:
-                return z, it - 1, sign
+                return z, it - 1, factored
             if len(history) > 4 and history[-1] > history[-4]:
                 break  # diverging
-            lu = splu(Kz)
-            sign = _det_sign(lu)
-            dz = lu.solve(-rz)
+            factored = self._factor.factorise(self._reduced_tangent(cache))
+            if not factored:
+                break  # a zero pivot: singular tangent
+            dz = self._factor.solve(-rz)
             if not np.all(np.isfinite(dz)):
                 break
             z = z + dz
@@ -333,23 +373,48 @@ class ContinuumModel:
             f"iterations (residual norms {', '.join(f'{h:.2e}' for h in history[-4:])})",
             load_reached=load)
 
+    def _dz_df(self):
+        """``dz/d(f_t, f_n)`` from the model's current factor, shape (2, nz)."""
+        return np.array([self._factor.solve(self._load_vector((1.0, 0.0))),
+                         self._factor.solve(self._load_vector((0.0, 1.0)))])
+
+    def _load_vector(self, delta):
+        """Reduced external force of the dimensionless load change ``delta = (df_t, df_n)``, shape (nz,)."""
+        f = np.zeros(self.nz)
+        f[self.n_free] = -delta[0] * self.force_unit
+        f[self.n_free + 1] = delta[1] * self.force_unit
+        return f
+
     # ------------------------------------------------------------------ states
     def zero_state(self) -> Equilibrium:
-        """The unloaded state."""
-        return self._state(np.zeros(self.nz), (0.0, 0.0), 0)
+        """The unloaded state (with its load derivative, computed once per model)."""
+        z = np.zeros(self.nz)
+        if self._zero_dz_df is None:
+            _, cache = self._reduced_residual(z, (0.0, 0.0))
+            if not self._factor.factorise(self._reduced_tangent(cache)):
+                raise ConvergenceError("the tangent stiffness of the unloaded seta is singular", load_reached=(0.0, 0.0))
+            self._zero_dz_df = self._dz_df()
+        return self._state(z, (0.0, 0.0), 0, self._zero_dz_df)
 
-    def _state(self, z, load, iterations) -> Equilibrium:
+    def _state(self, z, load, iterations, dz_df=None) -> Equilibrium:
         u = self.displacement(z)
-        sigma = self.setup.interface.k_n * u[2 * self.trace.nodes + 1]
+        k_n = self.setup.interface.k_n
+        sigma = k_n * u[2 * self.trace.nodes + 1]
         sad = self.setup.contact.sigma_ad
-        if self.setup.measure == "averaged":
+        grad = None
+        if dz_df is not None:
+            # the pad-bottom nodes are free dofs: their displacement is linear in z
+            dsigma = k_n * dz_df[:, self._zmap[2 * self.trace.nodes + 1]]
+            crit, grad = measure_with_gradient(self.trace, sigma, dsigma, self.setup.measure, self.setup.ell)
+            crit, grad = crit / sad, grad / sad
+        elif self.setup.measure == "averaged":
             crit = window_peak(self.trace, sigma, self.setup.ell) / sad
         else:
             crit = peak(self.trace, sigma) / sad
         phi = self._root_motion(z)[3]
         return Equilibrium(f_t=float(load[0]), f_n=float(load[1]), u=u, phi=phi, sigma_n=sigma,
                            criterion=float(crit), peak=peak(self.trace, sigma) / sad,
-                           iterations=int(iterations), z=z)
+                           iterations=int(iterations), z=z, dz_df=dz_df, criterion_gradient=grad)
 
     def solve(self, f_t: float, f_n: float, steps: int = 1, start: Equilibrium | None = None,
               min_fraction: float = 1.0 / 256) -> Equilibrium:
@@ -357,7 +422,9 @@ class ContinuumModel:
 
         The load goes linearly from ``start`` (default: zero) to the target in ``steps`` equal
         increments; an increment whose Newton iterations fail is halved, down to
-        ``min_fraction`` of the path.
+        ``min_fraction`` of the path. Each increment starts from the tangent predictor
+        ``z + (dz/df) df`` of the last converged state (the secant through the last two states
+        when it has none).
 
         Raises
         ------
@@ -378,13 +445,16 @@ class ContinuumModel:
         start = self.zero_state() if start is None else start
         a = np.array([start.f_t, start.f_n])
         target = np.array([f_t, f_n], dtype=float)
-        z, z_prev = start.z.copy(), None
+        z, z_prev, dz_df = start.z.copy(), None, start.dz_df
         t, dt, dt_prev, its = 0.0, 1.0 / steps, None, 0
         while t < 1.0 - 1e-12:
             dt = min(dt, 1.0 - t)
-            guess = z if z_prev is None else z + (z - z_prev) * (dt / dt_prev)
+            if dz_df is not None:
+                guess = z + (dt * (target - a)) @ dz_df
+            else:
+                guess = z if z_prev is None else z + (z - z_prev) * (dt / dt_prev)
             try:
-                z_new, its, sign = self._newton(guess, a + (t + dt) * (target - a))
+                z_new, its, factored = self._newton(guess, a + (t + dt) * (target - a))
             except ConvergenceError as exc:
                 if dt / 2 < min_fraction:
                     reached = a + t * (target - a)
@@ -396,7 +466,7 @@ class ContinuumModel:
                 dt /= 2
                 z_prev = None
                 continue
-            if sign < 0:
+            if factored and self._factor.negative_pivots > 0:
                 # the tangent became indefinite: a limit point or a bifurcation (buckling) lies
                 # between the last two loads; locate it by halving, then stop: past it load
                 # control would follow an unstable (or no) equilibrium
@@ -411,7 +481,8 @@ class ContinuumModel:
                     f"f = ({hi[0]:.6g}, {hi[1]:.6g}), so a bifurcation (buckling) or a limit point lies "
                     f"in between; the equilibrium beyond is unstable", load_reached=lo, fraction=t)
             z_prev, z, dt_prev, t = z, z_new, dt, t + dt
-        return self._state(z, target, its)
+            dz_df = self._dz_df() if factored else None
+        return self._state(z, target, its, dz_df)
 
     # ------------------------------------------------------------------ post-processing
     def traction(self, state: Equilibrium, per_edge: int = 8):
