@@ -11,7 +11,7 @@ A scene asks for it with::
     [design.targets]               # any of eta, k_c, k_g, k_t (dimensionless, > 0)
     eta = 0.1
     k_c = 0.0375
-    [design.bounds]                # any of calibration.sweep.PARAMETERS: [low, high]
+    [design.bounds]                # any of calibration.parameters.PARAMETERS: [low, high]
     taper = [0.05, 1.0]
     modulus = [0.5e9, 5e9]
 
@@ -36,7 +36,7 @@ import numpy as np
 
 from fem.errors import ConvergenceError
 
-from .sweep import PARAMETERS, modified
+from .parameters import PARAMETERS, changed
 
 TARGETS = ("eta", "k_c", "k_g", "k_t")
 OBJECTIVES = ("targets", "robustness")
@@ -62,7 +62,7 @@ class DesignSpec:
         for k, (lo, hi) in self.bounds.items():
             if k not in PARAMETERS:
                 raise ValueError(f"bounds: unknown parameter {k!r}; allowed: {', '.join(PARAMETERS)}")
-            a, b = PARAMETERS[k][2]
+            a, b = PARAMETERS[k].bounds
             if not (a <= lo < hi <= b):
                 raise ValueError(f"bounds: {k} = [{lo!r}, {hi!r}]: need {a:g} <= low < high <= {b:g}")
         for k, v in self.targets.items():
@@ -120,7 +120,7 @@ def design_spec(scene) -> DesignSpec:
     except ValueError as exc:
         raise ValueError(f"{where}: {exc}") from exc
     for k, (lo, _) in bounds.items():
-        modified(scene.seta, scene.contact, k, lo)  # a parameter the seta cannot take fails now
+        changed(scene.seta, scene.contact, k, lo)  # a parameter the seta cannot take fails now
     return spec
 
 
@@ -175,7 +175,7 @@ class _Problem:
         seta, contact = self.scene.seta, self.scene.contact
         p = self.values(u)
         for n, v in p.items():
-            seta, contact = modified(seta, contact, n, v)
+            seta, contact = changed(seta, contact, n, v)
         self.evaluations += 1
         cal = calibrate(stiffness(seta, order=self.scene.fe.order, n_elements=self.scene.fe.elements), contact)
         out = {"eta": cal.eta, "k_c": cal.k_c, "k_g": cal.k_g, "k_t": cal.k_t, "lam": cal.lam, "beta_m": cal.beta_m}

@@ -91,23 +91,25 @@ def hierarchy(seta, contact, meshes, n_rays: int = 48, f_n_min: float = -0.5, wo
     directions = ray_targets(found[-1][1], n_rays)
     if with_beam:
         t0 = time.perf_counter()
-        pts = BeamPad(seta, contact).region(directions, workers=workers)
-        ok = np.all(np.isfinite(pts), axis=1)
-        found.append(("1-D beam + pad", pts[ok], time.perf_counter() - t0, {"rays_failed": int((~ok).sum())}))
+        beam = BeamPad(seta, contact).adhesion_region(directions, workers=workers)
+        found.append(("1-D beam + pad", beam.polygon(), time.perf_counter() - t0, _ray_notes(beam)))
     for spec in meshes:
         setup = ContinuumSetup(MicroSeta(seta), micro_contact(contact), mesh=spec)
         t0 = time.perf_counter()
         fe = adhesion_region(setup, directions, workers=workers)
         label = f"2-D {spec.n_along}x{spec.n_across}+{spec.n_pad}"
-        status = fe.statuses
-        found.append((label, fe.polygon(), time.perf_counter() - t0,
-                      {"rays_failed": status.count("failed"), "rays_open": status.count("open")}))
+        found.append((label, fe.polygon(), time.perf_counter() - t0, _ray_notes(fe)))
     ref = found[-1][1]
     rows = [HierarchyRow(name, poly, sec, {**notes, **compare_regions(poly, ref, f_n_min)})
             for name, poly, sec, notes in found]
     info = {k: float(v) for k, v in dims.items()}
     info.update(n_rays=n_rays, f_n_min=f_n_min, workers=workers)
     return rows, info
+
+
+def _ray_notes(region) -> dict:
+    """Rays of an FE region that gave no boundary point: solver stops and rays still stuck at the cap."""
+    return {"rays_failed": region.statuses.count("failed"), "rays_open": region.statuses.count("open")}
 
 
 def row_notes(metrics: dict) -> str:

@@ -16,7 +16,6 @@ of an interrupted sweep loads those and computes only the rest.
 """
 from __future__ import annotations
 
-import dataclasses
 import json
 import math
 import os
@@ -26,54 +25,10 @@ import numpy as np
 
 from common.io import json_text
 
-#: swept parameter -> (meaning, unit, allowed range)
-PARAMETERS = {
-    "length": ("seta arc length", "m", (1e-7, 1e-2)),
-    "arc_angle_deg": ("tangent turn root -> tip", "deg", (-300.0, 300.0)),
-    "theta0_deg": ("canting (chord) angle theta0", "deg", (1.0, 90.0)),
-    "taper": ("tip / root diameter (root diameter held)", "-", (0.05, 20.0)),
-    "diameter": ("root diameter (taper held)", "m", (1e-8, 1e-3)),
-    "modulus": ("root modulus (modulus ratio held)", "Pa", (1e5, 1e12)),
-    "modulus_ratio": ("tip / root modulus (modulus gradient; root modulus held)", "-", (0.01, 100.0)),
-    "pad_width": ("pad width w", "m", (1e-8, 1e-3)),
-}
+from .parameters import PARAMETERS, changed
+
 #: quantities mapped by a sweep
 METRICS = ("eta", "k_c", "k_g", "k_t", "lam", "area", "robustness", "closed", "detach_rotation_deg")
-
-
-def _pair(p):
-    return p if isinstance(p, tuple) else (p, p)
-
-
-def modified(seta, contact, name: str, value: float):
-    """``(seta, contact)`` with the parameter ``name`` (one of :data:`PARAMETERS`) set to ``value``."""
-    if name not in PARAMETERS:
-        raise ValueError(f"parameter {name!r}: must be one of {', '.join(PARAMETERS)}")
-    lo, hi = PARAMETERS[name][2]
-    if not (math.isfinite(value) and lo <= value <= hi):
-        raise ValueError(f"{name} = {value!r} {PARAMETERS[name][1]}: must be in [{lo:g}, {hi:g}]")
-    rep = dataclasses.replace
-    if name == "length":
-        return rep(seta, length=value), contact
-    if name == "arc_angle_deg":
-        if seta.shape != "arc":
-            raise ValueError(f"arc_angle_deg needs shape = \"arc\" (shape = {seta.shape!r})")
-        return rep(seta, arc_angle=math.radians(value)), contact
-    if name == "theta0_deg":
-        return rep(seta, chord_angle=math.radians(value)), contact
-    if name == "pad_width":
-        return seta, rep(contact, pad_width=value)
-    if name in ("modulus", "modulus_ratio"):
-        if callable(seta.modulus):
-            raise ValueError(f"{name}: the seta's modulus is a callable profile; give it as a number or [root, tip]")
-        root, tip = _pair(seta.modulus)
-        new = (value, value * tip / root) if name == "modulus" else (root, root * value)
-        return rep(seta, modulus=new), contact
-    if seta.section != "circle" or callable(seta.diameter):
-        raise ValueError(f"{name}: needs section = \"circle\" with a diameter given as a number or [root, tip]")
-    root, tip = _pair(seta.diameter)
-    new = (value, value * tip / root) if name == "diameter" else (root, root * value)
-    return rep(seta, diameter=new), contact
 
 
 @dataclass(frozen=True)
@@ -111,7 +66,7 @@ def sweep_spec(scene) -> SweepSpec:
         extra = sorted(set(sub) - {"values", "start", "stop", "n"})
         if extra:
             raise ValueError(f"{w}: unknown key(s) {', '.join(map(repr, extra))}; allowed: values, start, stop, n")
-        lo, hi = PARAMETERS[name][2]
+        lo, hi = PARAMETERS[name].bounds
         if "values" in sub:
             if set(sub) != {"values"}:
                 raise ValueError(f"{w}: give either values or start, stop, n, not both")
@@ -127,7 +82,7 @@ def sweep_spec(scene) -> SweepSpec:
             vals = tuple(float(x) for x in np.linspace(a, b, n))
         for x in vals:
             if not (math.isfinite(x) and lo <= x <= hi):
-                raise ValueError(f"{w}: value {x!r} {PARAMETERS[name][1]}: must be in [{lo:g}, {hi:g}]")
+                raise ValueError(f"{w}: value {x!r} {PARAMETERS[name].unit}: must be in [{lo:g}, {hi:g}]")
         names.append(name)
         values.append(vals)
     spec = SweepSpec(tuple(names), tuple(values))
@@ -137,7 +92,7 @@ def sweep_spec(scene) -> SweepSpec:
     if contact is None:
         raise ValueError(f"{scene.source}: a sweep needs a [contact] table")
     for name, vals in zip(names, values):  # fail now on a parameter the seta cannot take
-        modified(seta, contact, name, vals[0])
+        changed(seta, contact, name, vals[0])
     return spec
 
 
@@ -186,7 +141,7 @@ def _jobs(scene, spec):
     for p in spec.points():
         seta, contact = scene.seta, scene.contact
         for name, v in p.items():
-            seta, contact = modified(seta, contact, name, v)
+            seta, contact = changed(seta, contact, name, v)
         args = (seta, contact, scene.fe.order, scene.fe.elements, scene.region_n, scene.f_n_min)
         key = cache_key("sweep_point", seta=seta, contact=contact, order=scene.fe.order, elements=scene.fe.elements,
                         region_n=scene.region_n, f_n_min=scene.f_n_min)
@@ -333,7 +288,7 @@ def sweep_figure(spec: SweepSpec, maps: dict, path: str, title: str = "") -> str
 
     shown = ("eta", "k_c", "k_t", "area", "robustness")
     fig, axes = plt.subplots(1, len(shown), figsize=(3.2 * len(shown), 3.0), dpi=110)
-    unit = lambda n: f"{n} ({PARAMETERS[n][1]})"  # noqa: E731
+    unit = lambda n: f"{n} ({PARAMETERS[n].unit})"  # noqa: E731
     x = np.asarray(spec.values[0])
     for ax, m in zip(axes, shown):
         if len(spec.names) == 1:

@@ -18,20 +18,17 @@ def cases():
 if __name__ == "__main__":
     import time
 
-    import numpy as np
-
     from calibration.model_error import reduced_models
-    from fem.beampad import BeamPad
-    from reduced.metrics import compare_regions, ray_targets, reduced_polygon
     from fem import Contact, Seta
+    from fem.beampad import BeamPad
     from fem.continuum import ContinuumSetup, Interface, MeshSpec, MicroSeta, micro_contact
     from fem.continuum.detachment import adhesion_region
+    from reduced.metrics import compare_regions, ray_targets, reduced_polygon
 
     seta, contact = Seta(section="rectangle", depth=4.2e-6, height=4.2e-6), Contact()
     models, _ = reduced_models(seta, contact)
     d = ray_targets(reduced_polygon(models["two-spring + extension"].adhesion_region(n=200, f_n_min=-0.5)), 48)
-    beam = BeamPad(seta, contact).region(d)
-    beam = beam[np.all(np.isfinite(beam), axis=1)]
+    beam = BeamPad(seta, contact).adhesion_region(d).polygon()
     rows = ["| t_p (µm) | k_n (MPa/µm) | 2-D area | area ratio 2-D / beam | IoU 2-D vs beam | largest distance | time (s) |",
             "|---:|---:|---:|---:|---:|---:|---:|"]
     for t_p, k_n in cases():

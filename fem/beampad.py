@@ -11,19 +11,26 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from common import validate
+
 from .errors import ConvergenceError
+from .rays import FERegion, RayResult
 from .seta import root_load_to_chord
 
 
 def _first_crossing(g, t_guess, t_max=20.0, max_step=0.3, rtol=1e-4):
-    """Smallest ``t > 0`` with ``g(t) >= 0`` (``g(0) < 0``), marching then bisecting; None if none by ``t_max``."""
+    """Smallest ``t > 0`` with ``g(t) >= 0`` (``g(0) < 0``), marching then bisecting.
+
+    Returns ``(t, (lo, hi))`` with the marching step that holds the crossing, or None if there is none by ``t_max``.
+    """
     from scipy.optimize import brentq
 
     lo, step = 0.0, max_step * t_guess
     while lo < t_max:
         hi = min(lo + step, t_max)
         if g(hi) >= 0:
-            return brentq(g, lo, hi, rtol=rtol, xtol=1e-12) if lo > 0 else brentq(g, 1e-9 * hi, hi, rtol=rtol)
+            t = brentq(g, lo, hi, rtol=rtol, xtol=1e-12) if lo > 0 else brentq(g, 1e-9 * hi, hi, rtol=rtol)
+            return t, (lo, hi)
         lo = hi
     return None
 
@@ -56,32 +63,67 @@ class BeamPad:
         m_c = sol.reactions["tip"]["moment"] / (L0 * Fu)
         return f_n + 6.0 * lam * abs(m_c)
 
-    def region(self, directions, rtol=1e-4, workers: int = 1) -> np.ndarray:
-        """Boundary points (n, 2) along the rays (NaN where the beam solver failed or no detachment), in
-        parallel over ``workers`` processes (each continues its guess from ray to ray)."""
+    def adhesion_region(self, directions, t_max: float = 20.0, rtol: float = 1e-4, workers: int = 1) -> FERegion:
+        """The adhesion region along the rays, in parallel over ``workers`` processes (each continues its guess
+        from ray to ray); the interface of :func:`fem.continuum.detachment.adhesion_region`.
+
+        Parameters
+        ----------
+        directions : array_like, shape (n, 2)
+            Ray directions ``(d_t, d_n)``, ordered by angle (e.g. :func:`reduced.metrics.ray_targets`); used as given.
+        t_max : float
+            Load-magnitude cap per ray: a ray still stuck there is ``"open"``.
+        rtol : float
+            Relative tolerance of each detachment magnitude.
+        workers : int
+            Processes (1 runs in this process).
+
+        Returns
+        -------
+        FERegion
+            A ray is ``"failed"`` where the beam cannot be loaded along a stable path (a limit point or a
+            bifurcation before the pad lets go, or a solver stop), with the largest magnitude solved.
+        """
         directions = np.asarray(directions, dtype=float)
-        if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
-            raise ValueError(f"workers = {workers!r}, allowed an integer >= 1")
+        if directions.ndim != 2 or directions.shape[1] != 2:
+            raise ValueError(f"directions: expected shape (n, 2), got {directions.shape}")
+        workers = validate.count("workers", workers, 1)
         chunks = [c for c in np.array_split(directions, workers) if len(c)]
         if len(chunks) == 1:
-            return self._rays(chunks[0], rtol)
-        from concurrent.futures import ProcessPoolExecutor
+            rays = self._rays(chunks[0], t_max, rtol)
+        else:
+            from concurrent.futures import ProcessPoolExecutor
 
-        with ProcessPoolExecutor(max_workers=len(chunks)) as pool:
-            parts = list(pool.map(self._rays, chunks, [rtol] * len(chunks)))
-        return np.vstack(parts)
+            with ProcessPoolExecutor(max_workers=len(chunks)) as pool:
+                parts = pool.map(self._rays, chunks, [t_max] * len(chunks), [rtol] * len(chunks))
+                rays = [r for part in parts for r in part]
+        return FERegion.from_rays(rays)
 
-    def _rays(self, directions, rtol) -> np.ndarray:
-        pts, guess = [], None
+    def _rays(self, directions, t_max, rtol) -> list:
+        out, guess = [], None
         for d in directions:
-            g = lambda t: self.criterion(t * d[0], t * d[1]) - 1.0  # noqa: E731
-            try:
-                if guess is None:
-                    c0 = g(1e-3) + 1.0
-                    guess = 1e-3 / c0
-                t = _first_crossing(g, guess, rtol=rtol)
-            except ConvergenceError:
-                t = None
-            pts.append(np.full(2, np.nan) if t is None else t * np.asarray(d))
-            guess = None if t is None else t
-        return np.array(pts)
+            r = self._ray(d, guess, t_max, rtol)
+            out.append(r)
+            guess = r.t if r.status == "detached" else None
+        return out
+
+    def _ray(self, d, guess, t_max, rtol) -> RayResult:
+        solved = []  # magnitudes at which the beam was solved
+
+        def g(t):
+            c = self.criterion(t * d[0], t * d[1])
+            solved.append(t)
+            return c - 1.0
+
+        direction = tuple(map(float, d))
+        try:
+            if guess is None:
+                c0 = g(1e-3) + 1.0
+                guess = 1e-3 / c0
+            found = _first_crossing(g, guess, t_max=t_max, rtol=rtol)
+        except ConvergenceError as exc:
+            return RayResult(direction, max(solved, default=0.0), (np.nan, np.nan), "failed", str(exc), len(solved))
+        if found is None:
+            return RayResult(direction, t_max, (t_max, np.inf), "open", solves=len(solved))
+        t, bracket = found
+        return RayResult(direction, t, bracket, "detached", solves=len(solved))

@@ -473,6 +473,40 @@ class Seta:
         """The same seta with its chord angle increased by ``angle`` (rad): a rigid rotation."""
         return dataclasses.replace(self, chord_angle=self.chord_angle + angle)
 
+    # ---- changed copies ---------------------------------------------------------------------
+    def _root_tip(self, name: str) -> tuple:
+        """``(root, tip)`` of the linear profile ``name`` (a number is uniform); a callable cannot be rescaled."""
+        value = getattr(self, name)
+        if callable(value):
+            raise ValueError(f"{name}: expected a number or [root, tip], got a callable profile (it cannot be "
+                             "rescaled)")
+        return value if isinstance(value, tuple) else (value, value)
+
+    def _circle_diameter(self) -> tuple:
+        if self.section != "circle":
+            raise ValueError(f"section: expected \"circle\" for a diameter taper, got {self.section!r}")
+        return self._root_tip("diameter")
+
+    def with_taper(self, ratio: float) -> "Seta":
+        """The seta with tip/root diameter ``ratio``, the root diameter held (circle section)."""
+        root, _ = self._circle_diameter()
+        return dataclasses.replace(self, diameter=(root, root * ratio))
+
+    def with_root_diameter(self, diameter: float) -> "Seta":
+        """The seta with root diameter ``diameter`` (m), the taper held (circle section)."""
+        root, tip = self._circle_diameter()
+        return dataclasses.replace(self, diameter=(diameter, diameter * tip / root))
+
+    def with_root_modulus(self, modulus: float) -> "Seta":
+        """The seta with root modulus ``modulus`` (Pa), the tip/root modulus ratio held."""
+        root, tip = self._root_tip("modulus")
+        return dataclasses.replace(self, modulus=(modulus, modulus * tip / root))
+
+    def with_modulus_ratio(self, ratio: float) -> "Seta":
+        """The seta with tip/root modulus ``ratio`` (a modulus gradient), the root modulus held."""
+        root, _ = self._root_tip("modulus")
+        return dataclasses.replace(self, modulus=(root, root * ratio))
+
 
 @dataclass(frozen=True)
 class Contact:

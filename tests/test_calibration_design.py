@@ -8,7 +8,7 @@ from calibration.calibrate import calibrate
 from calibration.cli import main
 from calibration.design import DesignSpec, design
 from calibration.scene import load_scene
-from calibration.sweep import modified
+from calibration.parameters import changed
 from fem import stiffness
 
 from test_calibration_scene import CONTACT, SETA
@@ -26,7 +26,7 @@ def scene(tmp_path):
 def known(scene, **params):
     seta, contact = scene.seta, scene.contact
     for k, v in params.items():
-        seta, contact = modified(seta, contact, k, v)
+        seta, contact = changed(seta, contact, k, v)
     return calibrate(stiffness(seta, order=scene.fe.order, n_elements=scene.fe.elements), contact)
 
 

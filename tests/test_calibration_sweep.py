@@ -9,7 +9,8 @@ import pytest
 import calibration.sweep as sweep_mod
 from calibration.cli import main
 from calibration.scene import load_scene
-from calibration.sweep import modified, run_sweep
+from calibration.parameters import changed
+from calibration.sweep import run_sweep
 from fem import Contact, Seta
 
 from test_calibration_scene import CONTACT, SETA
@@ -85,20 +86,20 @@ def test_interrupted_sweep_resumes(scene, tmp_path, monkeypatch):
     np.testing.assert_array_equal(res.maps["k_c"], ref.maps["k_c"])
 
 
-def test_modified_parameters():
+def test_changed_parameters():
     s, c = Seta(), Contact()
-    s2, _ = modified(s, c, "taper", 0.5)
+    s2, _ = changed(s, c, "taper", 0.5)
     assert s2.diameter == (4.2e-6, 2.1e-6)
-    s3, _ = modified(s, c, "modulus_ratio", 2.0)
+    s3, _ = changed(s, c, "modulus_ratio", 2.0)
     assert s3.modulus == (1.6e9, 3.2e9)
-    s4, _ = modified(s, c, "theta0_deg", 30.0)
+    s4, _ = changed(s, c, "theta0_deg", 30.0)
     assert math.isclose(s4.chord_angle, math.radians(30))
-    _, c2 = modified(s, c, "pad_width", 5e-6)
+    _, c2 = changed(s, c, "pad_width", 5e-6)
     assert c2.pad_width == 5e-6
     with pytest.raises(ValueError, match="taper"):
-        modified(s, c, "taper", -1.0)
+        changed(s, c, "taper", -1.0)
     with pytest.raises(ValueError, match="colour"):
-        modified(s, c, "colour", 1.0)
+        changed(s, c, "colour", 1.0)
 
 
 @pytest.mark.parametrize("table, key", [
@@ -152,11 +153,11 @@ def test_open_region_is_flagged():
     1/(6 lam k_c) > theta0 (Eq. 3 with m_c = k_c dtheta): the seta lies flat first and the region is open at f_n = 0."""
     from calibration.sweep import evaluate_point
 
-    seta, contact = modified(Seta(), Contact(1e6, 10.5e-6, 4.2e-6), "taper", 0.2)
+    seta, contact = changed(Seta(), Contact(1e6, 10.5e-6, 4.2e-6), "taper", 0.2)
     r = evaluate_point(seta, contact, 2, 12, 40, -0.5)
     assert r["closed"] == 0.0 and r["detach_rotation_deg"] > 45.0
     assert r["detach_rotation_deg"] == pytest.approx(math.degrees(1 / (6 * r["lam"] * r["k_c"])))
-    ok = evaluate_point(*modified(Seta(), Contact(1e6, 10.5e-6, 4.2e-6), "taper", 0.6), 2, 12, 40, -0.5)
+    ok = evaluate_point(*changed(Seta(), Contact(1e6, 10.5e-6, 4.2e-6), "taper", 0.6), 2, 12, 40, -0.5)
     assert ok["closed"] == 1.0 and ok["detach_rotation_deg"] < 45.0
 
 

@@ -59,6 +59,23 @@ def test_beam_pad_matches_two_spring_for_a_straight_beam_at_small_load():
     assert BeamPad(seta, contact).criterion(f_t, f_n) == pytest.approx(expected, rel=1e-3)
 
 
+def test_beam_pad_region_is_the_first_crossing_on_each_ray():
+    """BeamPad.adhesion_region answers like the 2-D level (an FERegion): on each detached ray the criterion is 1
+    at the point (to the rtol of the root) and below 1 a little before it; a cap below every boundary is "open"."""
+    from fem import Contact, Seta
+
+    seta, contact = Seta(shape="straight", section="rectangle", depth=4.2e-6, height=4.2e-6, arc_angle=0.0), Contact()
+    beam = BeamPad(seta, contact)
+    d = ray_targets(_square(-0.5, -0.5, 1.0), 4)
+    region = beam.adhesion_region(d, rtol=1e-6)
+    assert region.complete and region.polygon().shape == (4, 2)
+    for r in region.rays:
+        assert beam.criterion(*r.point) == pytest.approx(1.0, rel=1e-5)  # rtol 1e-6 on t, criterion ~ linear in t
+        assert beam.criterion(*(0.98 * r.point)) < 1.0 and r.bracket[0] < r.t <= r.bracket[1]
+    capped = beam.adhesion_region(d[:2], t_max=1e-3)
+    assert capped.statuses == ("open", "open") and capped.polygon().shape == (0, 2)
+
+
 def test_markdown_table_lists_every_row():
     from calibration.model_error import HierarchyRow, markdown_table
 
@@ -74,13 +91,12 @@ def test_rays_that_did_not_detach_are_no_boundary_points():
     """A failed (solver stop) or open (capped) ray is not a detachment point: the polygon leaves it out."""
     import numpy as np
 
-    from fem.continuum.detachment import FERegion, RayResult
+    from fem.rays import FERegion, RayResult
 
     rays = (RayResult((1.0, 0.0), 0.5, (0.49, 0.51), "detached"), RayResult((0.0, 1.0), 0.01, (np.nan, np.nan),
                                                                               "failed", "buckled"),
             RayResult((-1.0, 0.0), 50.0, (50.0, np.inf), "open"))
-    pts = np.array([r.point for r in rays])
-    region = FERegion(rays=rays, f_t=pts[:, 0], f_n=pts[:, 1])
+    region = FERegion.from_rays(rays)
     assert not region.complete
     np.testing.assert_array_equal(region.polygon(), [[0.5, 0.0]])
     from calibration.model_error import row_notes

@@ -181,3 +181,17 @@ def test_root_load_to_chord_matches_eq10_and_the_moment():
     tol = 1e-14  # round-off only: two products and a sum, scaled before rather than after
     assert T == pytest.approx(2.0 * (0.3 * c + 0.2 * sn), rel=tol, abs=0)
     assert P == pytest.approx(2.0 * (0.2 * c - 0.3 * sn), rel=tol, abs=0)
+
+
+def test_changed_copies_hold_what_their_names_say():
+    s = Seta(diameter=(4e-6, 2e-6), modulus=(1e9, 3e9))
+    assert s.with_taper(0.25).diameter == (4e-6, 1e-6)  # root held
+    assert s.with_root_diameter(2e-6).diameter == (2e-6, 1e-6)  # taper 0.5 held
+    assert s.with_root_modulus(2e9).modulus == (2e9, 6e9)  # ratio 3 held
+    assert s.with_modulus_ratio(0.5).modulus == (1e9, 0.5e9)  # root held
+    assert Seta(modulus=2e9).with_modulus_ratio(2.0).modulus == (2e9, 4e9)  # a number is a uniform profile
+    rect = Seta(section="rectangle", depth=4e-6, height=4e-6, diameter=None)
+    with pytest.raises(ValueError, match=r"expected \"circle\".*got 'rectangle'"):
+        rect.with_taper(0.5)
+    with pytest.raises(ValueError, match="expected a number or \\[root, tip\\], got a callable"):
+        Seta(modulus=lambda x: 1e9 + 0 * x).with_root_modulus(2e9)

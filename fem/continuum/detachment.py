@@ -16,46 +16,11 @@ worker process (``concurrent.futures.ProcessPoolExecutor``), each chunk continue
 from __future__ import annotations
 
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass, field
-
 import numpy as np
 
+from ..rays import FERegion, RayResult
 from .errors import ConvergenceError
 from .model import ContinuumModel, ContinuumSetup
-
-
-@dataclass(frozen=True)
-class RayResult:
-    """Detachment along one ray.
-
-    Attributes
-    ----------
-    direction : tuple of float
-        Unit direction ``(d_t, d_n)``.
-    t : float
-        Load magnitude at detachment (``"detached"``), the cap ``t_max`` (``"open"``: still stuck
-        there) or the last converged magnitude (``"failed"``).
-    bracket : tuple of float
-        Final ``(t_lo, t_hi)``: stuck at ``t_lo``, detached at ``t_hi`` (``"detached"`` only).
-    status : str
-        ``"detached"``, ``"open"`` or ``"failed"``.
-    message : str
-        Why a ray failed (the solver's message with the load reached), else empty.
-    solves : int
-        Load steps solved (a cost measure).
-    """
-
-    direction: tuple
-    t: float
-    bracket: tuple
-    status: str
-    message: str = ""
-    solves: int = 0
-
-    @property
-    def point(self) -> np.ndarray:
-        """The boundary point ``t d``, shape (2,) as ``(f_t, f_n)``."""
-        return self.t * np.asarray(self.direction)
 
 
 def _illinois(g_lo, g_hi, lo, hi, evaluate, rtol, max_evals=40):
@@ -160,39 +125,6 @@ def detach_along(model: ContinuumModel, direction, t_guess: float | None = None,
     return RayResult(tuple(map(float, d)), 0.5 * (lo + hi), (float(lo), float(hi)), "detached", solves=solves)
 
 
-@dataclass(frozen=True, eq=False)
-class FERegion:
-    """The FE adhesion region: boundary points along rays.
-
-    Attributes
-    ----------
-    rays : tuple of RayResult
-        In order of direction angle.
-    f_t, f_n : ndarray, shape (n_rays,)
-        Per ray: the boundary point of a ``"detached"`` ray; the cap of an ``"open"`` one and the load
-        reached by a ``"failed"`` one (a solver stop, e.g. buckling) — neither is a boundary point, so
-        :meth:`polygon` leaves them out.
-    """
-
-    rays: tuple
-    f_t: np.ndarray = field(repr=False)
-    f_n: np.ndarray = field(repr=False)
-
-    @property
-    def statuses(self):
-        return tuple(r.status for r in self.rays)
-
-    @property
-    def complete(self) -> bool:
-        """True if every ray detached (the polygon then has a vertex on every ray)."""
-        return all(r.status == "detached" for r in self.rays)
-
-    def polygon(self) -> np.ndarray:
-        """Boundary polygon through the detached rays' points, shape (n_detached, 2) as ``(f_t, f_n)``."""
-        keep = np.array([r.status == "detached" for r in self.rays], dtype=bool)
-        return np.column_stack([self.f_t[keep], self.f_n[keep]])
-
-
 def ray_directions(n: int, aspect: float = 1.0, offset: float = 0.5) -> np.ndarray:
     """``n`` unit directions, uniform in angle in the plane ``(f_t / aspect, f_n)``; shape (n, 2).
 
@@ -254,6 +186,4 @@ def adhesion_region(setup: ContinuumSetup, directions, t_max: float = 50.0, rtol
         with ProcessPoolExecutor(max_workers=workers) as pool:
             results = list(pool.map(_chunk, [setup] * len(chunks), chunks,
                                     [t_max] * len(chunks), [rtol] * len(chunks)))
-    rays = tuple(r for chunk in results for r in chunk)
-    pts = np.array([r.point for r in rays])
-    return FERegion(rays=rays, f_t=pts[:, 0], f_n=pts[:, 1])
+    return FERegion.from_rays(r for chunk in results for r in chunk)
