@@ -162,6 +162,29 @@ def fe_model_error(scene, cache: Cache, counter: dict | None = None) -> ModelErr
     return ModelError(tuple(rows), info)
 
 
+def fe_coupled(scene, cache: Cache, counter: dict | None = None):
+    """The coupled reduced seta (:func:`calibration.coupled.calibrate_coupled`) of the scene's seta, through the
+    cache (its table is FE work: guided-beam rays)."""
+    from reduced import CoupledSeta
+
+    from .cache import cache_key
+    from .coupled import CoupledSettings, calibrate_coupled
+
+    settings = CoupledSettings(f_n_min=min(scene.f_n_min, -0.5))
+    key = cache_key("coupled", seta=scene.seta, contact=scene.contact, settings=settings)
+    doc = cache.get("coupled", key)
+    if doc is not None:
+        try:
+            return CoupledSeta.from_dict(doc)
+        except (TypeError, KeyError, ValueError):
+            pass  # an entry of an older layout: recompute
+    if counter is not None:
+        counter["coupled"] = counter.get("coupled", 0) + 1
+    model = calibrate_coupled(scene.seta, scene.contact, settings)
+    cache.put("coupled", key, model.as_dict())
+    return model
+
+
 def _vtk_load(region) -> tuple[float, float]:
     """The load whose path is shown as deformed shapes: pure shear pull (f_n = 0) to the detachment boundary."""
     i = int(np.argmin(np.abs(region.f_n)))
@@ -216,7 +239,8 @@ def compute(scene, *, cache: Cache | None = None, progress=None) -> Results:
         elif name.startswith("region:"):
             cal = out.get("calibration")
             model = {"gecko": lambda: cal.gecko(), "spring": lambda: cal.spring(),
-                     "spring_nl": lambda: out["fit"].spring(cal.lam), "thesis": lambda: scene.thesis.model()}[arg]()
+                     "spring_nl": lambda: out["fit"].spring(cal.lam), "thesis": lambda: scene.thesis.model(),
+                     "coupled": lambda: fe_coupled(scene, cache, counter)}[arg]()
             out["models"][arg] = model
             out["regions"][arg] = model.adhesion_region(n=scene.region_n, f_n_min=scene.f_n_min)
         elif name == "energy":

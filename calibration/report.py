@@ -16,6 +16,7 @@ from common.io import json_text, write_bytes, write_text
 
 #: how each reduced model is drawn: (colour, label, line style)
 _STYLE = {
+    "coupled": ("black", "coupled seta: the guided beam tabulated (all couplings, large rotation)", "-"),
     "gecko": ("tab:blue", "calibrated two springs (Eq. 6-10)", "-"),
     "spring": ("tab:green", "calibrated single spring k = k_c + k_g", "--"),
     "spring_nl": ("tab:purple", "calibrated nonlinear spring (Eq. 5 fit)", ":"),

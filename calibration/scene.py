@@ -5,7 +5,7 @@ name the key and the file)::
 
     [seta]      # fem.tables: shape, length, arc_angle_deg, chord_angle_deg, section, diameter, modulus, ...
     [contact]   # fem.tables: sigma_ad, pad_width, pad_depth (required when an output needs the calibration)
-    [models]    # calibrated = ["gecko", "spring", "spring_nl"] ; thesis = true/false
+    [models]    # calibrated = ["coupled", "gecko", "spring", "spring_nl"] ; thesis = true/false
     [thesis]    # the thesis-parameter reduced model: theta0_deg, lam, k_c, eta, k_t (docs/model.md, Fig. 3.6)
     [outputs]   # wanted = ["stiffness", "fit", "region", "thesis_region", "energy", "robustness", "vtk", "report"]
     [fe]        # order, elements (the beam mesh), fit_levels, fit_max_rotation_deg (Eq. 5 fit)
@@ -30,7 +30,7 @@ from fem.tables import contact_from_table, seta_from_table
 #: outputs a scene can ask for (``[outputs] wanted``)
 OUTPUTS = ("stiffness", "fit", "region", "thesis_region", "energy", "robustness", "vtk", "report", "model_error")
 #: calibrated reduced models (``[models] calibrated``)
-MODELS = ("gecko", "spring", "spring_nl")
+MODELS = ("gecko", "spring", "spring_nl", "coupled")
 
 _TABLES = {"seta", "contact", "models", "thesis", "outputs", "fe", "region", "energy", "sweep", "design",
            "model_error"}

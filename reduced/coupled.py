@@ -295,6 +295,26 @@ class CoupledSeta:
         object.__setattr__(self, "moment_gain", a)
         object.__setattr__(self, "_splines", None if self.table is None else _Interpolant(self.table))
 
+    def parameters(self) -> dict:
+        """A JSON-ready summary: the linear part, the table's size and its measured error, the FE settings."""
+        t = self.table
+        return {"theta0": self.theta0, "lam": self.lam, "compliance": self.compliance.tolist(),
+                "moment_gain": self.moment_gain.tolist(), "source": dict(self.source),
+                "table": None if t is None else {"rays": int(t.phi.size), "radii_per_ray": t.n_r,
+                                                 "error": dict(t.error)}}
+
+    def as_dict(self) -> dict:
+        """JSON-ready parameters (the calibration caches them)."""
+        return {"theta0": self.theta0, "lam": self.lam, "compliance": self.compliance.tolist(),
+                "moment_gain": self.moment_gain.tolist(), "source": dict(self.source),
+                "table": None if self.table is None else self.table.as_dict()}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "CoupledSeta":
+        table = None if d.get("table") is None else ResponseTable.from_dict(d["table"])
+        return cls(float(d["theta0"]), float(d["lam"]), np.asarray(d["compliance"], float),
+                   np.asarray(d["moment_gain"], float), table, dict(d.get("source", {})))
+
     # --- the response fields -------------------------------------------------------------------------
     @property
     def linear(self) -> "CoupledSeta":

@@ -12,6 +12,8 @@ from common.io import json_text
 def model_parameters(model) -> dict:
     """The model's parameters as a JSON-ready dict, with its class name and theta0 in degrees too."""
     out = {"model": type(model).__name__}
+    if hasattr(model, "parameters"):  # a tabulated model summarises its table instead of listing it
+        return {**out, **model.parameters(), "theta0_deg": math.degrees(model.theta0)}
     for f in dataclasses.fields(model):
         v = getattr(model, f.name)
         out[f.name] = list(v) if isinstance(v, tuple) else (None if isinstance(v, float) and math.isinf(v) else v)
