@@ -113,3 +113,11 @@ def test_the_reduced_models_state_the_contract_the_solvers_read():
     assert flexible[0].pad_share == 0.1 / 1.1 and flexible[0].tensile_stiffness == 5.0
     assert flexible[1].pad_share == 1.0 and flexible[1].tensile_stiffness == math.inf  # free root, inextensible
     assert not isinstance(RigidSeta(0.7, 10.0), FlexibleSeta)  # no bending: no spring law
+
+
+def test_no_test_module_imports_another():
+    # shared scene tables live in tests/scenes.py, a plain module
+    tests = ROOT / "tests"
+    wrong = sorted(f"{p.name} -> {t}" for p in tests.glob("test_*.py")
+                   for t in _imported(p.stem, p) if t.split(".")[0].startswith("test_"))
+    assert not wrong, wrong

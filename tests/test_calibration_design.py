@@ -7,11 +7,11 @@ import pytest
 from calibration.calibrate import calibrate
 from calibration.cli import main
 from calibration.design import DesignSpec, design
-from calibration.scene import load_scene
 from calibration.parameters import changed
+from calibration.scene import load_scene
 from fem import stiffness
 
-from test_calibration_scene import CONTACT, SETA
+from scenes import CONTACT_TOML, SETA_TOML
 
 FE = "[fe]\nelements = 12\n[region]\nn = 40\n"
 
@@ -19,7 +19,7 @@ FE = "[fe]\nelements = 12\n[region]\nn = 40\n"
 @pytest.fixture()
 def scene(tmp_path):
     p = tmp_path / "design.toml"
-    p.write_text(SETA + CONTACT + FE)
+    p.write_text(SETA_TOML + CONTACT_TOML + FE)
     return load_scene(str(p))
 
 
@@ -88,7 +88,7 @@ def test_low_energy_detachment_limit_trades_robustness(scene):
 ])
 def test_bad_design_tables(tmp_path, table, key):
     p = tmp_path / "bad.toml"
-    p.write_text(SETA + CONTACT + table)
+    p.write_text(SETA_TOML + CONTACT_TOML + table)
     with pytest.raises(ValueError, match=key) as err:
         load_scene(str(p))
     assert "bad.toml" in str(err.value)
@@ -96,7 +96,7 @@ def test_bad_design_tables(tmp_path, table, key):
 
 def test_design_cli(tmp_path, capsys):
     p = tmp_path / "d.toml"
-    p.write_text(SETA + CONTACT + FE + "[design]\nstarts = 1\n[design.targets]\neta = 0.2\n"
+    p.write_text(SETA_TOML + CONTACT_TOML + FE + "[design]\nstarts = 1\n[design.targets]\neta = 0.2\n"
                  "[design.bounds]\ntaper = [0.1, 1.0]\n")
     assert main(["design", str(p), "--json", "--out", str(tmp_path / "o")]) == 0
     d = json.loads(capsys.readouterr().out)

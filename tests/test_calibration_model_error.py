@@ -6,21 +6,10 @@ import pytest
 from calibration.pipeline import compute, run
 from calibration.scene import parse_scene_text
 
-SCENE = """
-[seta]
-shape = "arc"
-length = 110e-6
-arc_angle_deg = 60.0
-chord_angle_deg = 45.0
-section = "rectangle"
-depth = 4.2e-6
-height = [4.2e-6, 2.1e-6]
-modulus = 1.6e9
-poisson = 0.3
-[contact]
-sigma_ad = 1.0e6
-pad_width = 10.5e-6
-pad_depth = 4.2e-6
+from scenes import CONTACT_TOML, RECTANGLE, toml
+
+RECTANGLE_HEIGHTS = {**RECTANGLE, "height": [4.2e-6, 2.1e-6]}  # tapered in the plane of bending
+SCENE = toml("seta", RECTANGLE_HEIGHTS) + CONTACT_TOML + """
 [outputs]
 wanted = {wanted}
 [model_error]
@@ -60,8 +49,9 @@ def test_model_error_runs_only_when_asked_and_is_cached(tmp_path):
 ])
 def test_bad_model_error_settings_name_the_file_and_key(change, match):
     text = SCENE.format(wanted='["model_error"]')
+    if "circle" in change[1]:  # the circle section's diameter replaces the rectangle's depth and height
+        text = text.replace(toml("seta", RECTANGLE_HEIGHTS), toml("seta", {k: v for k, v in RECTANGLE_HEIGHTS.items()
+                                                                         if k not in ("depth", "height")}))
     text = text.replace(*change)
-    if "circle" in change[1]:
-        text = text.replace("depth = 4.2e-6\nheight = [4.2e-6, 2.1e-6]\n", "")
     with pytest.raises(ValueError, match=match):
         parse_scene_text(text, "me.toml")

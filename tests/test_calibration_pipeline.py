@@ -15,13 +15,13 @@ from calibration.scene import default_scene, load_scene
 from fem import Seta
 from reduced._base import SetaModel
 
-from test_calibration_scene import CONTACT, SETA
+from scenes import CONTACT_TOML, SETA_TOML
 
 FE = "[fe]\nelements = 16\nfit_levels = 3\n[region]\nn = 40\n[energy]\nn = [21, 17]\n"
 
 
 def scene_file(tmp_path, outputs, contact=True, name="scene.toml"):
-    text = SETA + (CONTACT if contact else "") + FE + f"[outputs]\nwanted = {outputs!r}\n"
+    text = SETA_TOML + (CONTACT_TOML if contact else "") + FE + f"[outputs]\nwanted = {outputs!r}\n"
     p = tmp_path / name
     p.write_text(text)
     return str(p)
@@ -174,7 +174,7 @@ def test_cli_errors(tmp_path, capsys):
     assert main(["run", str(tmp_path / "missing.toml"), "--out", str(tmp_path / "o")]) == 2
     assert "missing.toml" in capsys.readouterr().err
     bad = tmp_path / "bad.toml"
-    bad.write_text(SETA + CONTACT + "[fe]\nwhat = 1\n")
+    bad.write_text(SETA_TOML + CONTACT_TOML + "[fe]\nwhat = 1\n")
     assert main(["calibrate", str(bad)]) == 2
     err = capsys.readouterr().err
     assert "bad.toml" in err and "what" in err
@@ -207,7 +207,7 @@ def test_imports_stay_light():
 
 
 def test_energy_without_gecko_in_calibrated_models(tmp_path):
-    text = SETA + CONTACT + FE + "[models]\ncalibrated = ['spring']\n[outputs]\nwanted = ['region', 'energy']\n"
+    text = SETA_TOML + CONTACT_TOML + FE + "[models]\ncalibrated = ['spring']\n[outputs]\nwanted = ['region', 'energy']\n"
     (tmp_path / "s.toml").write_text(text)
     res, files = run(load_scene(str(tmp_path / "s.toml")), tmp_path / "o")
     assert res.computed == ("stiffness", "region:gecko", "region:spring", "energy")

@@ -5,30 +5,7 @@ import pytest
 
 from calibration.scene import OUTPUTS, default_scene, load_scene
 
-SETA = """
-[seta]
-shape = "arc"
-length = 110e-6
-arc_angle_deg = 60
-chord_angle_deg = 45
-section = "circle"
-diameter = [4.2e-6, 1.68e-6]
-modulus = 1.6e9
-poisson = 0.3
-"""
-CONTACT = """
-[contact]
-sigma_ad = 1e6
-pad_width = 10.5e-6
-pad_depth = 4.2e-6
-"""
-
-
-def write(tmp_path, text, name="scene.toml"):
-    p = tmp_path / name
-    p.write_text(text)
-    return str(p)
-
+from scenes import CONTACT_TOML, SETA, SETA_TOML, toml, write
 
 def test_default_scene_is_the_tokay_seta_of_model_md():
     sc = default_scene()
@@ -46,7 +23,7 @@ def test_default_scene_is_the_tokay_seta_of_model_md():
 
 
 def test_minimal_scene_gets_defaults(tmp_path):
-    sc = load_scene(write(tmp_path, SETA + CONTACT))
+    sc = load_scene(write(tmp_path, SETA_TOML + CONTACT_TOML))
     assert sc.fe.order == 2 and sc.thesis is not None and sc.source.endswith("scene.toml")
 
 
@@ -57,7 +34,7 @@ def test_minimal_scene_gets_defaults(tmp_path):
     ("[bogus]\nx = 1\n", "bogus"),
 ])
 def test_unknown_keys_name_key_and_file(tmp_path, extra, key):
-    path = write(tmp_path, SETA + CONTACT + extra)
+    path = write(tmp_path, SETA_TOML + CONTACT_TOML + extra)
     with pytest.raises(ValueError, match=key) as err:
         load_scene(path)
     assert "scene.toml" in str(err.value)
@@ -73,7 +50,7 @@ def test_unknown_keys_name_key_and_file(tmp_path, extra, key):
     ("[outputs]\nwanted = ['stifness']\n", "stifness"),
 ])
 def test_wrong_types_and_ranges_name_the_key(tmp_path, extra, key):
-    path = write(tmp_path, SETA + CONTACT + extra)
+    path = write(tmp_path, SETA_TOML + CONTACT_TOML + extra)
     with pytest.raises(ValueError, match=key) as err:
         load_scene(path)
     assert "scene.toml" in str(err.value)
@@ -81,13 +58,13 @@ def test_wrong_types_and_ranges_name_the_key(tmp_path, extra, key):
 
 def test_missing_values(tmp_path):
     with pytest.raises(ValueError, match=r"scene\.toml.*\[seta\]"):
-        load_scene(write(tmp_path, CONTACT))
+        load_scene(write(tmp_path, CONTACT_TOML))
     with pytest.raises(ValueError, match="modulus"):
-        load_scene(write(tmp_path, SETA.replace("modulus = 1.6e9\n", "") + CONTACT))
+        load_scene(write(tmp_path, toml("seta", {k: v for k, v in SETA.items() if k != "modulus"}) + CONTACT_TOML))
     # the calibration needs the contact; a thesis-only scene does not
     with pytest.raises(ValueError, match=r"scene\.toml.*\[contact\]"):
-        load_scene(write(tmp_path, SETA))
-    sc = load_scene(write(tmp_path, SETA + "[outputs]\nwanted = ['thesis_region', 'robustness']\n"))
+        load_scene(write(tmp_path, SETA_TOML))
+    sc = load_scene(write(tmp_path, SETA_TOML + "[outputs]\nwanted = ['thesis_region', 'robustness']\n"))
     assert sc.contact is None and not sc.needs_calibration()
     with pytest.raises(ValueError, match="not found"):
         load_scene(str(tmp_path / "nope.toml"))

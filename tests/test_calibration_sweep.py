@@ -8,14 +8,14 @@ import pytest
 
 import calibration.sweep as sweep_mod
 from calibration.cli import main
-from calibration.scene import load_scene
 from calibration.parameters import changed
+from calibration.scene import load_scene
 from calibration.sweep import run_sweep
 from fem import Contact, Seta
 
-from test_calibration_scene import CONTACT, SETA
+from scenes import CONTACT_TOML, SETA_TOML
 
-SWEEP = SETA + CONTACT + """
+SWEEP = SETA_TOML + CONTACT_TOML + """
 [fe]
 elements = 12
 [region]
@@ -111,7 +111,7 @@ def test_changed_parameters():
 ])
 def test_bad_sweep_tables(tmp_path, table, key):
     p = tmp_path / "bad.toml"
-    p.write_text(SETA + CONTACT + table)
+    p.write_text(SETA_TOML + CONTACT_TOML + table)
     with pytest.raises(ValueError, match=key) as err:
         load_scene(str(p))
     assert "bad.toml" in str(err.value)

@@ -4,14 +4,13 @@ import json
 
 from calibration.detachment_cli import add_parsers
 
+from scenes import CONTACT, RECTANGLE, toml
+
 
 def test_detachment_command(tmp_path, capsys):
     scene = tmp_path / "s.toml"
-    scene.write_text(
-        '[seta]\nshape = "arc"\nlength = 110e-6\nchord_angle_deg = 45.0\narc_angle_deg = 60.0\n'
-        'section = "rectangle"\ndepth = 4.2e-6\nheight = 4.2e-6\nmodulus = 1.6e9\npoisson = 0.3\n'
-        '[contact]\nsigma_ad = 1e6\npad_width = 11e-6\npad_depth = 4.2e-6\n'
-        '[continuum]\nmesh = [12, 2, 2]\n')
+    scene.write_text(toml("seta", RECTANGLE) + toml("contact", {**CONTACT, "pad_width": 11e-6})
+                     + "[continuum]\nmesh = [12, 2, 2]\n")
     parser = argparse.ArgumentParser()
     add_parsers(parser.add_subparsers(dest="command"))
     csv = tmp_path / "r.csv"

@@ -6,22 +6,11 @@ import pytest
 from calibration.cli import main
 from fem import Contact, Seta, solve, stiffness
 
-SCENE = """
-[seta]
-shape = "arc"
-length = 110e-6
-arc_angle_deg = 60
-chord_angle_deg = 45
-section = "circle"
-diameter = [4.2e-6, 1.68e-6]
-modulus = 1.5e9
-poisson = 0.3
-shear_coefficient = 0.9
-[contact]
-sigma_ad = 1e6
-pad_width = 11e-6
-pad_depth = 4.2e-6
-"""
+import scenes
+from scenes import toml
+
+SCENE = (toml("seta", {**scenes.SETA, "modulus": 1.5e9, "shear_coefficient": 0.9})
+         + toml("contact", {**scenes.CONTACT, "pad_width": 11e-6}))
 SETA = Seta(modulus=1.5e9, shear_coefficient=0.9)
 
 

@@ -6,6 +6,8 @@ import numpy as np
 import pytest
 
 from fem import Contact, Seta, contact_from_table, load_scene_tables, seta_from_table
+
+import scenes
 from fem.seta import cowper_shear_coefficient, root_load_to_chord
 
 # a spiral-free loop: 1.25 turns of a circle, every turn between points 30 deg
@@ -123,10 +125,7 @@ def test_contact():
         Contact(pad_width=0.0)
 
 
-SETA_TABLE = {
-    "shape": "arc", "length": 110e-6, "arc_angle_deg": 60, "chord_angle_deg": 45, "section": "circle",
-    "diameter": [4.2e-6, 1.68e-6], "modulus": 1.5e9, "poisson": 0.3, "shear_coefficient": 0.9,
-}
+SETA_TABLE = {**scenes.SETA, "modulus": 1.5e9, "shear_coefficient": 0.9}
 
 
 def test_scene_tables_roundtrip(tmp_path):
