@@ -204,18 +204,56 @@ class BeamModel:
         bw = int(np.abs(I - J).max())
         self.kl = self.ku = bw
         self.band_rows = 2 * bw + bw + 1
-        self._band_flat = ((bw + bw + I - J) * self.n + J).ravel()
         self._band_size = self.band_rows * self.n
+        self._setup_operators()
+
+    #: the generalised strains at a quadrature point, z = (u', v', phi, phi'): (field, uses dN) of each
+    Z_FIELDS = ((0, True), (1, True), (2, False), (2, True))
+    #: the entries (k, l) of the symmetric Hessian d2W/dz2 that are not zero (kappa couples only to itself)
+    H_ENTRIES = ((0, 0), (0, 1), (1, 1), (0, 2), (1, 2), (2, 2), (3, 3))
+
+    def _setup_operators(self):
+        """Sparse maps built once: nodal values -> z at the quadrature points (``_Z``, its transpose ``_Zt`` for
+        the residual), and Hessian entries at the quadrature points -> tangent in band storage (``_H``)."""
+        from scipy.sparse import csr_matrix
+
+        ne, nloc, nq = self.N_q.shape
+        nz = ne * nq
+        qi = np.broadcast_to(np.arange(nz).reshape(ne, 1, nq), (ne, nloc, nq))
+        phis = [self.dN_q if uses_d else self.N_q for _, uses_d in self.Z_FIELDS]
+        dofs = [np.broadcast_to(self.gdofs[:, f, :, None], (ne, nloc, nq)) for f, _ in self.Z_FIELDS]
+        rows = np.concatenate([(k * nz + qi).ravel() for k in range(4)])
+        cols = np.concatenate([d.ravel() for d in dofs])
+        self._Z = csr_matrix((np.concatenate([p.ravel() for p in phis]), (rows, cols)), shape=(4 * nz, self.n))
+        self._Zt = self._Z.T.tocsr()
+        # tangent: K[I, J] = sum_q h_kl (q) Phi_k,I (q) Phi_l,J (q), both orders for k != l
+        rows, cols, vals = [], [], []
+        for m, (k, l) in enumerate(self.H_ENTRIES):
+            for kk, ll in ({(k, l), (l, k)}):
+                I = dofs[kk][:, :, None, :]  # (ne, nloc_i, 1, nq)
+                J = dofs[ll][:, None, :, :]  # (ne, 1, nloc_j, nq)
+                shape = (ne, nloc, nloc, nq)
+                rows.append(np.broadcast_to(self.band_flat_index(I, J), shape).ravel())
+                cols.append(np.broadcast_to(m * nz + qi[:, :1, None, :], shape).ravel())
+                vals.append((phis[kk][:, :, None, :] * phis[ll][:, None, :, :]).ravel())
+        self._H = csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                             shape=(self._band_size, len(self.H_ENTRIES) * nz))
+        w = self.w_q.ravel()
+        S = self.sections
+        self._EAw, self._GAw, self._EIw = S.EA.ravel() * w, S.GA.ravel() * w, S.EI.ravel() * w
+        self._psi0_z = self.psi0_q.ravel()
 
     def band_flat_index(self, i: np.ndarray, j: np.ndarray) -> np.ndarray:
-        """Flat positions of entries (i, j) in the band array (LAPACK gbtrf layout)."""
-        return (self.kl + self.ku + i - j) * self.n + j
+        """Positions of entries (i, j) in the band array (LAPACK gbtrf layout, row ``kl + ku + i - j`` of column
+        ``j``), counted in its memory order: the band arrays are Fortran-ordered (band_rows, n), as LAPACK
+        wants them (no copy on the way in)."""
+        return j * self.band_rows + (self.kl + self.ku + i - j)
 
     # ---- kinematics and section forces ---------------------------------------------------------
     def _strains(self, U: np.ndarray, N: np.ndarray, dN: np.ndarray, t0: np.ndarray, psi0: np.ndarray):
         Ue = U[self.gdofs]  # (ne, 3, nloc)
-        d = np.einsum("eiq,efi->feq", dN, Ue)  # derivatives of (u, v, phi)
-        phi = np.einsum("eiq,ei->eq", N, Ue[:, 2])
+        d = (Ue @ dN).transpose(1, 0, 2)  # derivatives of (u, v, phi), (3, ne, nq)
+        phi = (Ue[:, 2:] @ N)[:, 0]
         rx, ry = t0[0] + d[0], t0[1] + d[1]
         psi = psi0 + phi
         c, s = np.cos(psi), np.sin(psi)
@@ -238,48 +276,39 @@ class BeamModel:
         return r
 
     def assemble(self, U: np.ndarray, tangent: bool = True):
-        """Internal forces (n,) and, if asked, the tangent in band storage (band_rows, n)."""
-        N, dN, w, S = self.N_q, self.dN_q, self.w_q, self.sections
-        eps, gam, kap, c, s, _, _, _ = self._strains(U, N, dN, self.t0_q, self.psi0_q)
-        Nf, V, M = S.EA * eps, S.GA * gam, S.EI * kap
-        # first variation: delta eps = t.dr' + gam dphi ; delta gam = n.dr' - (1+eps) dphi ; delta kap = dphi'
-        fu = w * (Nf * c - V * s)
-        fv = w * (Nf * s + V * c)
-        fp0 = w * (Nf * gam - V * (1.0 + eps))
-        fp1 = w * M
-        # (ne, nloc, nq) @ (ne, nq, 1): one batched matrix product per field
-        re = np.stack([dN @ fu[:, :, None], dN @ fv[:, :, None], N @ fp0[:, :, None] + dN @ fp1[:, :, None]],
-                      axis=1)  # (ne, 3, nloc, 1)
-        r = np.bincount(self.gdofs.ravel(), re.ravel(), minlength=self.n)
+        """Internal forces (n,) and, if asked, the tangent in band storage (band_rows, n).
+
+        The energy density depends on the nodal values only through ``z = (u', v', phi, phi')`` at the
+        quadrature points, so ``r = Z^T (w dW/dz)`` and ``K = sum_q Z_q^T (w d2W/dz2) Z_q``: three sparse
+        products with maps built once, and pointwise algebra on the quadrature-point arrays in between.
+        With ``c, s = cos, sin (psi0 + phi)`` and ``r' = t0 + (u', v')``:
+        ``eps = -2 sin^2(phi/2) + u' c + v' s`` (``t0.t = cos phi``, written without the cancellation of 1 - 1)
+        and ``gam = -sin phi - u' s + v' c``; ``d eps/d phi = gam``, ``d gam/d phi = -(1 + eps)``.
+        """
+        a, b, phi, kap = (self._Z @ U).reshape(4, -1)
+        psi = self._psi0_z + phi
+        c, s = np.cos(psi), np.sin(psi)
+        eps = -2.0 * np.sin(0.5 * phi) ** 2 + a * c + b * s
+        gam = -np.sin(phi) - a * s + b * c
+        EA, GA = self._EAw, self._GAw
+        Nf, V = EA * eps, GA * gam  # section forces times the quadrature weights
+        ope = 1.0 + eps
+        sig = np.concatenate([Nf * c - V * s, Nf * s + V * c, Nf * gam - V * ope, self._EIw * kap])
+        r = self._Zt @ sig
         if not tangent:
             return r, None
-        return r, self._tangent_band(N, dN, w, S, eps, gam, c, s, Nf, V)
-
-    def _tangent_band(self, N, dN, w, S, eps, gam, c, s, Nf, V) -> np.ndarray:
-        """Exact second variation in band storage: material part ``B^T D B`` plus the geometric part."""
-        ne, nloc, nq = N.shape
-        # B[e, (field, i), (strain, q)]: the strain variations (eps, gam, kap) per unit nodal value (field, i).
-        # The material part is then one batched matrix product over (strain, q) per element; a three-operand
-        # einsum of the same contraction (no contraction order) costs ~20x more at these sizes.
-        B = np.zeros((ne, NF, nloc, 3, nq))
-        cd, sd = c[:, None, :] * dN, s[:, None, :] * dN
-        B[:, 0, :, 0], B[:, 1, :, 0], B[:, 2, :, 0] = cd, sd, gam[:, None, :] * N
-        B[:, 0, :, 1], B[:, 1, :, 1], B[:, 2, :, 1] = -sd, cd, -(1.0 + eps)[:, None, :] * N
-        B[:, 2, :, 2] = dN
-        B = B.reshape(ne, NF * nloc, 3 * nq)
-        D = np.stack([S.EA * w, S.GA * w, S.EI * w], axis=1).reshape(ne, 1, 3 * nq)
-        Ke = np.matmul(B * D, B.transpose(0, 2, 1)).reshape(ne, NF, nloc, NF, nloc)
-        # geometric part: N d2eps + V d2gam
-        Nt = N.transpose(0, 2, 1)
-        g_up = -w * (Nf * s + V * c)  # (u_i, phi_j): dN_i N_j
-        g_vp = w * (Nf * c - V * s)  # (v_i, phi_j)
-        g_pp = -w * (Nf * (1.0 + eps) + V * gam)  # (phi_i, phi_j): N_i N_j
-        for f, g in ((0, g_up), (1, g_vp)):
-            dNN = (dN * g[:, None, :]) @ Nt
-            Ke[:, f, :, 2, :] += dNN
-            Ke[:, 2, :, f, :] += dNN.transpose(0, 2, 1)
-        Ke[:, 2, :, 2, :] += (N * g_pp[:, None, :]) @ Nt
-        return np.bincount(self._band_flat, Ke.ravel(), minlength=self._band_size).reshape(self.band_rows, self.n)
+        # d2W/dz2: material part D_a g_a g_a^T with g_eps = (c, s, gam, 0), g_gam = (-s, c, -ope, 0),
+        # g_kap = (0, 0, 0, 1); geometric part N d2eps + V d2gam (only the phi rows and columns)
+        h = np.concatenate([
+            EA * c * c + GA * s * s,
+            (EA - GA) * c * s,
+            EA * s * s + GA * c * c,
+            EA * c * gam + GA * s * ope - (Nf * s + V * c),
+            EA * s * gam - GA * c * ope + (Nf * c - V * s),
+            EA * gam * gam + GA * ope * ope - Nf * ope - V * gam,
+            self._EIw,
+        ])
+        return r, (self._H @ h).reshape(self.n, self.band_rows).T
 
     # ---- output fields ------------------------------------------------------------------------
     def fields(self, U: np.ndarray) -> dict:
@@ -340,33 +369,29 @@ class Constraints:
         free = np.ones(n, dtype=bool)
         free[self.fixed] = False
         self.free = free
-        # every band entry (i, j) with i or j fixed
-        offs = np.arange(-kl, ku + 1)
-        pos = []
-        for d in self.fixed:
-            j = d + offs  # row d, columns j
-            j = j[(j >= 0) & (j < n)]
-            pos.append(model.band_flat_index(np.full(j.shape, d), j))
-            i = d + offs  # column d, rows i
-            i = i[(i >= 0) & (i < n)]
-            pos.append(model.band_flat_index(i, np.full(i.shape, d)))
-        self._zero = np.unique(np.concatenate(pos)) if pos else np.zeros(0, dtype=int)
+        # every band entry (i, j) with i or j fixed: row d, columns d + offs, and column d, rows d + offs
+        d = np.broadcast_to(self.fixed[:, None], (len(self.fixed), kl + ku + 1))
+        o = d + np.arange(-kl, ku + 1)[None, :]
+        ok = (o >= 0) & (o < n)
+        d, o = d[ok], o[ok]
+        self._zero = np.unique(np.concatenate([model.band_flat_index(d, o), model.band_flat_index(o, d)]))
         self._diag = model.band_flat_index(self.fixed, self.fixed)
+        self._order = np.arange(n)
 
     def factorise(self, ab_full: np.ndarray) -> Factorised:
         """LU of the constrained tangent; raises ``np.linalg.LinAlgError`` if exactly singular."""
-        ab = ab_full.copy()
-        flat = ab.reshape(-1)
+        ab = np.array(ab_full, order="F")
+        flat = ab.T.reshape(-1)  # a view: memory order
         flat[self._zero] = 0.0
         flat[self._diag] = 1.0
         m = self.model
-        lu, piv, info = lapack.dgbtrf(ab, m.kl, m.ku)
+        lu, piv, info = lapack.dgbtrf(ab, m.kl, m.ku, overwrite_ab=True)
         if info > 0:
             raise np.linalg.LinAlgError(f"singular tangent (zero pivot at dof {info - 1})")
         d = lu[m.kl + m.ku]
-        swaps = int(np.count_nonzero(piv != np.arange(m.n)))
-        sign = (-1) ** swaps * int(np.prod(np.sign(d)))
-        return Factorised(lu, piv, m.kl, m.ku, sign)
+        # det = (-1)^(row interchanges) prod(diag U); a zero pivot was refused above
+        odd = (np.count_nonzero(piv != self._order) + np.count_nonzero(d < 0.0)) % 2
+        return Factorised(lu, piv, m.kl, m.ku, -1 if odd else 1)
 
 
 def band_to_sparse(model: BeamModel, ab: np.ndarray):

@@ -8,6 +8,7 @@ minimum raises :class:`~fem.errors.ConvergenceError` with the load factor reache
 """
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass, field
 
@@ -82,6 +83,7 @@ class Newton:
     ab: np.ndarray | None
     wandering: int
     lam: float | None = None
+    fint: np.ndarray | None = None  # internal forces at U, when ab is given
 
 
 @dataclass(frozen=True)
@@ -153,6 +155,13 @@ class Problem:
         self._h_min = float(np.diff(model.vertex_s).min())
         self._uv = None
 
+    def loaded(self, F_ref: np.ndarray) -> "Problem":
+        """The same model and constraints under another reference load (a shallow copy)."""
+        self._relax_constraints()  # built once, shared by the copies
+        other = copy.copy(self)
+        other.F = np.asarray(F_ref, dtype=float)
+        return other
+
     def residual(self, U, lam):
         fint = self.model.internal_force(U)
         R = fint - lam * self.F
@@ -193,16 +202,21 @@ class Problem:
         extrapolation of a large rotation creates: with ``EA, GA >> EI/L^2`` those make the full Newton
         iteration wander (plain Newton diverges at the seta's slenderness, measured here).
         """
+        uv = self._relax_constraints()
+        fint, ab = self.model.assemble(U)
+        R = fint - lam * self.F
+        R[~uv.free] = 0.0
+        try:
+            return U - uv.factorise(ab).solve(R)
+        except np.linalg.LinAlgError:
+            return U
+
+    def _relax_constraints(self) -> Constraints:
+        """The constraints of :meth:`relax_displacements`: the problem's, and every rotation held."""
         if self._uv is None:
             phi = np.arange(2, self.model.n, 3)
             self._uv = Constraints(self.model, np.concatenate([self.cons.fixed, phi]))
-        fint, ab = self.model.assemble(U)
-        R = fint - lam * self.F
-        R[~self._uv.free] = 0.0
-        try:
-            return U - self._uv.factorise(ab).solve(R)
-        except np.linalg.LinAlgError:
-            return U
+        return self._uv
 
     def newton(self, U, lam) -> Newton:
         """Newton at a fixed load factor from U (prescribed values already set); one assembly per iteration.
@@ -211,9 +225,9 @@ class Problem:
         s = self.settings
         prev, wandering = math.inf, 0
         for it in range(s.max_iter + 1):
-            R, ok, res, ab = self._linearise(U, lam)
+            R, ok, res, ab, fint = self._linearise(U, lam)
             if ok:
-                return Newton(U, it, res, ab, wandering)
+                return Newton(U, it, res, ab, wandering, fint=fint)
             fac = self._factorise(ab, it, res)
             Un = U - fac.solve(R)
             if res > RELAX_ABOVE:
@@ -228,14 +242,15 @@ class Problem:
         raise _Failed("unreachable")
 
     def _linearise(self, U, lam):
-        """Residual at ``(U, lam)``, whether it meets the tolerance, its relative size and the tangent (band)."""
+        """Residual at ``(U, lam)``, whether it meets the tolerance, its relative size, the tangent (band) and the
+        internal forces."""
         fint, ab = self.model.assemble(U)
         R = fint - lam * self.F
         R[~self.cons.free] = 0.0
         if not np.all(np.isfinite(R)):
             raise _Failed("non-finite residual")
         ok, res = self.converged(R, lam, fint)
-        return R, ok, res, ab
+        return R, ok, res, ab, fint
 
     def _factorise(self, ab, it, res):
         """The factorised tangent for iteration ``it``; a failed step if iterations ran out or diverged."""
@@ -255,9 +270,9 @@ class Problem:
         s = self.settings
         prev, wandering = math.inf, 0
         for it in range(s.max_iter + 1):
-            R, ok, res, ab = self._linearise(U, lam)
+            R, ok, res, ab, fint = self._linearise(U, lam)
             if ok and it > 0:
-                return Newton(U, it, res, ab, wandering, lam)
+                return Newton(U, it, res, ab, wandering, lam, fint=fint)
             fac = self._factorise(ab, it, res)
             rhs = np.column_stack([-R, np.where(self.cons.free, self.F, 0.0)])
             sol = fac.solve(rhs)
