@@ -13,6 +13,8 @@ Everything ``seta run / calibrate / sweep / design`` does is one of these calls 
 """
 from __future__ import annotations
 
+from common.version import __version__  # noqa: F401 - the package version
+
 _LAZY = {
     "load_scene": "calibration.scene", "default_scene": "calibration.scene", "parse_scene": "calibration.scene", "parse_scene_text": "calibration.scene",
     "Scene": "calibration.scene",

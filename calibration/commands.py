@@ -43,6 +43,14 @@ def add_parsers(sub) -> None:
     s.add_argument("--quiet", action="store_true", help="no progress on stderr")
     s.set_defaults(func=run_sweep)
 
+    e = sub.add_parser("scene", help="write the embedded default scene (commented TOML) to edit",
+                       description="Write the default scene of `seta run` — a tokay seta, every value with its "
+                                   "source — as a commented TOML file to edit and pass to any command that takes "
+                                   "SCENE.toml (docs/calibration.md). Without --out it is printed.")
+    e.add_argument("--out", default=None, metavar="FILE", help="write it to FILE instead of printing it")
+    e.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
+    e.set_defaults(func=run_scene)
+
     d = sub.add_parser("design", help="inverse design: the geometry within bounds that reaches target parameters",
                        description="Solve the [design] of SCENE.toml: find the geometry within the given bounds whose "
                                    "calibrated reduced parameters reach the targets.")
@@ -58,26 +66,22 @@ def _scene(path):
     return default_scene() if path is None else load_scene(path)
 
 
-class _Progress:
-    """Progress lines on stderr, only once a run has taken more than ``after`` seconds."""
-
-    def __init__(self, quiet: bool, after: float = 1.0):
-        self.quiet, self.after, self.t0 = quiet, after, time.perf_counter()
-
-    def __call__(self, stage: str, done: int, total: int) -> None:
-        t = time.perf_counter() - self.t0
-        if not self.quiet and (t > self.after or done == total and t > self.after):
-            print(f"  [{t:5.1f} s] {stage}: {done}/{total}", file=sys.stderr, flush=True)
-
-
 def run_main(args) -> int:
     from .pipeline import run
 
+    from common.paths import writable_folder
+    from common.progress import StepProgress
+
     scene = _scene(args.scene)
+    writable_folder(args.out)
     t0 = time.perf_counter()
     if not args.quiet:
         print(f"seta run: {scene.source} -> {args.out}", file=sys.stderr, flush=True)
-    res, files = run(scene, args.out, cache_dir=args.cache, progress=_Progress(args.quiet))
+    progress = StepProgress(args.quiet)
+    try:
+        res, files = run(scene, args.out, cache_dir=args.cache, progress=progress)
+    finally:
+        progress.close()
     dt = time.perf_counter() - t0
     print(f"seta run: {scene.source}  ({dt:.1f} s; steps: {', '.join(res.computed)})")
     if res.calibration is not None:
@@ -123,6 +127,25 @@ def calibrate_dict(scene, *, fit: bool = True, cache=None) -> dict:
     return d
 
 
+def run_scene(args) -> int:
+    """``seta scene``: the embedded default scene's text, printed or written (never over a file unasked)."""
+    import os
+
+    from common.io import write_text
+    from common.paths import writable_file
+
+    from .scene import default_scene_text
+
+    text = default_scene_text()
+    if args.out is None:
+        sys.stdout.write(text)
+        return 0
+    if os.path.exists(args.out) and not args.force:
+        raise ValueError(f"--out = {args.out!r}: the file exists; expected a new file name (or --force)")
+    print(f"wrote {write_text(writable_file(args.out), text)}")
+    return 0
+
+
 def run_calibrate(args) -> int:
     from .cache import Cache
 
@@ -149,8 +172,12 @@ def run_calibrate(args) -> int:
 def run_sweep(args) -> int:
     from .sweep import run_sweep as sweep
 
+    from common.paths import writable_folder
+    from common.progress import Progress
+
     scene = _scene(args.scene)
-    prog = _Progress(args.quiet, after=0.0)
+    writable_folder(args.out)
+    prog = Progress(args.quiet, after=0.0)
     res = sweep(scene, args.out, workers=args.workers, scheduler=args.scheduler, progress=prog)
     print(f"seta sweep: {scene.source}  {res.n_points} points ({res.n_resumed} resumed, {res.n_computed} computed, "
           f"{res.n_failed} failed) -> {args.out}")

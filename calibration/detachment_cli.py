@@ -14,56 +14,98 @@ import time
 from common.io import json_text, write_text
 
 
+#: the most rays ``seta detachment`` takes (each ray is a dozen 2-D solves)
+MAX_RAYS = 2000
+
+
 def add_parsers(sub) -> None:
     """Register the ``detachment`` sub-command."""
     p = sub.add_parser("detachment", help="2-D continuum adhesion region from the pad's contact stress",
                        description="Boundary of the adhesion region of SCENE.toml's seta computed with the 2-D "
-                                   "continuum model (pad on a cohesive interface), along rays in (f_t, f_n).")
-    p.add_argument("scene", metavar="SCENE.toml")
-    p.add_argument("--rays", type=int, default=48, help="boundary points (default 48)")
-    p.add_argument("--workers", type=int, default=2, help="processes (default 2)")
-    p.add_argument("--rtol", type=float, default=1e-4, help="relative bracket width per point (default 1e-4)")
+                                   "continuum model (pad on a cohesive interface), along rays in (f_t, f_n) "
+                                   "through the calibrated two-spring region. SCENE.toml needs [seta] and "
+                                   "[contact] (`seta scene` writes the default to edit) and may have a "
+                                   "[continuum] table (docs/detachment.md).")
+    p.add_argument("scene", nargs="?", default=None, metavar="SCENE.toml", help="scene file (default: embedded)")
+    p.add_argument("--rays", type=int, default=48, help=f"boundary points, in [3, {MAX_RAYS}]")
+    p.add_argument("--workers", type=int, default=2, help="processes")
+    p.add_argument("--rtol", type=float, default=1e-4, help="relative bracket width per point")
     p.add_argument("--csv", metavar="FILE", default=None, help="write f_t, f_n, status per ray")
     p.add_argument("--vtk", metavar="DIR", default=None,
-                   help="also write a .pvd series along the ray (f_t, f_n) ~ (1, 1) up to detachment")
+                   help="also write a ParaView series along the ray (f_t, f_n) ~ (1, 1) up to detachment")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
     p.set_defaults(func=run_detachment)
 
 
+def _scene_tables(path):
+    """``(seta, contact, [continuum] table, source)`` of SCENE.toml, or of the embedded default scene."""
+    from common.toml import loads_toml, read_toml
+    from fem.tables import contact_from_table, seta_from_table
+
+    if path is None:
+        from .scene import default_scene_text
+
+        source = "default_scene.toml (embedded)"
+        doc = loads_toml(default_scene_text(), source)
+    else:
+        source, doc = str(path), read_toml(path)
+    for name in ("seta", "contact"):
+        if name not in doc:
+            raise ValueError(f"{source}: no [{name}] table; expected [seta] and [contact] (`seta scene` writes "
+                             "an example)")
+    return (seta_from_table(doc["seta"], source), contact_from_table(doc["contact"], source),
+            doc.get("continuum", {}), source)
+
+
+def _batches(directions, workers: int, n_batches: int = 4):
+    """The rays in angle order, cut into about ``n_batches`` batches of at least 4 rays per worker.
+
+    Progress (and its measured ETA) is reported between batches; each batch starts its rays' continuation
+    afresh, which costs about 20 % more time with 4 rays per worker than one batch (measured: 16 rays, 2
+    workers, 7.7 s against 6.4 s), so batches are kept few."""
+    size = max(4 * workers, -(-len(directions) // n_batches))
+    return [directions[i:i + size] for i in range(0, len(directions), size)]
+
+
 def run_detachment(args) -> int:
-    from common.toml import read_toml
+    from common.paths import writable_file, writable_folder
+    from common.progress import Progress
     from fem.continuum.detachment import adhesion_region
+    from fem.rays import FERegion
     from fem.continuum.tables import continuum_from_table
-    from fem.tables import load_scene_tables
     from reduced.metrics import ray_targets, reduced_polygon
 
     from .model_error import reduced_models
 
-    if args.rays < 3:
-        raise ValueError(f"--rays = {args.rays}: must be >= 3")
-    seta, contact = load_scene_tables(args.scene)
-    table = read_toml(args.scene).get("continuum", {})
-    setup = continuum_from_table(table, seta, contact, str(args.scene))
+    if not 3 <= args.rays <= MAX_RAYS:
+        raise ValueError(f"--rays = {args.rays}: expected an integer in [3, {MAX_RAYS}]")
+    if args.workers < 1:
+        raise ValueError(f"--workers = {args.workers}: expected an integer >= 1")
+    seta, contact, table, source = _scene_tables(args.scene)
+    setup = continuum_from_table(table, seta, contact, source)
+    if args.csv:
+        writable_file(args.csv)
+    if args.vtk:
+        writable_folder(args.vtk)
     models, _ = reduced_models(seta, contact)
     poly = reduced_polygon(models["two-spring + extension"].adhesion_region(n=200, f_n_min=-0.5))
-    print(f"seta detachment: {args.rays} rays on {args.workers} worker(s) (about 0.3 s per ray and worker at the "
-          "default mesh)...", file=sys.stderr, flush=True)
+    targets = ray_targets(poly, args.rays)
+    progress = Progress(args.quiet, after=0.0, every=0.0)
+    progress.note(f"seta detachment: {source}, {args.rays} rays on {args.workers} worker(s)")
     t0 = time.perf_counter()
-    region = adhesion_region(setup, ray_targets(poly, args.rays), rtol=args.rtol, workers=args.workers)
-    print(f"seta detachment: done in {time.perf_counter() - t0:.1f} s; {region.statuses.count('detached')} of "
-          f"{args.rays} rays detached", file=sys.stderr, flush=True)
-    if args.csv:  # every ray, with its status: only "detached" rows are boundary points
-        rows = ["f_t,f_n,status"] + [f"{ft:.8g},{fn:.8g},{r.status}" for r, ft, fn in zip(region.rays, region.f_t,
-                                                                                           region.f_n)]
-        write_text(args.csv, "\n".join(rows) + "\n")
-    if args.vtk:
-        from fem.continuum.model import ContinuumModel
-        from fem.continuum.vtk import ray_path, write_series
-
-        model = ContinuumModel(setup)
-        print(f"wrote {write_series(model, ray_path(model, (1.0, 1.0)), args.vtk, 'ray')}")
-    out = {"f_t": region.f_t.tolist(), "f_n": region.f_n.tolist(), "status": list(region.statuses),
+    parts, done = [], 0
+    progress("rays", 0, args.rays)
+    for batch in _batches(targets, args.workers):
+        parts.append(adhesion_region(setup, batch, rtol=args.rtol, workers=args.workers))
+        done += len(batch)
+        progress("rays", done, args.rays)
+    region = FERegion.from_rays(r for part in parts for r in part.rays)
+    progress.note(f"seta detachment: done in {time.perf_counter() - t0:.1f} s; {region.statuses.count('detached')} "
+                  f"of {args.rays} rays detached")
+    out = {"scene": source, "f_t": region.f_t.tolist(), "f_n": region.f_n.tolist(), "status": list(region.statuses),
            "failed": [r.message for r in region.rays if r.status == "failed"]}
+    # the computed rays go to stdout first: a file that fails to write below cannot lose them
     if args.json:
         print(json_text(out, indent=None))
     else:
@@ -72,4 +114,15 @@ def run_detachment(args) -> int:
             print(f"{ft:12.6f} {fn:12.6f}  {st}")
         for msg in out["failed"]:
             print(f"failed ray: {msg}")
+    sys.stdout.flush()
+    if args.csv:  # every ray, with its status: only "detached" rows are boundary points
+        rows = ["f_t,f_n,status"] + [f"{ft:.8g},{fn:.8g},{r.status}" for r, ft, fn in zip(region.rays, region.f_t,
+                                                                                           region.f_n)]
+        progress.note(f"wrote {write_text(args.csv, chr(10).join(rows) + chr(10))}")
+    if args.vtk:
+        from fem.continuum.model import ContinuumModel
+        from fem.continuum.vtk import ray_path, write_series
+
+        model = ContinuumModel(setup)
+        progress.note(f"wrote {write_series(model, ray_path(model, (1.0, 1.0)), args.vtk, 'ray')}")
     return 0

@@ -11,6 +11,7 @@ The solver modules are imported on first use, so ``import fem`` stays light
 from __future__ import annotations
 
 from .errors import ConvergenceError
+from common.version import __version__  # noqa: F401 - the package version
 from .tables import contact_from_table, load_scene_tables, seta_from_table
 from .seta import Contact, Seta
 

@@ -13,6 +13,7 @@ off the surface, ``dtheta > 0`` raises the seta, the pad stays stuck iff ``f_n +
 ``import reduced`` needs only numpy (no matplotlib, pyvista or scikit-fem).
 """
 from .energy import EnergyMap
+from common.version import __version__  # noqa: F401 - the package version
 from .equilibrium import Equilibrium
 from .gecko import GeckoSeta
 from .path import LoadPath

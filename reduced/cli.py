@@ -1,10 +1,13 @@
 """``seta region`` and ``seta figures``: the reduced models from the command line (angles in degrees)."""
 from __future__ import annotations
 
-import argparse
 import math
 import os
 import time
+
+
+#: the most normal-load samples ``seta region`` takes (the robustness needs ~2 kB per sample: 2 GB at 1e6)
+MAX_SAMPLES = 1_000_000
 
 
 def add_parsers(sub) -> None:
@@ -14,8 +17,7 @@ def add_parsers(sub) -> None:
             "Compute the adhesion region of a reduced seta model — the tip loads (f_t, f_n) that keep the pad "
             "stuck, f_n + 6 lam |m_c| <= 1 — and write region.csv, region.json (with area and robustness) and "
             "region.png into the output folder. Loads are in units of sigma_ad w b; f_t > 0 pulls toward the "
-            "gecko, f_n > 0 pulls off the surface. Conventions: docs/model.md."),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+            "gecko, f_n > 0 pulls off the surface. Conventions: docs/model.md."))
     p.add_argument("--model", choices=("rigid", "spring", "gecko"), default="gecko",
                    help="rigid seta; single torsional spring (k); two springs k_c, k_g with extension k_t")
     p.add_argument("--theta0", type=float, default=45.0, help="canting angle theta0, degrees, in (0, 90]")
@@ -27,7 +29,7 @@ def add_parsers(sub) -> None:
     group.add_argument("--eta", type=float, default=None, help="gecko: stiffness ratio k_c / k_g (default 0.1)")
     group.add_argument("--k-g", type=float, default=None, help="gecko: root spring k_g (instead of --eta)")
     p.add_argument("--k-t", type=float, default=5.0, help="gecko: tensile stiffness k_t (inf = inextensible)")
-    p.add_argument("--n", type=int, default=400, help="number of normal-load samples")
+    p.add_argument("--n", type=int, default=400, help=f"number of normal-load samples, in [10, {MAX_SAMPLES}]")
     p.add_argument("--f-n-min", type=float, default=-0.5, help="lowest normal load sampled, in [-100, 1)")
     p.add_argument("--out", default="seta-region", help="output folder")
     p.set_defaults(func=run_region)
@@ -35,8 +37,7 @@ def add_parsers(sub) -> None:
     f = sub.add_parser(
         "figures", help="the thesis figures 3.2, 3.4, 3.6, 3.7 as PNGs",
         description="Recompute the thesis's Fig. 3.2a-b, 3.4a-b, 3.6a-c and 3.7a-c with the reduced models "
-                    "(parameters of docs/model.md, stated in each title) and write them as PNGs.",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+                    "(parameters of docs/model.md, stated in each title) and write them as PNGs.")
     f.add_argument("--out", default="seta-figures", help="output folder")
     f.add_argument("--fine", action="store_true", help="publication resolution (slower)")
     f.add_argument("--only", nargs="+", metavar="FIG", help="a subset, e.g. fig3_2a fig3_7b")
@@ -68,7 +69,15 @@ def run_region(args) -> int:
     from common.io import write_text
     from reduced.figures._draw import region_figure
 
+    from common.limits import check_memory
+    from common.paths import writable_folder
+
+    if not 10 <= args.n <= MAX_SAMPLES:
+        raise ValueError(f"--n = {args.n}: expected an integer in [10, {MAX_SAMPLES}]")
+    # measured: 281 MB peak for n = 1e5 with the robustness, 83 MB for 2000
+    check_memory(80e6 + 2.2e3 * args.n, f"--n = {args.n}", "use fewer samples")
     model = build_model(args)
+    writable_folder(args.out)
     t0 = time.perf_counter()
     region = model.adhesion_region(n=args.n, f_n_min=args.f_n_min)
     rob = region.robustness
@@ -99,9 +108,20 @@ def run_region(args) -> int:
 def run_figures(args) -> int:
     from reduced import figures
 
+    from common.paths import writable_folder
+    from common.progress import human_seconds
+
     names = args.only or list(figures.FIGURES)
+    unknown = [n for n in names if n not in figures.FIGURES]
+    if unknown:
+        raise ValueError(f"--only = {' '.join(unknown)}: expected some of {', '.join(figures.FIGURES)}")
+    writable_folder(args.out)
+    start = time.perf_counter()
     for i, name in enumerate(names, 1):
         t0 = time.perf_counter()
         path = figures.make(name, args.out, fine=args.fine)
-        print(f"[{i}/{len(names)}] {path} ({time.perf_counter() - t0:.1f} s)", flush=True)
+        done = time.perf_counter() - start
+        eta = done / i * (len(names) - i)
+        print(f"[{i}/{len(names)}] {path} ({time.perf_counter() - t0:.1f} s"
+              + (f"; ETA {human_seconds(eta)})" if i < len(names) else ")"), flush=True)
     return 0

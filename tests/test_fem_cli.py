@@ -47,7 +47,7 @@ def test_solve_json_and_vtk(scene, tmp_path, capsys):
     assert main(["solve", scene, "--tension", "1e-6", "--shear", "4e-6", "--moment", "1e-11", "--steps", "3",
                  "--vtk", str(vtk), "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
-    ref = solve(SETA, 1e-6, 4e-6, 1e-11, steps=3)
+    ref = solve(SETA, 1e-6, 4e-6, 1e-11, steps=3, order=3)  # the command line default order, as `seta stiffness`
     assert d["chord_rotation"] == pytest.approx(ref.chord_rotation, rel=1e-12)
     assert d["tip_rotation"] == pytest.approx(ref.tip_rotation, rel=1e-12)
     assert d["chord_strain"] == pytest.approx(ref.chord_strain, rel=1e-12)

@@ -1,0 +1,234 @@
+"""The command line: one line and a distinct exit code for every error a user or the machine can cause, no
+traceback (``--debug`` shows it), resource caps before the work starts, outputs checked before computing,
+``--version``, help without doubled defaults, consistent defaults, ``seta scene``, honest progress."""
+import io
+import json
+import os
+
+import pytest
+
+from calibration.cli import EXIT_CODES, build_parser, classify, main
+
+SCENE = ('[seta]\nshape = "arc"\nlength = 110e-6\nchord_angle_deg = 45.0\narc_angle_deg = 60.0\n'
+         'section = "circle"\ndiameter = [4.2e-6, 1.68e-6]\nmodulus = 1.6e9\npoisson = 0.3\n'
+         '[contact]\nsigma_ad = 1e6\npad_width = 11e-6\npad_depth = 4.2e-6\n')
+
+
+@pytest.fixture()
+def scene(tmp_path):
+    path = tmp_path / "s.toml"
+    path.write_text(SCENE)
+    return str(path)
+
+
+def _one_line_error(capsys, command):
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"seta {command}: error: "), err
+    assert "Traceback" not in err[0]
+    return err[0]
+
+
+def test_exit_codes_are_distinct():
+    codes = [v for k, v in EXIT_CODES.items()]
+    assert len(set(codes)) == len(codes)
+
+
+def test_bad_input_is_one_line_with_code_2(scene, capsys):
+    assert main(["solve", scene, "--steps", "1000000000"]) == 2
+    assert "--steps = 1000000000: expected an integer in [1, 2000]" in _one_line_error(capsys, "solve")
+    assert main(["stiffness", scene, "--order", "9"]) == 2
+    assert "--order = 9" in _one_line_error(capsys, "stiffness")
+
+
+def test_convergence_is_code_3_and_says_where_it_stopped(scene, capsys):
+    assert main(["solve", scene, "--shear", "1"]) == 3
+    line = _one_line_error(capsys, "solve")
+    assert "did not converge" in line and "load factor" in line
+
+
+def test_file_system_errors_are_code_4_and_checked_before_the_work(scene, tmp_path, capsys):
+    a_file = tmp_path / "a_file"
+    a_file.write_text("x")
+    assert main(["solve", scene, "--shear", "1e-7", "--vtk", str(a_file)]) == 4
+    assert "is not a folder" in _one_line_error(capsys, "solve")
+    assert main(["solve", scene, "--shear", "1e-7", "--png", str(a_file / "x.png")]) == 4
+    _one_line_error(capsys, "solve")
+    assert main(["solve", scene, "--shear", "1e-7", "--vtk", str(tmp_path / ("x" * 300))]) == 4
+    assert "too long" in _one_line_error(capsys, "solve")
+    assert main(["run", "--out", str(a_file), "--quiet"]) == 4
+    _one_line_error(capsys, "run")
+    assert main(["stiffness", str(tmp_path / "missing.toml")]) in (2, 4)
+    _one_line_error(capsys, "stiffness")
+
+
+def test_resource_caps_are_code_5_before_any_work(scene, capsys, monkeypatch):
+    import common.limits
+
+    monkeypatch.setattr(common.limits, "available_memory", lambda: 2 ** 30)  # a 1 GiB machine
+    assert main(["solve", scene, "--shear", "1e-7", "--elements", "10000000"]) == 5
+    line = _one_line_error(capsys, "solve")
+    assert "--elements = 10000000" in line and "estimated before starting" in line and "GiB" in line
+    assert main(["region", "--n", "1000000", "--out", "x"]) == 5
+    assert "--n = 1000000" in _one_line_error(capsys, "region")
+
+
+def test_memory_estimate_is_not_below_what_was_measured():
+    from fem.cli import memory_estimate
+
+    # measured peak resident memory (tests cannot measure it reliably; numbers from fem/cli.py's docstring)
+    assert memory_estimate(2, 30000, 10) >= 0.5e9
+    assert memory_estimate(2, 100, 10) >= 66e6
+
+
+def test_check_memory_names_what_and_how_much():
+    from common.errors import ResourceLimitError
+    from common.limits import check_memory
+
+    check_memory(1e9, "x = 1", available=4 * 10 ** 9)
+    with pytest.raises(ResourceLimitError, match=r"x = 2: needs about 2.8 GiB .* of the 3.7 GiB available; try"):
+        check_memory(3e9, "x = 2", "try less", available=4 * 10 ** 9)
+
+
+def test_each_kind_of_failure_is_classified():
+    from common.errors import CacheError, ResourceLimitError, SchedulerError
+    from fem.errors import ConvergenceError
+
+    cases = [(ValueError("v"), "bad input"), (ConvergenceError("c", 0.5), "did not converge"),
+             (PermissionError(13, "Permission denied", "/x"), "file system"),
+             (ResourceLimitError("r"), "resource limit"), (MemoryError(), "resource limit"),
+             (SchedulerError("s"), "scheduler"), (TimeoutError("t"), "scheduler"), (CacheError("k"), "cache"),
+             (KeyboardInterrupt(), "interrupted"), (RuntimeError("bug"), "internal error")]
+    for exc, kind in cases:
+        assert classify(exc)[0] == kind, exc
+    assert classify(PermissionError(13, "Permission denied", "/x"))[1] == "'/x': permission denied"
+
+
+def test_debug_shows_the_traceback(scene):
+    with pytest.raises(ValueError, match="--steps"):
+        main(["solve", scene, "--steps", "0", "--debug"])
+    with pytest.raises(ValueError, match="--steps"):
+        main(["--debug", "solve", scene, "--steps", "0"])
+
+
+def test_interrupt_and_internal_errors_are_one_line(monkeypatch, capsys, scene):
+    def boom(args):
+        raise KeyboardInterrupt
+
+    parser = _with_func(build_parser(), "stiffness", boom)
+    monkeypatch.setattr("calibration.cli.build_parser", lambda: parser)
+    assert main(["stiffness", scene]) == 130
+    assert _one_line_error(capsys, "stiffness").endswith("interrupted")
+
+    def bug(args):
+        raise ZeroDivisionError("division by zero")
+
+    parser = _with_func(build_parser(), "stiffness", bug)
+    monkeypatch.setattr("calibration.cli.build_parser", lambda: parser)
+    assert main(["stiffness", scene]) == 1
+    assert "internal error: ZeroDivisionError" in _one_line_error(capsys, "stiffness")
+
+
+def _with_func(parser, command, func):
+    sub = next(a for a in parser._actions if a.dest == "command")
+    sub.choices[command].set_defaults(func=func)
+    return parser
+
+
+def test_version(capsys):
+    import calibration
+    import fem
+    import reduced
+
+    with pytest.raises(SystemExit) as e:
+        main(["--version"])
+    assert e.value.code == 0
+    assert capsys.readouterr().out.strip() == f"seta {fem.__version__}"
+    assert fem.__version__ == reduced.__version__ == calibration.__version__ != "unknown"
+
+
+def test_help_says_each_default_once():
+    parser = build_parser()
+    sub = next(a for a in parser._actions if a.dest == "command")
+    for name, p in sub.choices.items():
+        for action in p._actions:
+            text = p._get_formatter()._expand_help(action) if action.help else ""
+            assert text.lower().count("default") <= 1, (name, action.dest, text)
+
+
+def test_stiffness_and_solve_share_their_defaults_and_read_the_scene_fe_table(scene, tmp_path, capsys):
+    assert main(["stiffness", scene, "--json"]) == 0
+    st = json.loads(capsys.readouterr().out)
+    assert main(["solve", scene, "--shear", "1e-8", "--steps", "1"]) == 0
+    assert f"(P{st['order']}, {st['n_elements']} elements" in capsys.readouterr().out
+    with_fe = tmp_path / "fe.toml"
+    with_fe.write_text(SCENE + "[fe]\norder = 2\nelements = 32\n")
+    assert main(["stiffness", str(with_fe), "--json"]) == 0
+    st = json.loads(capsys.readouterr().out)
+    assert (st["order"], st["n_elements"]) == (2, 32)  # as `seta run` uses it
+
+
+def test_seta_scene_writes_the_embedded_default(tmp_path, capsys):
+    from calibration.scene import default_scene, load_scene
+
+    out = tmp_path / "scene.toml"
+    assert main(["scene", "--out", str(out)]) == 0
+    assert load_scene(out).seta == default_scene().seta
+    assert main(["scene", "--out", str(out)]) == 2  # never over an existing file unasked
+    assert "exists" in _one_line_error(capsys, "scene")
+    assert main(["scene"]) == 0
+    assert capsys.readouterr().out == out.read_text()
+
+
+def test_progress_eta_is_measured(monkeypatch):
+    import common.progress as pr
+
+    clock = iter([0.0, 0.0, 10.0, 20.0, 40.0])
+    monkeypatch.setattr(pr.time, "perf_counter", lambda: next(clock))
+    stream = io.StringIO()
+    p = pr.Progress(after=0.0, every=0.0, stream=stream)
+    p("rays", 0, 4)
+    p("rays", 1, 4)  # 10 s for one of four: 30 s to go
+    p("rays", 2, 4)  # 20 s for two: 20 s to go
+    p("rays", 4, 4)
+    lines = stream.getvalue().splitlines()
+    assert lines[0].endswith("rays: 1/4, ETA 30 s") and lines[1].endswith("rays: 2/4, ETA 20 s")
+    assert lines[2].endswith("rays: 4/4 done in 40 s")
+
+
+def test_step_progress_shows_every_step_once(monkeypatch):
+    import common.progress as pr
+
+    now = [0.0]
+    monkeypatch.setattr(pr.time, "perf_counter", lambda: now[0])
+    stream = io.StringIO()
+    p = pr.StepProgress(after=1.0, slow=60.0, stream=stream)
+    for i, (name, seconds) in enumerate([("stiffness", 0.3), ("fit", 0.3), ("vtk", 2.0)]):
+        p(name, i, 3)
+        now[0] += seconds
+        p(name, i + 1, 3)
+        assert (stream.getvalue() == "") == (now[0] < 1.0)  # quiet while the run is short
+    p.close()
+    lines = stream.getvalue().splitlines()
+    assert [ln.split("] ")[1].split(" (")[0] for ln in lines] == ["1/3 stiffness", "2/3 fit", "3/3 vtk"]
+
+
+def test_detachment_output_checked_first_and_rays_kept_when_a_file_fails(tmp_path, capsys, monkeypatch):
+    scene = tmp_path / "r.toml"
+    scene.write_text(SCENE.replace('section = "circle"\ndiameter = [4.2e-6, 1.68e-6]',
+                                   'section = "rectangle"\ndepth = 4.2e-6\nheight = 4.2e-6')
+                     + '[continuum]\nmesh = [12, 2, 2]\n')
+    a_file = tmp_path / "f"
+    a_file.write_text("")
+    assert main(["detachment", str(scene), "--csv", str(a_file / "r.csv"), "--quiet"]) == 4  # before any ray
+    _one_line_error(capsys, "detachment")
+    import calibration.detachment_cli as dc
+
+    def full_disk(path, text):
+        raise OSError(28, "No space left on device", os.fspath(path))
+
+    monkeypatch.setattr(dc, "write_text", full_disk)
+    assert main(["detachment", str(scene), "--rays", "4", "--workers", "1", "--json", "--quiet",
+                 "--csv", str(tmp_path / "r.csv")]) == 4
+    captured = capsys.readouterr()
+    assert len(json.loads(captured.out)["f_t"]) == 4  # the computed rays are out before the file fails
+    assert "no space left on device" in captured.err
