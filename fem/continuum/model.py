@@ -168,12 +168,13 @@ class ContinuumModel:
     Parameters
     ----------
     setup : ContinuumSetup
-    linear_solver : {"ldl", "lu"}
+    linear_solver : {"ldl", "lu"} or None
         Factorisation of the tangent (:mod:`fem.continuum.sparse`): ``"ldl"`` (QDLDL, the
-        default, the faster here) or ``"lu"`` (SuperLU with a precomputed ordering).
+        faster here) or ``"lu"`` (SuperLU with a precomputed ordering). None (default): ``"ldl"``,
+        or ``"lu"`` where the ``qdldl`` package is not installed (same answers, slower).
     """
 
-    def __init__(self, setup: ContinuumSetup, linear_solver: str = "ldl"):
+    def __init__(self, setup: ContinuumSetup, linear_solver: str | None = None):
         from skfem import Basis, ElementQuad2
 
         self.setup = setup
@@ -205,11 +206,16 @@ class ContinuumModel:
         area = self.basis.dx.sum(axis=1)
         self._unit_strain_force = float(np.sqrt(np.sum(
             (self.geometry.modulus * self.geometry.depth) ** 2 * area)))
+        if linear_solver is None:
+            import importlib.util
+
+            linear_solver = "ldl" if importlib.util.find_spec("qdldl") is not None else "lu"
         if linear_solver not in FACTORS:
             raise ValueError(f"linear_solver = {linear_solver!r}, allowed {tuple(FACTORS)}")
         self._factor_type = FACTORS[linear_solver]
         self._build_reduced_pattern()
         self._factor = self._factor_type(self.pattern)
+        self.linear_solver = linear_solver
         self._zero_dz_df = None
 
     def _build_reduced_pattern(self):
@@ -402,8 +408,9 @@ class ContinuumModel:
         sigma = k_n * u[2 * self.trace.nodes + 1]
         sad = self.setup.contact.sigma_ad
         grad = None
-        if dz_df is not None:
-            # the pad-bottom nodes are free dofs: their displacement is linear in z
+        if dz_df is not None and np.any(sigma != 0):
+            # the pad-bottom nodes are free dofs: their displacement is linear in z (at zero load the
+            # measure, a maximum of zeros, has one-sided rates only: criterion_rate_at_zero)
             dsigma = k_n * dz_df[:, self._zmap[2 * self.trace.nodes + 1]]
             crit, grad = measure_with_gradient(self.trace, sigma, dsigma, self.setup.measure, self.setup.ell)
             crit, grad = crit / sad, grad / sad
@@ -416,15 +423,28 @@ class ContinuumModel:
                            criterion=float(crit), peak=peak(self.trace, sigma) / sad,
                            iterations=int(iterations), z=z, dz_df=dz_df, criterion_gradient=grad)
 
+    def criterion_rate_at_zero(self, direction) -> float:
+        """``d criterion / dt`` at ``t = 0+`` along the load ray ``f = t d`` (the linear response).
+
+        The measure of the linear traction ``t sigma_d`` is ``t`` times the measure of ``sigma_d``.
+        """
+        d = np.asarray(direction, dtype=float).reshape(2)
+        rate = self.setup.interface.k_n * (d @ self.zero_state().dz_df)[self._zmap[2 * self.trace.nodes + 1]]
+        sad = self.setup.contact.sigma_ad
+        if self.setup.measure == "averaged":
+            return window_peak(self.trace, rate, self.setup.ell) / sad
+        return peak(self.trace, rate) / sad
+
     def solve(self, f_t: float, f_n: float, steps: int = 1, start: Equilibrium | None = None,
-              min_fraction: float = 1.0 / 256) -> Equilibrium:
+              min_fraction: float = 1.0 / 256, guess: np.ndarray | None = None) -> Equilibrium:
         """Equilibrium under the dimensionless root load ``(f_t, f_n)``.
 
         The load goes linearly from ``start`` (default: zero) to the target in ``steps`` equal
         increments; an increment whose Newton iterations fail is halved, down to
         ``min_fraction`` of the path. Each increment starts from the tangent predictor
         ``z + (dz/df) df`` of the last converged state (the secant through the last two states
-        when it has none).
+        when it has none). ``guess`` (shape (nz,)), if given, replaces the predictor of the first
+        full increment (e.g. a prediction from a neighbouring ray's states).
 
         Raises
         ------
@@ -439,6 +459,10 @@ class ContinuumModel:
         for name, v in (("f_t", f_t), ("f_n", f_n)):
             if not np.isfinite(v):
                 raise ValueError(f"{name} = {v!r}, allowed a finite number")
+        if guess is not None:
+            guess = np.asarray(guess, dtype=float)
+            if guess.shape != (self.nz,) or not np.all(np.isfinite(guess)):
+                raise ValueError(f"guess: expected a finite array of shape ({self.nz},), got shape {guess.shape}")
         if start is not None and np.size(start.z) != self.nz:
             raise ValueError(f"start: an equilibrium with {np.size(start.z)} unknowns, but this model has "
                              f"{self.nz} (a state of another model)")
@@ -449,12 +473,14 @@ class ContinuumModel:
         t, dt, dt_prev, its = 0.0, 1.0 / steps, None, 0
         while t < 1.0 - 1e-12:
             dt = min(dt, 1.0 - t)
-            if dz_df is not None:
-                guess = z + (dt * (target - a)) @ dz_df
+            if guess is not None and t == 0.0 and dt == 1.0 / steps:
+                z0 = guess
+            elif dz_df is not None:
+                z0 = z + (dt * (target - a)) @ dz_df
             else:
-                guess = z if z_prev is None else z + (z - z_prev) * (dt / dt_prev)
+                z0 = z if z_prev is None else z + (z - z_prev) * (dt / dt_prev)
             try:
-                z_new, its, factored = self._newton(guess, a + (t + dt) * (target - a))
+                z_new, its, factored = self._newton(z0, a + (t + dt) * (target - a))
             except ConvergenceError as exc:
                 if dt / 2 < min_fraction:
                     reached = a + t * (target - a)
