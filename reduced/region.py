@@ -36,6 +36,9 @@ from .spring_laws import CubicSpring
 
 _LINEAR_METHOD = ("closed form: m_c = +-(1 - f_n)/(6 lam) gives dtheta explicitly, f_t from the {kind} "
                   "moment balance; every point certified on the branch from zero load")
+_EXTENSIBLE_METHOD = ("candidates in closed form: both roots of the extensible moment balance (Eq. 10) at "
+                      "m_c = +-(1 - f_n)/(6 lam), at the flat and the upright-over seta, and the chord-collapse "
+                      "load; stuck intervals between them evaluated on the branch from zero load")
 _CUBIC_METHOD = ("cubic roots of g(dtheta) = +-(1 - f_n)/(6 lam) and the fold locus, each verified on the "
                  "branch from zero load; stuck intervals between them evaluated on that branch")
 
@@ -117,7 +120,11 @@ class AdhesionRegion:
         if self._unbounded_above_zero:
             return math.nan, (math.nan, math.nan)
         keep = (self.f_n >= 0) & np.isfinite(self.f_t_min) & np.isfinite(self.f_t_max)
-        return largest_inscribed_circle(self.f_n[keep], self.f_t_min[keep], self.f_t_max[keep])
+        gaps = None
+        if self.intervals:  # loads inside the envelope that do not stick: the circle must avoid them
+            gaps = [tuple((a[1], b[0]) for a, b in zip(iv[:-1], iv[1:]) if b[0] > a[1])
+                    for iv, k in zip(self.intervals, keep) if k]
+        return largest_inscribed_circle(self.f_n[keep], self.f_t_min[keep], self.f_t_max[keep], gaps=gaps)
 
     @property
     def robustness(self) -> float:
@@ -196,6 +203,8 @@ def boundary_load(f_n, dtheta, moment, theta0, k_t):
 
 
 def _linear_region(model, f_n) -> AdhesionRegion:
+    if math.isfinite(model._k_t) and math.isfinite(model.stiffness):
+        return _extensible_region(model, f_n)
     m_star = moment_limit(f_n, model.lam)
     k_t = model.tensile_stiffness
     sides = []
@@ -221,6 +230,168 @@ def _linear_region(model, f_n) -> AdhesionRegion:
     if math.isinf(model.stiffness):
         kind = "linear rigid-wedge"
     return AdhesionRegion(f_n, lo, hi, dlo, dhi, _LINEAR_METHOD.format(kind=kind), model,
+                          open_min=open_lo, open_max=open_hi)
+
+
+def boundary_loads(f_n, dtheta, moment, theta0, k_t):
+    """Both roots ``(2, ...)`` of the quadratic of :func:`boundary_load` in ``f_t`` (finite ``k_t``): every
+    tangential load at which rotation ``dtheta`` balances ``moment``; NaN where a root is not real."""
+    theta = theta0 + dtheta
+    c, s = np.cos(theta), np.sin(theta)
+    qa = -c * s / k_t
+    qb = -s * (1.0 + f_n * s / k_t) + f_n * c * c / k_t
+    qc = f_n * c * (1.0 + f_n * s / k_t) - moment
+    disc = qb * qb - 4.0 * qa * qc
+    with np.errstate(invalid="ignore", divide="ignore"):
+        q = -0.5 * (qb + np.copysign(np.sqrt(np.maximum(disc, 0)), qb))
+        r1 = np.where(qa != 0, q / qa, np.nan)
+        r2 = qc / q
+    real = disc >= 0
+    return np.where(real, r1, np.nan), np.where(real, r2, np.nan)
+
+
+def _extensible_region(model, f_n) -> AdhesionRegion:
+    """Linear spring with finite ``k_t``: the stuck set at each ``f_n`` can end where the chord collapses
+    (``1 + eps -> 0``, where ``dtheta -> 0`` and ``m_c -> 0``: a load component ``-k_t`` along the unloaded
+    chord) and can have several intervals, so the boundary is found as the cubic one is: every load where the
+    state can change its stuck status is a candidate (both roots of the moment balance at ``m_c = +-m*``, at
+    the flat and the upright-over seta, and the collapse load), and the stuck state between consecutive
+    candidates is evaluated on the branch from zero load."""
+    k, share, theta0, k_t = model.stiffness, model._share, model.theta0, model._k_t
+    m_star = moment_limit(f_n, model.lam)
+    cand, cand_dth = [], []
+    for dth in ([m_star / (share * k), -m_star / (share * k)]
+                + [np.full(f_n.shape, -theta0), np.full(f_n.shape, math.pi - theta0)]):
+        for ft in boundary_loads(f_n, dth, k * dth, theta0, k_t):
+            cand.append(ft)
+            cand_dth.append(dth)
+    if math.cos(theta0) > 1e-12:  # the chord collapses at f_t cos(theta0) + f_n sin(theta0) = -k_t
+        cand.append(-(k_t + f_n * math.sin(theta0)) / math.cos(theta0))
+        cand_dth.append(np.zeros(f_n.shape))
+    folds, fold_dth = _extensible_fold_locus(model, f_n)
+    cand = np.column_stack(cand + folds)
+    cand_dth = np.column_stack(cand_dth + fold_dth)
+    return _intervals_region(model, f_n, cand, cand_dth, _EXTENSIBLE_METHOD)
+
+
+def _extensible_fold_locus(model, f_n, n_grid=4000, n_bisect=45):
+    """Loads at which the state at ``s = 1`` is a double root of ``R`` (``R = 0``, ``dR/dx = 0``): there the
+    first root in the direction of motion jumps, and with it the stuck state. With ``u = p``, ``v = h`` the
+    load components along and across the chord and ``w = 1 + u / k_t``, ``R = 0`` is ``v = g / w`` and
+    ``dR/dx = 0`` becomes the quartic ``w^4 - w^3 + (g' / k_t) w^2 - g^2 / k_t^2 = 0``; each real root
+    ``w > 0`` at rotation ``x`` is a point ``f_t = u cos theta - v sin theta``, ``f_n = u sin theta +
+    v cos theta`` of the locus. Its branches (roots ranked by ``w``) are bracketed against each ``f_n`` on
+    ``n_grid`` rotations and bisected. Returns lists of ``(n,)`` arrays (NaN = none): loads, rotations."""
+    spring, theta0, k_t = model._spring, model.theta0, model._k_t
+
+    def locus(x):
+        g, dg = spring.moment(x), spring.tangent(x)
+        comp = np.zeros(x.shape + (4, 4))
+        comp[..., 0, :] = np.stack([np.ones_like(x), -dg / k_t, np.zeros_like(x), g * g / k_t**2], axis=-1)
+        comp[..., 1, 0] = comp[..., 2, 1] = comp[..., 3, 2] = 1.0
+        w = np.linalg.eigvals(comp)
+        real = (np.abs(w.imag) <= 1e-9 * np.maximum(1.0, np.abs(w.real))) & (w.real > 0)
+        w = np.sort(np.where(real, w.real, np.inf), axis=-1)
+        w = np.where(np.isinf(w), np.nan, w)
+        u, v = k_t * (w - 1.0), g[..., None] / w
+        th = (theta0 + x)[..., None]
+        return u * np.cos(th) - v * np.sin(th), u * np.sin(th) + v * np.cos(th)
+
+    x = np.linspace(-theta0, math.pi - theta0, n_grid)[1:-1]
+    ft_x, fn_x = locus(x)
+    loads, rotations = [], []
+    order = np.argsort(f_n, kind="stable")
+    f_sorted = f_n[order]
+    for j in range(4):
+        # the levels each grid segment of this branch crosses (f_n between its ends), without a rows x grid array
+        a, b = fn_x[:-1, j], fn_x[1:, j]
+        seg = np.flatnonzero(np.isfinite(a) & np.isfinite(b))
+        i0 = np.searchsorted(f_sorted, np.minimum(a[seg], b[seg]), side="left")
+        i1 = np.searchsorted(f_sorted, np.maximum(a[seg], b[seg]), side="right")
+        counts = i1 - i0
+        if counts.sum() == 0:
+            continue
+        k = np.repeat(seg, counts)
+        level = order[np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts) + np.repeat(i0, counts)]
+        srt = np.argsort(level, kind="stable")
+        level, k = level[srt], k[srt]
+        lo, hi = x[k], x[k + 1]
+        target = f_n[level]
+        s_lo = np.sign(fn_x[k, j] - target)
+        for _ in range(n_bisect):
+            mid = 0.5 * (lo + hi)
+            fm = locus(mid)[1][:, j] - target
+            below = (np.sign(fm) == s_lo) | ~np.isfinite(fm)
+            lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
+        xm = 0.5 * (lo + hi)
+        ftm = locus(xm)[0][:, j]
+        rank = np.arange(level.size) - np.searchsorted(level, level)
+        for q in range(int(rank.max()) + 1):
+            sel = rank == q
+            col_ft, col_x = np.full(f_n.shape, np.nan), np.full(f_n.shape, np.nan)
+            col_ft[level[sel]], col_x[level[sel]] = ftm[sel], xm[sel]
+            loads.append(col_ft)
+            rotations.append(col_x)
+    return loads, rotations
+
+
+def _intervals_region(model, f_n, cand, cand_dth, method) -> AdhesionRegion:
+    """The region from candidate boundary loads ``cand`` ``(n, m)`` (NaN = none) with the chord rotation at
+    each ``cand_dth``: the stuck state between consecutive candidates (and beyond the outermost: stuck there
+    is an open side) on the branch from zero load, adjacent stuck intervals merged. Candidates beyond
+    ``1e3 (1 + |f_n|)`` are dropped (the loads the open-side test of the other regions probes)."""
+    n = f_n.size
+    lo, hi = np.full(n, np.nan), np.full(n, np.nan)
+    dlo, dhi = np.full(n, np.nan), np.full(n, np.nan)
+    open_lo, open_hi = np.zeros(n, bool), np.zeros(n, bool)
+    far = 1e3 * (1.0 + np.abs(f_n))
+    rows, mids, levels = [], [], []
+    for i in range(n):
+        ok = np.isfinite(cand[i]) & (np.abs(cand[i]) < far[i])
+        order = np.argsort(cand[i][ok])
+        c, d = cand[i][ok][order], cand_dth[i][ok][order]
+        c, first = np.unique(c, return_index=True)
+        d = d[first]
+        if f_n[i] >= 1 or c.size == 0:  # nothing sticks at f_n >= 1
+            rows.append((c[:0], d[:0]))
+            mids.append(np.empty(0))
+            continue
+        rows.append((c, d))
+        # beyond the outermost candidates the state does not change: a probe one unit (or half the load) out
+        out = np.maximum(1.0, 0.5 * np.abs(c[[0, -1]]))
+        mids.append(np.concatenate([[c[0] - out[0]], 0.5 * (c[1:] + c[:-1]), [c[-1] + out[1]]]))
+    level = np.concatenate([np.full(m.size, fn) for m, fn in zip(mids, f_n)])
+    stuck_all = model.equilibrium(np.concatenate(mids), level).stuck if level.size else np.empty(0, bool)
+    splits = np.cumsum([m.size for m in mids])[:-1]
+    intervals = []
+    for i, ((c, d), stuck) in enumerate(zip(rows, np.split(stuck_all, splits))):
+        iv, ends = [], []
+        for j in range(1, c.size):
+            if stuck[j]:
+                if iv and iv[-1][1] == c[j - 1]:
+                    iv[-1] = (iv[-1][0], float(c[j]))
+                    ends[-1] = (ends[-1][0], d[j])
+                else:
+                    iv.append((float(c[j - 1]), float(c[j])))
+                    ends.append((d[j - 1], d[j]))
+        intervals.append(tuple(iv))
+        if iv:
+            lo[i], hi[i] = iv[0][0], iv[-1][1]
+            dlo[i], dhi[i] = ends[0][0], ends[-1][1]
+        if stuck.size:
+            open_lo[i], open_hi[i] = bool(stuck[0]), bool(stuck[-1])
+    # f_n = 1 (m* = 0): the apex, where the region closes to the point of the m_c = 0 candidate that the
+    # last stuck interval below it approaches (the convention of the closed-form regions)
+    for i in np.flatnonzero((f_n >= 1) & (np.arange(n) > 0)):
+        below = intervals[i - 1]
+        zero = np.isfinite(cand[i]) & (cand_dth[i] == 0)
+        c, d = cand[i][zero], cand_dth[i][zero]
+        if below and c.size:
+            mid = 0.5 * (below[0][0] + below[-1][1])
+            j = int(np.argmin(np.abs(c - mid)))
+            lo[i] = hi[i] = c[j]
+            dlo[i] = dhi[i] = d[j]
+    return AdhesionRegion(f_n, lo, hi, dlo, dhi, method, model, tuple(intervals),
                           open_min=open_lo, open_max=open_hi)
 
 

@@ -25,8 +25,43 @@ def _segments(f_n, lo, hi):
     return np.stack([ring[:-1], ring[1:]], axis=1)
 
 
-def _signed_distance(pts, seg, f_n, lo, hi):
-    """Distance from each point ``(k, 2)`` (as ``(f_t, f_n)``) to the polygon, negative outside."""
+def _hole_trapezoids(f_n, gaps):
+    """Trapezoids ``(m, 4, 2)`` (corners ``(f_t, f_n)``: bottom-left, bottom-right, top-right, top-left) that
+    join each gap ``(a, b)`` between stuck intervals at one ``f_n`` to each overlapping gap at the next; a
+    gap with no partner above or below is a flat trapezoid (a segment)."""
+    traps = []
+    for i, (g0, g1) in enumerate(zip(gaps[:-1], gaps[1:])):
+        for a0, b0 in g0:
+            for a1, b1 in g1:
+                if a1 < b0 and a0 < b1:
+                    traps.append([[a0, f_n[i]], [b0, f_n[i]], [b1, f_n[i + 1]], [a1, f_n[i + 1]]])
+    for i, g in enumerate(gaps):
+        for a, b in g:
+            traps.append([[a, f_n[i]], [b, f_n[i]], [b, f_n[i]], [a, f_n[i]]])
+    return np.array(traps, dtype=float).reshape(-1, 4, 2)
+
+
+def _in_trapezoids(pts, traps):
+    """True for each point ``(k, 2)`` inside some trapezoid of :func:`_hole_trapezoids`."""
+    if traps.size == 0:
+        return np.zeros(len(pts), dtype=bool)
+    x, y = pts[:, 0, None], pts[:, 1, None]
+    y0, y1 = traps[None, :, 0, 1], traps[None, :, 2, 1]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t = np.where(y1 > y0, (y - y0) / (y1 - y0), 0.0)
+    left = traps[None, :, 0, 0] + t * (traps[None, :, 3, 0] - traps[None, :, 0, 0])
+    right = traps[None, :, 1, 0] + t * (traps[None, :, 2, 0] - traps[None, :, 1, 0])
+    return np.any((y >= y0) & (y <= y1) & (x > left) & (x < right), axis=1)
+
+
+def _trapezoid_segments(traps):
+    """The edges ``(4 m, 2, 2)`` of the trapezoids."""
+    return np.stack([traps, np.roll(traps, -1, axis=1)], axis=2).reshape(-1, 2, 2)
+
+
+def _signed_distance(pts, seg, f_n, lo, hi, holes=None):
+    """Distance from each point ``(k, 2)`` (as ``(f_t, f_n)``) to the polygon (minus the ``holes``
+    trapezoids, whose edges ``seg`` must include), negative outside."""
     a = seg[None, :, 0, :]
     ab = seg[None, :, 1, :] - a
     ap = pts[:, None, :] - a
@@ -35,6 +70,8 @@ def _signed_distance(pts, seg, f_n, lo, hi):
     y = pts[:, 1]
     inside = (y >= f_n[0]) & (y <= f_n[-1])
     inside &= (pts[:, 0] >= np.interp(y, f_n, lo)) & (pts[:, 0] <= np.interp(y, f_n, hi))
+    if holes is not None:
+        inside &= ~_in_trapezoids(pts, holes)
     return np.where(inside, d, -d)
 
 
@@ -78,14 +115,17 @@ def _within(seg, pts, reach):
     return seg[d_end - length <= reach + half]
 
 
-def largest_inscribed_circle(f_n, f_t_min, f_t_max, tol: float = 1e-7):
+def largest_inscribed_circle(f_n, f_t_min, f_t_max, tol: float = 1e-7, gaps=None):
     """Radius and centre ``(f_t, f_n)`` of the largest circle inside the sampled region.
 
     Parameters
     ----------
     f_n : (n,) ascending normal loads (the ``f_n >= 0`` samples)
-    f_t_min, f_t_max : (n,) the stuck interval at each ``f_n``
+    f_t_min, f_t_max : (n,) the envelope of the stuck loads at each ``f_n``
     tol : absolute tolerance on the radius
+    gaps : optional, per ``f_n`` a sequence of ``(a, b)``: loads inside the envelope that do not stick (the
+        gaps between several stuck intervals); the circle avoids them (the trapezoids of
+        :func:`_hole_trapezoids` joining gaps at consecutive ``f_n``)
 
     Returns
     -------
@@ -97,7 +137,11 @@ def largest_inscribed_circle(f_n, f_t_min, f_t_max, tol: float = 1e-7):
     if f_n.size < 2 or not np.any(hi > lo):
         return 0.0, (float("nan"), float("nan"))
     seg = _segments(f_n, lo, hi)
-    if _convex(seg):
+    holes = None
+    if gaps is not None and any(len(g) for g in gaps):
+        holes = _hole_trapezoids(f_n, gaps)
+        seg = np.concatenate([seg, _trapezoid_segments(holes)])
+    elif _convex(seg):
         return _chebyshev_centre(seg)
     x0, x1 = float(np.min(lo)), float(np.max(hi))
     y0, y1 = float(f_n[0]), float(f_n[-1])
@@ -109,10 +153,10 @@ def largest_inscribed_circle(f_n, f_t_min, f_t_max, tol: float = 1e-7):
     # start from the middle of the widest interval
     k = int(np.argmax(hi - lo))
     best_pt = np.array([0.5 * (lo[k] + hi[k]), f_n[k]])
-    best = float(_signed_distance(best_pt[None], seg, f_n, lo, hi)[0])
+    best = float(_signed_distance(best_pt[None], seg, f_n, lo, hi, holes)[0])
     near = seg
     while cells.size and h > 0.25e-2 * max(best, 1e-12 * size):
-        d = _signed_distance(cells, near, f_n, lo, hi)
+        d = _signed_distance(cells, near, f_n, lo, hi, holes)
         j = int(np.argmax(d))
         if d[j] > best:
             best, best_pt = float(d[j]), cells[j].copy()
@@ -125,10 +169,10 @@ def largest_inscribed_circle(f_n, f_t_min, f_t_max, tol: float = 1e-7):
         cells = (c[:, None, :] + offs[None, :, :]).reshape(-1, 2)
     if best <= 0:
         return 0.0, (float("nan"), float("nan"))
-    return _polish(best_pt, best, seg, f_n, lo, hi, tol)
+    return _polish(best_pt, best, seg, f_n, lo, hi, tol, holes)
 
 
-def _polish(pt, r, seg, f_n, lo, hi, tol):
+def _polish(pt, r, seg, f_n, lo, hi, tol, holes=None):
     """Nelder–Mead on the distance to the boundary, restarted (with a fresh simplex, re-centred, on the
     segments within reach) until a restart gains less than ``tol``: NM alone stalls on the kinks of a
     max-min function."""
@@ -143,7 +187,7 @@ def _polish(pt, r, seg, f_n, lo, hi, tol):
         def neg(q):
             if np.hypot(*(q - centre)) > best:  # outside the ball where ``near`` is complete
                 return 0.0
-            return -float(_signed_distance(q[None], near, f_n, lo, hi)[0])
+            return -float(_signed_distance(q[None], near, f_n, lo, hi, holes)[0])
 
         res = minimize(neg, p, method="Nelder-Mead",
                        options={"xatol": tol, "fatol": 0.1 * tol,
@@ -155,5 +199,5 @@ def _polish(pt, r, seg, f_n, lo, hi, tol):
             break
         scale = max(0.3 * scale, 10 * tol)
     # the distance to *all* segments at the polished centre is the answer
-    d = float(_signed_distance(p[None], seg, f_n, lo, hi)[0])
+    d = float(_signed_distance(p[None], seg, f_n, lo, hi, holes)[0])
     return max(d, 0.0), (float(p[0]), float(p[1]))
