@@ -203,7 +203,7 @@ def boundary_load(f_n, dtheta, moment, theta0, k_t):
 
 
 def _linear_region(model, f_n) -> AdhesionRegion:
-    if math.isfinite(model._k_t) and math.isfinite(model.stiffness):
+    if math.isfinite(model.tensile_stiffness) and math.isfinite(model.stiffness):
         return _extensible_region(model, f_n)
     m_star = moment_limit(f_n, model.lam)
     k_t = model.tensile_stiffness
@@ -257,7 +257,7 @@ def _extensible_region(model, f_n) -> AdhesionRegion:
     state can change its stuck status is a candidate (both roots of the moment balance at ``m_c = +-m*``, at
     the flat and the upright-over seta, and the collapse load), and the stuck state between consecutive
     candidates is evaluated on the branch from zero load."""
-    k, share, theta0, k_t = model.stiffness, model._share, model.theta0, model._k_t
+    k, share, theta0, k_t = model.stiffness, model.pad_share, model.theta0, model.tensile_stiffness
     m_star = moment_limit(f_n, model.lam)
     cand, cand_dth = [], []
     for dth in ([m_star / (share * k), -m_star / (share * k)]
@@ -282,7 +282,7 @@ def _extensible_fold_locus(model, f_n, n_grid=4000, n_bisect=45):
     ``w > 0`` at rotation ``x`` is a point ``f_t = u cos theta - v sin theta``, ``f_n = u sin theta +
     v cos theta`` of the locus. Its branches (roots ranked by ``w``) are bracketed against each ``f_n`` on
     ``n_grid`` rotations and bisected. Returns lists of ``(n,)`` arrays (NaN = none): loads, rotations."""
-    spring, theta0, k_t = model._spring, model.theta0, model._k_t
+    spring, theta0, k_t = model.spring_law, model.theta0, model.tensile_stiffness
 
     def locus(x):
         g, dg = spring.moment(x), spring.tangent(x)

@@ -284,16 +284,15 @@ def test_boundary_against_an_independent_scalar_solver(model):
         assert not state(lo - h, fn) and not state(hi + h, fn)
 
 
-def test_a_side_without_boundary_point_is_not_closed_even_unflagged():
-    """theta0 = 0.3, stiff springs, k_t = 5: at f_n = 0 the pushed seta (f_t < 0) stays stuck until its chord would
-    collapse (1 + eps -> 0 near f_t = -k_t / cos theta0 = -5.2), so that side has no boundary point although it is not
-    flagged open. Such a region is not closed and has no finite area or robustness (the row would count as width 0, a lower bound
-    presented as the area: the earlier rule, which read the open flags only, called it closed)."""
+def test_a_side_that_ends_where_the_chord_collapses_has_that_boundary():
+    """theta0 = 0.3, stiff springs, k_t = 5: at f_n = 0 the pushed seta (f_t < 0) stays stuck until its chord
+    collapses (1 + eps -> 0, where dtheta -> 0: f_t cos theta0 + f_n sin theta0 = -k_t, f_t = -5.234 at f_n = 0).
+    That load is the boundary of the side (it had been NaN, counted as width 0 or, later, called unbounded)."""
     model = GeckoSeta(0.3, 3.0, 0.5, eta=0.05, k_t=5.0)
     r = model.adhesion_region(n=60)
     at0 = r.f_n == 0
-    assert np.isnan(r.f_t_min[at0][0]) and np.isfinite(r.f_t_max[at0][0])
-    assert not (r.open_min | r.open_max)[r.f_n < 1].any()  # unflagged: the flags alone would call it closed
-    e = model.equilibrium(np.array([-3.0, -10.0]), 0.0)
-    assert e.stuck[0] and 1 + e.eps[0] < 0.5 and not e.admissible[1]  # stuck, then the chord collapses
-    assert not r.closed and math.isinf(r.area) and math.isnan(r.robustness)
+    assert r.f_t_min[at0][0] == pytest.approx(-5.0 / math.cos(0.3), rel=1e-12)
+    assert r.dtheta_min[at0][0] == 0.0
+    e = model.equilibrium(np.array([-5.0 / math.cos(0.3) + 1e-6, -5.0 / math.cos(0.3) - 1e-6]), 0.0)
+    assert e.stuck[0] and 1 + e.eps[0] < 1e-3 and not e.admissible[1]  # stuck, then the chord collapses
+    assert r.closed and math.isfinite(r.area) and r.robustness > 0
