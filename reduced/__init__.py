@@ -15,6 +15,7 @@ off the surface, ``dtheta > 0`` raises the seta, the pad stays stuck iff ``f_n +
 """
 from .coupled import CoupledSeta
 from .energy import EnergyMap
+from common.version import __version__  # noqa: F401 - the package version
 from .equilibrium import Equilibrium
 from .gecko import GeckoSeta
 from .path import LoadPath
