@@ -22,6 +22,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 
+#: fraction of each ray followed first on its own, so that the states near zero load are dense
+_NEAR_ZERO = 0.04
+
+
 @dataclass(frozen=True)
 class RayStates:
     """Converged guided-beam states along one load ray (dimensionless, docs/model.md units).
@@ -86,6 +90,8 @@ def guided_ray(seta, contact, phi: float, r_max: float, *, steps: int, order: in
     end = "window"
     try:
         path = guided_path(seta, T, P, steps=steps, order=order, n_elements=n_elements)
+        # the first 4 % of the ray in 4 steps of its own: the table's O(r^2) remainders need states near zero load
+        start = guided_path(seta, _NEAR_ZERO * T, _NEAR_ZERO * P, steps=4, order=order, n_elements=n_elements)
     except ConvergenceError as exc:
         reached = max(float(exc.load_factor), 0.0)
         if reached <= 0.05:
@@ -93,14 +99,17 @@ def guided_ray(seta, contact, phi: float, r_max: float, *, steps: int, order: in
         ray = guided_ray(seta, contact, phi, 0.98 * reached * r_max, steps=steps, order=order,
                          n_elements=n_elements, margin=margin, keep_to=keep_to)
         return ray if ray.end == "detached" else replace(ray, end="failed")
-    lf = path.load_factor
+    early = path.load_factor > _NEAR_ZERO * (1 + 1e-9)
+    lf = np.concatenate([_NEAR_ZERO * start.load_factor, path.load_factor[early]])
     keep = np.ones(lf.size, bool)
-    if path.events:
-        keep = lf < path.events[0].between[1]
+    events = start.events or path.events
+    if events:
+        keep = lf < (_NEAR_ZERO if start.events else 1.0) * events[0].between[1]
         end = "fold"
-    m_c = path.pad_moment / (L0 * Fu)
+    m_c = np.concatenate([start.pad_moment, path.pad_moment[early]]) / (L0 * Fu)
     r = lf * r_max
-    u_t, u_n = path.tip_displacement[:, 0] / L0, -path.tip_displacement[:, 1] / L0
+    disp = np.vstack([start.tip_displacement, path.tip_displacement[early]])
+    u_t, u_n = disp[:, 0] / L0, -disp[:, 1] / L0
     theta = np.arctan2(math.sin(seta.theta0) + u_n, math.cos(seta.theta0) + u_t)
     bad = (theta <= 0) | (theta >= math.pi)
     if bad.any():
@@ -144,13 +153,15 @@ class RayFit:
         u_p = ray.u_t * p[0] + ray.u_n * p[1]
         w = complementary_energy(r, u_r)
         ece, ecp = float(e @ C @ e), float(e @ C @ p)
-        self.dm = CubicSpline(r, ray.m_c - r * float(a @ e))
-        # g = dW / r with dW = W* - r^2 e.Ce/2; g_r = (dW_r - g) / r; g_phi = u . e_phi - r e.C e_phi
+        # dm, g = dW / r (dW = W* - r^2 e.Ce/2) and g_phi = u . e_phi - r e.C e_phi are O(r^2): their splines start
+        # with zero slope, so that no spurious linear term spoils the linear limit; g_r = (dW_r - g) / r is O(r)
+        flat = ((1, 0.0), "not-a-knot")
+        self.dm = CubicSpline(r, ray.m_c - r * float(a @ e), bc_type=flat)
         rr = np.where(r > 0, r, 1.0)
         g = np.where(r > 0, (w - 0.5 * r * r * ece) / rr, 0.0)
-        self.gw = CubicSpline(r, g)
+        self.gw = CubicSpline(r, g, bc_type=flat)
         self.gw_r = CubicSpline(r, np.where(r > 0, (u_r - r * ece - g) / rr, 0.0))
-        self.gw_p = CubicSpline(r, u_p - r * ecp)
+        self.gw_p = CubicSpline(r, u_p - r * ecp, bc_type=flat)
 
     def covers(self, r) -> np.ndarray:
         return np.asarray(r) <= self.r_end * (1 + 1e-12)
