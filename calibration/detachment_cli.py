@@ -1,10 +1,11 @@
-"""``seta detachment``: the 2-D continuum adhesion region of a scene's seta (issue 5).
+"""``seta detachment``: the FE adhesion region of a scene's seta, 2-D continuum or 1-D beam + rigid pad (issue 5).
 
 Registered through :func:`add_parsers` (listed in ``calibration/cli.py``'s ``_COMMAND_MODULES``). The scene
 needs ``[seta]`` (``section = "rectangle"``) and ``[contact]``; an optional ``[continuum]`` table sets the
-interface, pad, root and mesh (:mod:`fem.continuum.tables`). It lives in calibration/ because it joins both
-ends of the pipeline: the rays pass through points of the calibrated two-spring region (:mod:`reduced`), the
-boundary points come from the 2-D model (:mod:`fem.continuum`).
+interface, pad, root and mesh (:mod:`fem.continuum.tables`). ``--model beam`` uses the 1-D beam + rigid pad
+(:class:`fem.beampad.BeamPad`, any section; ``[continuum]`` is not read). It lives in calibration/ because it joins
+both ends of the pipeline: the rays pass through points of the calibrated two-spring region (:mod:`reduced`), the
+boundary points come from an FE level (:mod:`fem.continuum`, :mod:`fem.beampad`).
 """
 from __future__ import annotations
 
@@ -27,6 +28,8 @@ def add_parsers(sub) -> None:
                                    "[contact] (`seta scene` writes the default to edit) and may have a "
                                    "[continuum] table (docs/detachment.md).")
     p.add_argument("scene", nargs="?", default=None, metavar="SCENE.toml", help="scene file (default: embedded)")
+    p.add_argument("--model", choices=("continuum", "beam"), default="continuum",
+                   help="2-D continuum (default) or 1-D beam + rigid pad (a fraction of a second for 48 rays)")
     p.add_argument("--rays", type=int, default=48, help=f"boundary points, in [3, {MAX_RAYS}]")
     p.add_argument("--workers", type=int, default=2, help="processes")
     p.add_argument("--rtol", type=float, default=1e-4, help="relative bracket width per point")
@@ -72,7 +75,7 @@ def run_detachment(args) -> int:
     from common.paths import writable_file, writable_folder
     from common.progress import Progress
     from fem.continuum.detachment import adhesion_region
-    from fem.rays import FERegion
+    from fem.rays import FERegion, star_metrics
     from fem.continuum.tables import continuum_from_table
     from reduced.metrics import ray_targets, reduced_polygon
 
@@ -83,7 +86,16 @@ def run_detachment(args) -> int:
     if args.workers < 1:
         raise ValueError(f"--workers = {args.workers}: expected an integer >= 1")
     seta, contact, table, source = _scene_tables(args.scene)
-    setup = continuum_from_table(table, seta, contact, source)
+    if args.model == "beam":
+        if args.vtk:
+            raise ValueError("--vtk: the ray's ParaView series is written for --model continuum only")
+        from fem.beampad import BeamPad
+
+        pad = BeamPad(seta, contact)
+        level = lambda batch: pad.adhesion_region(batch, rtol=args.rtol)  # noqa: E731 - warm starts stay in pad
+    else:
+        setup = continuum_from_table(table, seta, contact, source)
+        level = lambda batch: adhesion_region(setup, batch, rtol=args.rtol, workers=args.workers)  # noqa: E731
     if args.csv:
         writable_file(args.csv)
     if args.vtk:
@@ -92,19 +104,23 @@ def run_detachment(args) -> int:
     poly = reduced_polygon(models["two-spring + extension"].adhesion_region(n=200, f_n_min=-0.5))
     targets = ray_targets(poly, args.rays)
     progress = Progress(args.quiet, after=0.0, every=0.0)
-    progress.note(f"seta detachment: {source}, {args.rays} rays on {args.workers} worker(s)")
+    progress.note(f"seta detachment: {source}, {args.model} model, {args.rays} rays"
+                  + (f" on {args.workers} worker(s)" if args.model == "continuum" else ""))
     t0 = time.perf_counter()
     parts, done = [], 0
     progress("rays", 0, args.rays)
     for batch in _batches(targets, args.workers):
-        parts.append(adhesion_region(setup, batch, rtol=args.rtol, workers=args.workers))
+        parts.append(level(batch))
         done += len(batch)
         progress("rays", done, args.rays)
     region = FERegion.from_rays(r for part in parts for r in part.rays)
-    progress.note(f"seta detachment: done in {time.perf_counter() - t0:.1f} s; {region.statuses.count('detached')} "
+    seconds = time.perf_counter() - t0
+    progress.note(f"seta detachment: done in {seconds:.1f} s; {region.statuses.count('detached')} "
                   f"of {args.rays} rays detached")
-    out = {"scene": source, "f_t": region.f_t.tolist(), "f_n": region.f_n.tolist(), "status": list(region.statuses),
-           "failed": [r.message for r in region.rays if r.status == "failed"]}
+    poly = region.polygon()
+    out = {"scene": source, "model": args.model, "rays": args.rays, "area": star_metrics(poly, poly[:0])[0],
+           "seconds": seconds, "f_t": region.f_t.tolist(), "f_n": region.f_n.tolist(),
+           "status": list(region.statuses), "failed": [r.message for r in region.rays if r.status == "failed"]}
     # the computed rays go to stdout first: a file that fails to write below cannot lose them
     if args.json:
         print(json_text(out, indent=None))
