@@ -55,6 +55,8 @@ def summary(res) -> dict:
                 d["robustness"] = float(r.robustness)
                 d["robustness_center"] = [float(x) for x in r.robustness_center]
             doc["regions"][name] = d
+    if "coupled" in res.models:
+        doc["trusted_model"] = _trusted(res)
     if res.regions and sc.seta is not None and res.stiffness is not None:
         # the chord of a curved seta can lengthen by straightening only up to its arc length (then it stretches
         # axially, ~1e-3): the linear k_t of Eq. 10 is a small-strain stand-in for that
@@ -197,6 +199,8 @@ def write_outputs(res, out_dir) -> dict:
         files[f"region_{name}_csv"] = write_text(p(f"region_{name}.csv"), region_csv(r))
         files[f"region_{name}_json"] = write_text(p(f"region_{name}.json"),
                                                   region_json(r, with_robustness=sc.wants("robustness")))
+    if "coupled" in res.models:  # the calibrated coupled seta itself: reduced.CoupledSeta.from_dict(json.load(f))
+        files["coupled_seta"] = write_text(p("coupled_seta.json"), json_text(res.models["coupled"].as_dict()))
     if show:
         files["regions_figure"] = regions_figure(dataclasses.replace(res, regions=show), p("regions.png"))
     if sc.wants("robustness") and res.regions:
@@ -243,6 +247,43 @@ def _par(v) -> str:
     return "inf" if v is None else str(v)
 
 
+def _trusted(res) -> dict:
+    """Which calibrated model to trust and how far it is from the 1-D beam + pad it reduces, from its held-out
+    rays (every coupled calibration measures this; the two springs are set beside it where the main job has them)."""
+    m = res.models["coupled"]
+    err = m.table.error
+    out = {"model": "coupled", "held_out_rays": err["held_out_rays"], "tabulated_rays": int(m.table.phi.size),
+           "criterion_error": err["criterion"], "boundary_error": err["boundary"],
+           "displacement_error_L0": err["u_where_released"], "unresolved_deg": list(err["unresolved_deg"]),
+           "unresolved_boundary_error": err.get("unresolved_boundary", 0.0), "calibration_s": m.source["seconds"]}
+    if "gecko" in res.regions and "coupled" in res.regions:
+        from reduced.metrics import compare_regions, reduced_polygon
+
+        c = compare_regions(reduced_polygon(res.regions["gecko"]), reduced_polygon(res.regions["coupled"]),
+                            f_n_min=max(res.scene.f_n_min, -0.5))
+        out["two_springs_against_coupled"] = {"iou": c["iou"], "area_ratio": c["area_ratio"],
+                                              "max_distance": c["max_distance"]}
+    return out
+
+
+def _trusted_lines(t: dict) -> list:
+    lines = ["## Which model to trust", "",
+             f"**The coupled seta** (the guided beam's own response, tabulated on {t['tabulated_rays']} load rays of "
+             f"the FE beam, {t['calibration_s']:.1f} s, cached): "
+             f"on {t['held_out_rays']} held-out beam rays its pad criterion is within {t['criterion_error']:.2g} and "
+             f"its boundary within {t['boundary_error']:.1%} of the 1-D beam + rigid pad"
+             f" (root displacement within {t['displacement_error_L0']:.2g} L0 where the pad lets go)."]
+    if t["unresolved_deg"]:
+        lines[-1] += (f" {len(t['unresolved_deg'])} held-out rays between {min(t['unresolved_deg']):.0f} and "
+                      f"{max(t['unresolved_deg']):.0f} deg are not resolved at 1 deg spacing (boundary within "
+                      f"{t['unresolved_boundary_error']:.1%}).")
+    if "two_springs_against_coupled" in t:
+        g = t["two_springs_against_coupled"]
+        lines += ["", f"The thesis's two-spring model calibrated from the same beam: IoU {g['iou']:.2f} against it "
+                  f"(area ratio {g['area_ratio']:.2f}, largest boundary distance {g['max_distance']:.2f})."]
+    return lines + [""]
+
+
 def report_markdown(doc: dict, *, embed: bool = False, out_dir: str = ".") -> str:
     """One-page Markdown report from :func:`summary` (figures linked, or embedded as data URIs)."""
     def img(key, alt):
@@ -257,6 +298,8 @@ def report_markdown(doc: dict, *, embed: bool = False, out_dir: str = ".") -> st
         return f"![{alt}]({src})\n"
 
     L = [f"# Seta calibration report: {doc['scene']}", ""]
+    if "trusted_model" in doc:
+        L += _trusted_lines(doc["trusted_model"])
     if "stiffness" in doc:
         s, d = doc["stiffness"], doc["stiffness"]["dimensionless"]
         L += ["## FE stiffnesses (root clamped, chord frame; curved Reissner beam, "

@@ -46,7 +46,7 @@ def test_linear_part_against_an_independent_quadrature():
     np.testing.assert_allclose(a, a_q, rtol=1e-6)
 
 
-def test_coupled_seta_equals_the_linear_guided_beam_at_small_loads():
+def test_coupled_seta_equals_the_linear_guided_beam_at_small_loads(job):
     # the issue's 1e-10: the table adds only O(|f|^2) to (C f, a . f), so the relative departure falls like |f|
     # (a rate, checked) and is below 1e-10 from |f| = 1e-12
     model = _model()
@@ -81,14 +81,52 @@ def test_straight_uniform_seta_reduces_to_the_two_springs():
 _CACHE = {}
 
 
+def _job(tmp_dir):
+    """The main job on the default seta asking for the coupled and the two-spring regions (cache in tmp_dir)."""
+    from calibration.pipeline import run
+    from calibration.scene import load_scene
+    from scenes import CONTACT_TOML, SETA_TOML, write
+
+    text = SETA_TOML + CONTACT_TOML + '[models]\ncalibrated = ["coupled", "gecko"]\nthesis = false\n' \
+        '[outputs]\nwanted = ["region", "report"]\n'
+    scene = load_scene(write(tmp_dir, text))
+    return run(scene, tmp_dir / "out", cache_dir=tmp_dir / "cache")
+
+
+@pytest.fixture(scope="module")
+def job(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("coupled_job")
+    res, files = _job(tmp)
+    _CACHE["model"] = res.models["coupled"]
+    return tmp, res, files
+
+
 def _model() -> CoupledSeta:
-    if "model" not in _CACHE:
+    if "model" not in _CACHE:  # run alone: calibrate directly
         _CACHE["model"] = calibrate_coupled(DEFAULT_SETA, DEFAULT_CONTACT, CoupledSettings())
     return _CACHE["model"]
 
 
+def test_main_job_writes_the_coupled_region_and_model_and_reuses_the_cache(job):
+    import json
+
+    tmp, res, files = job
+    assert res.fe_calls.get("coupled") == 1
+    out = tmp / "out"
+    doc = json.loads((out / "region_coupled.json").read_text())
+    assert doc["parameters"]["model"] == "CoupledSeta" and doc["parameters"]["table"]["error"]["converged"]
+    again = CoupledSeta.from_dict(json.loads((out / "coupled_seta.json").read_text()))
+    ft, fn = np.array([0.05, -0.03, 0.2]), np.array([0.1, -0.02, 0.4])
+    np.testing.assert_array_equal(again.criterion(ft, fn), res.models["coupled"].criterion(ft, fn))
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["trusted_model"]["model"] == "coupled"
+    assert "Which model to trust" in (out / "report.md").read_text()
+    res2, _ = _job(tmp)  # the same scene again: the table comes from the cache
+    assert "coupled" not in res2.fe_calls and res2.cache_hits.get("coupled") == 1
+
+
 @pytest.mark.slow
-def test_region_against_the_beam_pad_level_on_the_same_rays():
+def test_region_against_the_beam_pad_level_on_the_same_rays(job):
     # issue: IoU >= 0.95 and largest boundary distance <= 0.03 on the tapered default seta, window f_n >= -0.5
     from fem.beampad import BeamPad
     from fem.rays import adaptive_rays
@@ -110,7 +148,7 @@ def test_region_against_the_beam_pad_level_on_the_same_rays():
 
 
 @pytest.mark.slow
-def test_calibration_reports_its_error_and_the_held_out_rays_bound_it():
+def test_calibration_reports_its_error_and_the_held_out_rays_bound_it(job):
     model = _model()
     err = model.table.error
     assert err["criterion"] <= 0.01 and err["boundary"] <= 0.01 and err["held_out_rays"] >= 24

@@ -1,0 +1,168 @@
+"""The coupled reduced seta against the 1-D beam + rigid pad level over a family of setae, and its speed.
+
+For each seta of the family (arc angle 0-120 deg, taper 0.2-1, L/d 10-100, theta0 30-60 deg, straight ones
+included) this measures, in the same run:
+
+* the calibration of :class:`reduced.CoupledSeta` (:func:`calibration.coupled.calibrate_coupled`): seconds, FE rays,
+  tabulated rays, its own held-out error estimate;
+* the reference: the 1-D beam + rigid pad region by adaptive rays (:func:`fem.rays.adaptive_rays`), with its own
+  sampling uncertainty;
+* the coupled seta, the linear coupled guided beam and the thesis's two springs + extension (calibrated from the
+  same beam) against it: IoU and largest boundary distance in the window ``-0.5 <= f_n <= 1``, on the reference's
+  rays (the reduction's error alone) and, for the coupled seta, also on its own region;
+* region time (2,000 ``f_n`` rows) of the coupled seta against the two-spring region in the same run (median).
+
+    python bench/bench_coupled.py [--only default] [--out DIR]
+
+writes ``coupled_family.json`` and ``coupled_family.md`` under ``DIR`` (default ``./seta-out/bench``).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import statistics
+import sys
+import time
+
+import numpy as np
+
+from common.io import write_text
+
+#: (name, arc angle deg, tip/root taper, L / d_root, theta0 deg)
+FAMILY = (
+    ("straight uniform", 0, 1.0, 26, 45),
+    ("straight tapered", 0, 0.4, 26, 45),
+    ("arc 30", 30, 0.4, 26, 45),
+    ("default (arc 60)", 60, 0.4, 26, 45),
+    ("arc 90", 90, 0.4, 26, 45),
+    ("arc 120", 120, 0.4, 26, 45),
+    ("taper 0.2", 60, 0.2, 26, 45),
+    ("uniform arc 60", 60, 1.0, 26, 45),
+    ("stubby L/d 10", 60, 0.4, 10, 45),
+    ("slender L/d 50", 60, 0.4, 50, 45),
+    ("slender L/d 100", 30, 0.7, 100, 45),
+    ("theta0 30", 60, 0.4, 26, 30),
+    ("theta0 60", 60, 0.4, 26, 60),
+)
+
+
+def family_member(arc_deg, taper, slenderness, theta0_deg):
+    """The seta and its pad: 110 um long, root diameter L / slenderness, keratin; pad w = L0 / 10, b = d_root,
+    sigma_ad = 1 MPa (the default scene's choices, docs/model.md)."""
+    from fem import Contact, Seta
+
+    L = 110e-6
+    d = L / slenderness
+    shape = "straight" if arc_deg == 0 else "arc"
+    seta = Seta(shape=shape, length=L, chord_angle=math.radians(theta0_deg), arc_angle=math.radians(arc_deg),
+                diameter=(d, taper * d), modulus=1.6e9, poisson=0.3)
+    return seta, Contact(sigma_ad=1.0e6, pad_width=seta.chord_length / 10.0, pad_depth=d)
+
+
+def _median_time(fn, repeat=9):
+    fn()
+    ts = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        ts.append(time.perf_counter() - t0)
+    return statistics.median(ts)
+
+
+def _on_rays(model, directions):
+    """Boundary points of a reduced model on given rays (its last computed load where it does not let go)."""
+    phi = np.arctan2(directions[:, 1], directions[:, 0])
+    r, _ = model.detachment_along(phi)
+    if getattr(model, "_splines", None) is not None:
+        reach, _ = model._splines.reach(phi)
+        r = np.where(np.isfinite(r), r, reach)
+    # a ray that never lets go (the linear model's open sides) ends where it leaves -0.5 <= f_n <= 1, |f_t| <= 5
+    s, c = np.sin(phi), np.abs(np.cos(phi))
+    with np.errstate(divide="ignore"):
+        exit_ = np.minimum(np.where(s > 0, 1 / s, np.where(s < 0, -0.5 / s, np.inf)), np.where(c > 0, 5 / c, np.inf))
+    return np.minimum(r, exit_)[:, None] * directions
+
+
+def measure(name, arc, taper, slenderness, theta0, repeat=9) -> dict:
+    from calibration.calibrate import calibrate
+    from calibration.coupled import CoupledSettings, calibrate_coupled
+    from fem import stiffness
+    from fem.beampad import BeamPad
+    from fem.rays import adaptive_rays
+    from reduced.metrics import compare_regions, reduced_polygon
+
+    seta, contact = family_member(arc, taper, slenderness, theta0)
+    t0 = time.perf_counter()
+    model = calibrate_coupled(seta, contact, CoupledSettings())
+    t_cal = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    ref = adaptive_rays(lambda d: BeamPad(seta, contact).adhesion_region(d))
+    t_ref = time.perf_counter() - t0
+    ok = np.all(np.isfinite(ref.points), axis=1)
+    gecko = calibrate(stiffness(seta), contact).gecko()
+    row = {"name": name, "arc_deg": arc, "taper": taper, "L_over_d": slenderness, "theta0_deg": theta0,
+           "eta": gecko.eta, "k_c": gecko.k_c, "k_t": gecko.k_t,
+           "calibration_s": t_cal, "fe_rays": model.source["fe_rays"], "table_rays": model.source["rays"],
+           "held_out": {k: model.table.error[k] for k in ("criterion", "boundary", "u_where_released")},
+           "unresolved_deg": len(model.table.error["unresolved_deg"]),
+           "reference_s": t_ref, "reference_rays": ref.n_rays, "reference_failed": int((~ok).sum()),
+           "reference_uncertainty": max(ref.area_change, ref.iou_change), "reference_area": ref.area}
+    if ok.sum() < 3:
+        row["note"] = "reference region has fewer than 3 boundary points"
+        return row
+    pts = ref.points[ok]
+    for label, m in (("coupled", model), ("linear coupled", model.linear)):
+        own = _on_rays(m, ref.directions)[ok]
+        row[label] = {k: float(v) for k, v in compare_regions(own, pts, f_n_min=-0.5).items()}
+    # the two springs have no rays of their own: their region (400 rows) against the reference polygon
+    row["two springs + extension"] = {k: float(v) for k, v in compare_regions(
+        reduced_polygon(gecko.adhesion_region(n=400)), pts, f_n_min=-0.5).items()}
+    row["coupled own rays"] = {k: float(v) for k, v in compare_regions(
+        reduced_polygon(model.adhesion_region(n=400)), pts, f_n_min=-0.5).items()}
+    row["region_ms"] = {"coupled": 1e3 * _median_time(lambda: model.adhesion_region(n=2000), repeat),
+                        "two springs": 1e3 * _median_time(lambda: gecko.adhesion_region(n=2000), repeat)}
+    return row
+
+
+def markdown(rows) -> str:
+    head = ("| seta | arc | taper | L/d | theta0 | eta | IoU coupled | dist coupled | IoU coupled (own rays) | "
+            "IoU linear coupled | IoU two springs | reference rays (uncert.) | calibration s (FE rays) |\n"
+            "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    lines = [head]
+    for r in rows:
+        if "coupled" not in r:
+            lines.append(f"| {r['name']} | {r['arc_deg']} | {r['taper']} | {r['L_over_d']} | {r['theta0_deg']} | "
+                         f"{r['eta']:.3g} | {r.get('note', '')} | | | | | | |")
+            continue
+        c, lc, g, own = r["coupled"], r["linear coupled"], r["two springs + extension"], r["coupled own rays"]
+        lines.append(
+            f"| {r['name']} | {r['arc_deg']} | {r['taper']} | {r['L_over_d']} | {r['theta0_deg']} | {r['eta']:.3g} | "
+            f"{c['iou']:.3f} | {c['max_distance']:.3f} | {own['iou']:.3f} | {lc['iou']:.3f} | {g['iou']:.3f} | "
+            f"{r['reference_rays']} ({r['reference_uncertainty']:.1%}) | {r['calibration_s']:.1f} ({r['fe_rays']}) |")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--only", nargs="*", default=None, help="names (substrings) of family members to run")
+    ap.add_argument("--out", default="seta-out/bench", help="folder for coupled_family.json and .md")
+    args = ap.parse_args(argv)
+    rows = []
+    members = [m for m in FAMILY if not args.only or any(s in m[0] for s in args.only)]
+    for k, member in enumerate(members):
+        t0 = time.perf_counter()
+        rows.append(measure(*member))
+        print(f"[{k + 1}/{len(members)}] {member[0]}: {time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
+    import os
+
+    os.makedirs(args.out, exist_ok=True)
+    stamp = {"date": time.strftime("%Y-%m-%d"), "command": "python bench/bench_coupled.py " + " ".join(argv or sys.argv[1:])}
+    write_text(os.path.join(args.out, "coupled_family.json"), json.dumps({**stamp, "rows": rows}, indent=1))
+    write_text(os.path.join(args.out, "coupled_family.md"), markdown(rows))
+    print(markdown(rows))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
