@@ -71,7 +71,124 @@ def summary(res) -> dict:
         me = res.model_error
         doc["model_error"] = {"reference": me.rows[-1].name, "from_cache": me.cached, "info": dict(me.info),
                               "rows": [{"model": r.name, "seconds": float(r.seconds), **r.metrics} for r in me.rows]}
+    doc["inputs"] = scene_inputs(sc)
+    doc["version"] = _version()
+    doc["warnings"] = validity_warnings(doc, res)
+    doc["conclusions"] = conclusions(doc)
     return doc
+
+
+def _version() -> str:
+    from common.version import __version__
+
+    return __version__
+
+
+def _plain(v):
+    """A scene value as JSON: numbers and tuples as they are, callables (profiles given in Python) by name."""
+    if v is None or isinstance(v, (bool, int, float, str)):
+        return v
+    if isinstance(v, (tuple, list)):
+        return [_plain(x) for x in v]
+    return getattr(v, "__name__", type(v).__name__)
+
+
+def scene_inputs(sc) -> dict:
+    """What the run was given: the seta's geometry and material, the pad, the FE mesh and the region settings (SI)."""
+    out: dict = {"source": sc.source}
+    if sc.seta is not None:
+        st = sc.seta
+        keys = ["shape", "length", "chord_angle", "arc_angle", "section", "diameter", "depth", "height", "modulus",
+                "poisson", "shear_coefficient"]
+        seta = {k: _plain(getattr(st, k)) for k in keys if getattr(st, k, None) is not None}
+        for k in ("chord_angle", "arc_angle"):
+            if k in seta:
+                seta[k + "_deg"] = math.degrees(seta.pop(k))
+        if st.shape != "arc":
+            seta.pop("arc_angle_deg", None)
+        seta["chord_length"] = float(st.chord_length)
+        out["seta"] = seta
+    if sc.contact is not None:
+        c = sc.contact
+        out["contact"] = {"sigma_ad": c.sigma_ad, "pad_width": c.pad_width, "pad_depth": c.pad_depth,
+                          "force_scale": c.force_scale}
+    out["fe"] = {"order": sc.fe.order, "elements": sc.fe.elements, "fit_levels": sc.fe.fit_levels,
+                 "fit_max_rotation_deg": sc.fe.fit_max_rotation_deg}
+    out["region"] = {"n": sc.region_n, "f_n_min": sc.f_n_min}
+    out["outputs"] = list(sc.outputs)
+    return out
+
+
+#: a compliance coupling the reduced model drops is called strong beyond this (|C_ij| / sqrt(C_ii C_jj))
+STRONG_COUPLING = 0.5
+#: the model-error level called good enough: largest boundary distance to the reference (dimensionless load)
+TRUSTED_DISTANCE = 0.05
+
+
+def validity_warnings(doc: dict, res) -> list:
+    """Where the calibrated reduced model is used outside what it is valid for, in words (one string each)."""
+    out = []
+    for source in (res.stiffness, getattr(res, "path", None), getattr(res, "solution", None)):
+        out += [str(w) for w in (getattr(source, "warnings", None) or ())]
+    regions = doc.get("regions", {})
+    calibrated = [n for n in regions if n != "thesis"]
+    lim = doc.get("straightening_limit")
+    gecko = regions.get("gecko")
+    if lim is not None and gecko is not None and (gecko.get("max_strain") or 0.0) > lim:
+        out.append(f"chord strain on the two-spring boundary reaches {gecko['max_strain']:.3g}, beyond the "
+                   f"{lim:.3g} this seta's chord can lengthen by straightening (arc length / chord - 1): the linear "
+                   "k_t of Eq. 10 is used far outside its range there")
+    fit = doc.get("fit", {}).get("dtheta_range_deg")
+    for name in calibrated:
+        r = regions[name]
+        if fit and (r.get("max_rotation_deg") or 0.0) > max(abs(fit[0]), abs(fit[1])):
+            out.append(f"{name}: chord rotations reach {r['max_rotation_deg']:.3g} deg on the boundary, beyond the "
+                       f"Eq. 5 fit range ({fit[0]:.3g} to {fit[1]:.3g} deg)")
+        if r.get("closed") is False:
+            out.append(f"{name}: the region is open (the pad never reaches its moment limit on one side): its area "
+                       "is infinite and its robustness undefined")
+    strong = {k: v for k, v in doc.get("neglected_couplings", {}).items() if abs(v) > STRONG_COUPLING}
+    if strong:
+        out.append("the reduced model drops strong compliance couplings: "
+                   + ", ".join(f"{k} = {v:+.2f}" for k, v in strong.items())
+                   + " (C_ij / sqrt(C_ii C_jj)); its region can be far from the FE one")
+    from .model_error import row_notes
+
+    for r in doc.get("model_error", {}).get("rows", []):
+        note = row_notes(r)
+        if note:
+            out.append(f"model error, {r['model']}: {note}")
+    return out
+
+
+def conclusions(doc: dict) -> dict:
+    """The report's summary: the calibrated parameters, which model to trust and its measured error, warnings.
+
+    ``trust`` names the fastest model whose largest boundary distance to the reference is within
+    :data:`TRUSTED_DISTANCE` (the reference itself if none is), with the error of the calibrated two-spring model
+    beside it; without a model-error study in the run it says so, and what to run."""
+    out: dict = {"parameters": {}, "regions": {}, "warnings": list(doc.get("warnings", []))}
+    if "reduced" in doc:
+        r = doc["reduced"]
+        out["parameters"] = {k: r[k] for k in ("theta0_deg", "lam", "k_c", "k_g", "eta", "k_t", "k_single") if k in r}
+    for name, reg in doc.get("regions", {}).items():
+        out["regions"][name] = {"area": reg["area"], "robustness": reg.get("robustness"), "closed": reg.get("closed"),
+                                "model": reg["parameters"].get("model")}
+    me = doc.get("model_error")
+    if me:
+        rows = me["rows"][:-1]
+        ok = sorted((r for r in rows if r["max_distance"] <= TRUSTED_DISTANCE), key=lambda r: r["seconds"])
+        ref = me["rows"][-1]
+        best = ok[0] if ok else ref
+        reduced = next((r for r in rows if r["model"] == "two-spring + extension"), None)
+        out["trust"] = {"model": best["model"], "reference": me["reference"], "seconds": best["seconds"],
+                        "iou": best.get("iou"), "max_distance": best.get("max_distance"),
+                        "criterion": f"fastest with largest boundary distance <= {TRUSTED_DISTANCE} to the reference"}
+        if reduced is not None:
+            out["reduced_model_error"] = {k: reduced[k] for k in ("iou", "max_distance", "area_ratio", "seconds")}
+    else:
+        out["trust"] = None
+    return out
 
 
 def model_error_figure(me, path: str) -> str:
@@ -128,7 +245,7 @@ def regions_figure(res, path: str) -> str:
     """The calibrated regions beside the thesis-parameter one, in one PNG."""
     from reduced.figures._draw import region_figure
 
-    rows = [(r, *_STYLE[name]) for name, r in res.regions.items()]
+    rows = [(r, *_STYLE.get(name, (f"C{k % 10}", name, "-"))) for k, (name, r) in enumerate(res.regions.items())]
     rows = [(r, c, f"{lab} (area {r.area:.3g})", ls) for r, c, lab, ls in rows]
     xlim, ylim = _region_limits(res.regions)
     return region_figure(rows, f"Adhesion regions: {res.scene.source}", path, xlim, ylim)
@@ -237,7 +354,7 @@ def _fmt(v, spec=".4g") -> str:
 
 def _par(v) -> str:
     if isinstance(v, float):
-        return _fmt(v)
+        return _g(v)
     if isinstance(v, (list, tuple)):
         return "(" + ", ".join(_par(x) for x in v) + ")"
     return "inf" if v is None else str(v)
@@ -256,7 +373,7 @@ def report_markdown(doc: dict, *, embed: bool = False, out_dir: str = ".") -> st
             src = rel
         return f"![{alt}]({src})\n"
 
-    L = [f"# Seta calibration report: {doc['scene']}", ""]
+    L = [f"# Seta calibration report: {doc['scene']}", "", *summary_markdown(doc), *inputs_markdown(doc)]
     if "stiffness" in doc:
         s, d = doc["stiffness"], doc["stiffness"]["dimensionless"]
         L += ["## FE stiffnesses (root clamped, chord frame; curved Reissner beam, "
@@ -288,18 +405,7 @@ def report_markdown(doc: dict, *, embed: bool = False, out_dir: str = ".") -> st
             L.append(f"| {name} ({r['parameters']['model']}) | {par} | {_fmt(r['area'])} | "
                      f"{_fmt(r.get('robustness'))} | {_fmt(r.get('max_rotation_deg'), '.3g')} | "
                      f"{_fmt(r.get('max_strain'), '.3g')} |")
-        if "straightening_limit" in doc and "gecko" in doc["regions"]:
-            # the calibrated regions (the thesis one is not this seta's); only the two springs stretch
-            lim = doc["straightening_limit"]
-            worst = doc["regions"]["gecko"].get("max_strain") or 0.0
-            rot = max((r.get("max_rotation_deg") or 0.0) for name, r in doc["regions"].items() if name != "thesis")
-            fit = doc.get("fit", {}).get("dtheta_range_deg")
-            L += ["", f"Validity: on the calibrated boundaries the chord strain reaches {worst:.3g}, but this seta's "
-                  f"chord can lengthen by straightening only by {lim:.3g} (arc length / chord - 1) before it is "
-                  "straight and stiffens by orders of magnitude; the linear k_t of Eq. 10 is valid well below that. "
-                  f"Chord rotations reach {rot:.3g} deg" + (f" (the Eq. 5 fit spans {fit[0]:.3g} to {fit[1]:.3g} deg)"
-                                                          if fit else "") + "."]
-        L += ["", "Loads in units of sigma_ad w b; f_t > 0 pulls the root toward the gecko, f_n > 0 off the surface; "
+        L += ["", "Validity: see the summary's warnings. Loads in units of sigma_ad w b; f_t > 0 pulls the root toward the gecko, f_n > 0 off the surface; "
               "stuck iff f_n + 6 lam |m_c| <= 1 (thesis Eq. 2-3). Robustness: radius of the largest circle inside "
               "the f_n >= 0 part (Fig. 3.2b).", "", img("regions_figure", "adhesion regions")]
     if "energy_figure" in doc["files"]:
@@ -327,9 +433,105 @@ def report_markdown(doc: dict, *, embed: bool = False, out_dir: str = ".") -> st
             L.append(f"| {r['model']} | {r['seconds']:.3g} | {r['area']:.4f} | {r['area_ratio']:.3f} | "
                      f"{r['iou']:.3f} | {r['max_distance']:.4f} | {row_notes(r)} |")
         L += ["", img("model_error_figure", "model error against run time")]
-    L += ["## Run", "", f"Steps computed: {', '.join(doc['computed'])}. FE computations run: "
-          f"{doc['fe_calls'] or 'none'}; cache hits: {doc['cache_hits'] or 'none'}.", ""]
+    L += ["## Run", "", f"seta {doc.get('version', '?')}. Steps computed: {', '.join(doc['computed'])}. "
+          f"FE computations run: {_counts(doc['fe_calls'])}; reused from the cache: {_counts(doc['cache_hits'])}. "
+          "Wall time per step: " + ", ".join(f"{k} {v:.2g} s" for k, v in doc.get("seconds", {}).items()) + ".", ""]
     return "\n".join(L)
+
+
+def _counts(d: dict) -> str:
+    """``{"stiffness": 1, "solve": 2}`` -> ``'stiffness 1, solve 2'`` (``'none'`` if empty)."""
+    return ", ".join(f"{k} {v}" for k, v in d.items()) if d else "none"
+
+
+def _g(v, digits: int = 4) -> str:
+    """A number for the report: ``digits`` significant figures; inf, NaN and missing said in words."""
+    if v is None:
+        return "-"
+    v = float(v)
+    if math.isnan(v):
+        return "undefined"
+    if math.isinf(v):
+        return "infinite" if v > 0 else "-infinite"
+    return f"{v:.{digits}g}"
+
+
+def summary_markdown(doc: dict) -> list:
+    """The summary at the top of the report: parameters, which model to trust and its error, warnings."""
+    c = doc.get("conclusions") or {}
+    L = ["## Summary", ""]
+    p = c.get("parameters")
+    if p:
+        L.append(f"- **Calibrated two-spring model** (Eq. 6-10): theta0 = {_g(p.get('theta0_deg'))} deg, "
+                 f"lam = {_g(p.get('lam'))}, k_c = {_g(p.get('k_c'))}, k_g = {_g(p.get('k_g'))}, "
+                 f"eta = k_c/k_g = {_g(p.get('eta'))}, k_t = {_g(p.get('k_t'))}; single-spring equivalent "
+                 f"k = {_g(p.get('k_single'))}.")
+    regs = c.get("regions", {})
+    if regs:
+        parts = []
+        for name, r in regs.items():
+            rob = f", robustness {_g(r['robustness'])}" if r.get("robustness") is not None else ""
+            parts.append(f"{name} ({r.get('model')}): area {_g(r['area'])}{rob}" + ("" if r.get("closed", True)
+                                                                                   else " (open)"))
+        L.append("- **Adhesion regions**: " + "; ".join(parts) + ".")
+    t = c.get("trust")
+    if t:
+        L.append(f"- **Model to trust**: {t['model']} — largest boundary distance {_g(t['max_distance'], 3)} "
+                 f"(IoU {_g(t['iou'], 3)}) against {t['reference']}, in {_g(t['seconds'], 3)} s "
+                 f"({t['criterion']}).")
+        e = c.get("reduced_model_error")
+        if e:
+            L.append(f"- **Error of the calibrated reduced model** (two-spring + extension) against {t['reference']}: "
+                     f"IoU {_g(e['iou'], 3)}, largest boundary distance {_g(e['max_distance'], 3)}, area ratio "
+                     f"{_g(e['area_ratio'], 3)} (in {_g(e['seconds'], 2)} s).")
+    elif "model_error" not in doc.get("outputs", []):
+        L.append("- **Model to trust**: not measured in this run. The reduced model's error against the FE levels "
+                 "(1-D beam + pad, 2-D contact model) is the output \"model_error\" of `[outputs] wanted`; "
+                 "docs/detachment.md has it for the default geometry, where it is large.")
+    w = c.get("warnings") or []
+    if w:
+        L.append(f"- **Validity warnings** ({len(w)}):")
+        L += [f"  - {x}" for x in w]
+    else:
+        L.append("- **Validity warnings**: none.")
+    return L + [""]
+
+
+#: how the report shows the seta's SI inputs: (scale, unit)
+_INPUT_UNITS = {"length": (1e6, "um"), "chord_length": (1e6, "um"), "diameter": (1e6, "um"), "depth": (1e6, "um"),
+                "height": (1e6, "um"), "modulus": (1e-9, "GPa"), "chord_angle_deg": (1.0, "deg"),
+                "arc_angle_deg": (1.0, "deg")}
+
+
+def _input_item(key: str, v) -> str:
+    scale, unit = _INPUT_UNITS.get(key, (1.0, ""))
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        v = float(v) * scale
+    elif isinstance(v, list) and all(isinstance(x, (int, float)) for x in v):
+        v = [float(x) * scale for x in v]
+    text = f"{key.removesuffix('_deg')} = {_par(v)}" + (f" {unit}" if unit else "")
+    return text.replace(" = (", " = (root, tip) (") if isinstance(v, list) and len(v) == 2 else text
+
+
+def inputs_markdown(doc: dict) -> list:
+    """The inputs of the run, echoed (SI units as in the scene; angles in degrees)."""
+    inp = doc.get("inputs") or {}
+    L = ["## Inputs", ""]
+    if "seta" in inp:
+        L.append("- seta: " + ", ".join(_input_item(k, v) for k, v in inp["seta"].items()))
+    if "contact" in inp:
+        c = inp["contact"]
+        L.append(f"- contact: sigma_ad = {_g(c['sigma_ad'])} Pa, pad width w = {_g(c['pad_width'])} m, "
+                 f"depth b = {_g(c['pad_depth'])} m (sigma_ad w b = {_g(c['force_scale'] * 1e6)} uN)")
+    if "fe" in inp:
+        f = inp["fe"]
+        L.append(f"- FE beam: P{f['order']} x {f['elements'] if f['elements'] is not None else 'default'} elements; "
+                 f"Eq. 5 fit over {f['fit_levels']} levels per sign up to {_g(f['fit_max_rotation_deg'])} deg")
+    if "region" in inp:
+        L.append(f"- regions: {inp['region']['n']} normal-load samples from f_n = {_g(inp['region']['f_n_min'])}")
+    L.append(f"- scene: {inp.get('source', doc.get('scene'))}; outputs: {', '.join(inp.get('outputs', []))}; "
+             f"seta {doc.get('version', '?')}")
+    return L + [""]
 
 
 def report_html(doc: dict, out_dir: str) -> str:

@@ -1,14 +1,11 @@
 """A ParaView series along a load ray up to detachment (thesis Fig. 3.1(c) in 2-D).
 
-Run ``python examples/detachment_vtk.py [folder]`` (default ``./detachment_vtk``): writes
-``ray_0000.vtu ...`` and ``ray.pvd`` for the default seta loaded along ``(f_t, f_n) ~ (1, 1)``
+Run ``python examples/detachment_vtk.py [--out DIR]`` (default ``./seta-out/detachment_vtk``): writes
+``ray.pvd`` (blocks per step, ``ray_state.py``) for the default seta loaded along ``(f_t, f_n) ~ (1, 1)``
 in 10 steps, the last just past detachment. Open it in ParaView with ``File > Load State`` on
 ``ray_state.py`` (warped, coloured by ``von_mises_MPa``; docs/paraview.md).
 """
 from __future__ import annotations
-
-import sys
-from pathlib import Path
 
 
 def series(folder, direction=(1.0, 1.0), n_steps=10, mesh=None):
@@ -24,4 +21,6 @@ def series(folder, direction=(1.0, 1.0), n_steps=10, mesh=None):
 
 
 if __name__ == "__main__":
-    print(series(Path(sys.argv[1]) if len(sys.argv) > 1 else Path("detachment_vtk")))
+    from _output import parser
+
+    print(series(parser("detachment_vtk", __doc__.splitlines()[0]).parse_args().out))

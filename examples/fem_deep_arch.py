@@ -65,9 +65,13 @@ balance = abs(_vertical - result.lam[-1]) / result.lam[-1]
 
 if __name__ == "__main__":
     import matplotlib.pyplot as plt
+    from _output import parser
 
+    args = parser("fem_deep_arch", "Deep circular arch: limit load against DaDeppo & Schmidt (1975)").parse_args()
+    args.out.mkdir(parents=True, exist_ok=True)
     print(f"limit load P R^2/EI = {limit_load:.5f} (DaDeppo & Schmidt 1975: {REFERENCE}), rel. diff {err:.2e}")
     plt.plot(crown_deflection, lam, ".-")
     plt.xlabel("crown deflection / R")
     plt.ylabel("P R^2 / EI")
-    plt.savefig("fem_deep_arch.png", dpi=120)
+    plt.savefig(args.out / "fem_deep_arch.png", dpi=120)
+    print(f"wrote {args.out / 'fem_deep_arch.png'}")

@@ -1,0 +1,46 @@
+"""Examples write under the folder they are given (default ./seta-out/NAME), never into the repository's files."""
+import ast
+import os
+import subprocess
+import sys
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+EXAMPLES = sorted(f for f in os.listdir(os.path.join(ROOT, "examples")) if f.endswith(".py") and f != "_output.py")
+WRITERS = ("write_text", "write_bytes", "savefig", "write_series", "atomic", "open")
+
+
+def _main_block(tree):
+    for node in tree.body:
+        if isinstance(node, ast.If) and "__main__" in ast.unparse(node.test):
+            return ast.unparse(node)
+    return ""
+
+
+@pytest.mark.parametrize("name", EXAMPLES)
+def test_an_example_that_writes_takes_an_output_folder(name):
+    text = open(os.path.join(ROOT, "examples", name), encoding="utf-8").read()
+    main = _main_block(ast.parse(text))
+    writes = any(f"{w}(" in main for w in WRITERS) or "main(" in main or "series(" in main
+    if writes:
+        assert "parser(" in main, f"{name} writes files but takes no --out folder"
+    assert "parents[1]" not in text and '"docs"' not in text, f"{name} writes into the repository"
+
+
+def test_output_parser_defaults_under_seta_out(tmp_path):
+    sys.path.insert(0, os.path.join(ROOT, "examples"))
+    try:
+        from _output import parser
+    finally:
+        sys.path.pop(0)
+    assert str(parser("x", "d").parse_args([]).out) == os.path.join("seta-out", "x")
+    assert parser("x", "d").parse_args(["--out", str(tmp_path)]).out == tmp_path
+
+
+def test_an_example_writes_where_it_is_told(tmp_path):
+    run = subprocess.run([sys.executable, os.path.join(ROOT, "examples", "fem_deep_arch.py"), "--out", str(tmp_path)],
+                         capture_output=True, text=True, cwd=tmp_path, timeout=300,
+                         env={**os.environ, "MPLBACKEND": "Agg"})
+    assert run.returncode == 0, run.stderr[-2000:]
+    assert os.listdir(tmp_path) == ["fem_deep_arch.png"]
