@@ -401,10 +401,12 @@ def report_markdown(doc: dict, *, embed: bool = False, out_dir: str = ".") -> st
         L += ["## Adhesion regions", "", "| model | parameters | area | robustness | max rotation (deg) | max chord strain |",
               "|---|---|---|---|---|---|"]
         for name, r in doc["regions"].items():
-            par = ", ".join(f"{k} = {_par(v)}" for k, v in r["parameters"].items() if k not in ("model", "theta0"))
-            L.append(f"| {name} ({r['parameters']['model']}) | {par} | {_fmt(r['area'])} | "
-                     f"{_fmt(r.get('robustness'))} | {_fmt(r.get('max_rotation_deg'), '.3g')} | "
-                     f"{_fmt(r.get('max_strain'), '.3g')} |")
+            # scalars and small tuples only: a model's nested metadata (e.g. how a table was built) is in summary.json
+            par = ", ".join(f"{k} = {_par(v)}" for k, v in r["parameters"].items()
+                            if k not in ("model", "theta0") and not isinstance(v, dict))
+            L.append(f"| {name} ({r['parameters']['model']}) | {par} | {_g(r['area'])} | "
+                     f"{_g(r.get('robustness'))} | {_g(r.get('max_rotation_deg'), 3)} | "
+                     f"{_g(r.get('max_strain'), 3)} |")
         L += ["", "Validity: see the summary's warnings. Loads in units of sigma_ad w b; f_t > 0 pulls the root toward the gecko, f_n > 0 off the surface; "
               "stuck iff f_n + 6 lam |m_c| <= 1 (thesis Eq. 2-3). Robustness: radius of the largest circle inside "
               "the f_n >= 0 part (Fig. 3.2b).", "", img("regions_figure", "adhesion regions")]
