@@ -36,3 +36,15 @@ def write(tmp_path, text: str, name: str = "scene.toml") -> str:
     p = tmp_path / name
     p.write_text(text)
     return str(p)
+
+
+def assert_rejected(tmp_path, extra: str, key: str, name: str = "bad.toml") -> None:
+    """The default seta and pad plus the tables ``extra`` are refused when read: a ``ValueError`` that matches
+    ``key`` (a regular expression) and names the file."""
+    import pytest
+
+    from calibration.scene import load_scene
+
+    with pytest.raises(ValueError, match=key) as err:
+        load_scene(write(tmp_path, SETA_TOML + CONTACT_TOML + extra, name))
+    assert name in str(err.value)

@@ -11,7 +11,7 @@ from calibration.parameters import changed
 from calibration.scene import load_scene
 from fem import stiffness
 
-from scenes import CONTACT_TOML, SETA_TOML
+from scenes import CONTACT_TOML, SETA_TOML, assert_rejected
 
 FE = "[fe]\nelements = 12\n[region]\nn = 40\n"
 
@@ -87,11 +87,7 @@ def test_low_energy_detachment_limit_trades_robustness(scene):
     ("[design]\nobjective = 'fastest'\n[design.bounds]\ntaper = [0.1, 1.0]\n", "objective"),
 ])
 def test_bad_design_tables(tmp_path, table, key):
-    p = tmp_path / "bad.toml"
-    p.write_text(SETA_TOML + CONTACT_TOML + table)
-    with pytest.raises(ValueError, match=key) as err:
-        load_scene(str(p))
-    assert "bad.toml" in str(err.value)
+    assert_rejected(tmp_path, table, key)
 
 
 def test_design_cli(tmp_path, capsys):

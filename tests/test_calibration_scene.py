@@ -5,7 +5,7 @@ import pytest
 
 from calibration.scene import OUTPUTS, default_scene, load_scene
 
-from scenes import CONTACT_TOML, SETA, SETA_TOML, toml, write
+from scenes import CONTACT_TOML, SETA, SETA_TOML, assert_rejected, toml, write
 
 def test_default_scene_is_the_tokay_seta_of_model_md():
     sc = default_scene()
@@ -34,10 +34,7 @@ def test_minimal_scene_gets_defaults(tmp_path):
     ("[bogus]\nx = 1\n", "bogus"),
 ])
 def test_unknown_keys_name_key_and_file(tmp_path, extra, key):
-    path = write(tmp_path, SETA_TOML + CONTACT_TOML + extra)
-    with pytest.raises(ValueError, match=key) as err:
-        load_scene(path)
-    assert "scene.toml" in str(err.value)
+    assert_rejected(tmp_path, extra, key, "scene.toml")
 
 
 @pytest.mark.parametrize("extra, key", [
@@ -50,10 +47,7 @@ def test_unknown_keys_name_key_and_file(tmp_path, extra, key):
     ("[outputs]\nwanted = ['stifness']\n", "stifness"),
 ])
 def test_wrong_types_and_ranges_name_the_key(tmp_path, extra, key):
-    path = write(tmp_path, SETA_TOML + CONTACT_TOML + extra)
-    with pytest.raises(ValueError, match=key) as err:
-        load_scene(path)
-    assert "scene.toml" in str(err.value)
+    assert_rejected(tmp_path, extra, key, "scene.toml")
 
 
 def test_missing_values(tmp_path):

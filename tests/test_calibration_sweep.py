@@ -13,7 +13,7 @@ from calibration.scene import load_scene
 from calibration.sweep import run_sweep
 from fem import Contact, Seta
 
-from scenes import CONTACT_TOML, SETA_TOML
+from scenes import CONTACT_TOML, SETA_TOML, assert_rejected
 
 SWEEP = SETA_TOML + CONTACT_TOML + """
 [fe]
@@ -110,11 +110,7 @@ def test_changed_parameters():
     ("[sweep.taper]\nvalues = [-0.5]\n", "-0.5"),
 ])
 def test_bad_sweep_tables(tmp_path, table, key):
-    p = tmp_path / "bad.toml"
-    p.write_text(SETA_TOML + CONTACT_TOML + table)
-    with pytest.raises(ValueError, match=key) as err:
-        load_scene(str(p))
-    assert "bad.toml" in str(err.value)
+    assert_rejected(tmp_path, table, key)
 
 
 def test_sweep_cli(tmp_path, capsys):
