@@ -84,27 +84,35 @@ def run_main(args) -> int:
         progress.close()
     dt = time.perf_counter() - t0
     print(f"seta run: {scene.source}  ({dt:.1f} s; steps: {', '.join(res.computed)})")
-    if res.calibration is not None:
-        c = res.calibration
-        print(f"  reduced: theta0 = {math.degrees(c.theta0):.4g} deg, lam = {c.lam:.4g}, k_c = {c.k_c:.4g}, "
-              f"k_g = {c.k_g:.4g}, eta = {c.eta:.4g}, k_t = {c.k_t:.4g}, single spring k = {c.k_single:.4g}")
-    if res.fit is not None:
-        f = res.fit
-        print(f"  Eq. 5 fit: k1 = {f.k1:.4g}, k2 = {f.k2:.4g}, k3 = {f.k3:.4g} (rms error {f.rms_error:.2%})")
-    for name, r in res.regions.items():
-        rob = f", robustness {r.robustness:.4g}" if scene.wants("robustness") else ""
-        print(f"  region {name:9s}: area {r.area:.4g}{rob}")
-    if res.model_error is not None:
-        ref = res.model_error.rows[-1].name
-        for r in res.model_error.rows[:-1]:
-            print(f"  vs {ref}: {r.name:24s} IoU {r.metrics['iou']:.3f}, largest boundary distance "
-                  f"{r.metrics['max_distance']:.4f}, {r.seconds:.3g} s")
+    for line in result_lines(res):
+        print(line)
     if res.cache_hits:
-        print(f"  reused cached FE work: {res.cache_hits}")
+        print("  reused cached FE work: " + ", ".join(f"{k} {v}" for k, v in res.cache_hits.items()))
     if "report_md" in files:
         print(f"  report: {files['report_html']}")
     print(f"  summary: {files['summary']}")
     return 0
+
+
+def result_lines(res) -> list:
+    """What ``seta run`` prints about its results (the lines docs/calibration.md shows; tests/test_docs.py)."""
+    scene, lines = res.scene, []
+    if res.calibration is not None:
+        c = res.calibration
+        lines.append(f"  reduced: theta0 = {math.degrees(c.theta0):.4g} deg, lam = {c.lam:.4g}, k_c = {c.k_c:.4g}, "
+                     f"k_g = {c.k_g:.4g}, eta = {c.eta:.4g}, k_t = {c.k_t:.4g}, single spring k = {c.k_single:.4g}")
+    if res.fit is not None:
+        f = res.fit
+        lines.append(f"  Eq. 5 fit: k1 = {f.k1:.4g}, k2 = {f.k2:.4g}, k3 = {f.k3:.4g} (rms error {f.rms_error:.2%})")
+    for name, r in res.regions.items():
+        rob = f", robustness {r.robustness:.4g}" if scene.wants("robustness") else ""
+        lines.append(f"  region {name:9s}: area {r.area:.4g}{rob}")
+    if res.model_error is not None:
+        ref = res.model_error.rows[-1].name
+        for r in res.model_error.rows[:-1]:
+            lines.append(f"  vs {ref}: {r.name:24s} IoU {r.metrics['iou']:.3f}, largest boundary distance "
+                         f"{r.metrics['max_distance']:.4f}, {r.seconds:.3g} s")
+    return lines
 
 
 def calibrate_dict(scene, *, fit: bool = True, cache=None) -> dict:

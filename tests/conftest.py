@@ -9,3 +9,15 @@ matplotlib.use("Agg")
 _EXAMPLES = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "examples")
 if _EXAMPLES not in sys.path:
     sys.path.insert(0, _EXAMPLES)
+
+
+import pytest  # noqa: E402
+
+
+@pytest.fixture(scope="session")
+def default_results():
+    """The main job's results on the embedded default scene, computed once per test session (no files)."""
+    from calibration.pipeline import compute
+    from calibration.scene import default_scene
+
+    return compute(default_scene())

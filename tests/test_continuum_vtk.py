@@ -91,3 +91,12 @@ def test_write_state_needs_a_pvd_name(model, tmp_path):
     with pytest.raises(ValueError, match="expected a '.pvd' file name"):
         write_state(model, model.zero_state(), tmp_path / "x.vtu")
     assert write_state(model, model.zero_state(), tmp_path / "one.pvd").exists()
+
+
+def test_a_fine_mesh_builds_without_scikit_fem_warnings(caplog):
+    """scikit-fem logs "Transforming over 1000 elements to C_CONTIGUOUS" when given a transposed array."""
+    import logging
+
+    with caplog.at_level(logging.WARNING, logger="skfem"):
+        ContinuumModel(ContinuumSetup(ArcStrip(arc_angle=0.5), mesh=MeshSpec(100, 12, 2)))  # 1200 strip elements
+    assert not [r for r in caplog.records if "C_CONTIGUOUS" in r.getMessage()]

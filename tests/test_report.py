@@ -9,11 +9,8 @@ from calibration.report import conclusions, report_markdown, summary, summary_ma
 
 
 @pytest.fixture(scope="module")
-def doc():
-    from calibration.pipeline import compute
-    from calibration.scene import default_scene
-
-    d = summary(compute(default_scene()))
+def doc(default_results):
+    d = summary(default_results)
     d["files"] = {}
     return d
 

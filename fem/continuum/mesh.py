@@ -256,7 +256,7 @@ def seta_mesh(seta, pad_width: float, pad_thickness: float, spec: MeshSpec = Mes
         d = x - c0[:, None]
         return (np.abs(t0 @ d) < 1e-6 * h0) & (np.abs(n0 @ d) <= 0.5 * h0 * (1 + 1e-6))
 
-    mesh = MeshQuad1(p, t).with_boundaries({
+    mesh = MeshQuad1(p, np.ascontiguousarray(t)).with_boundaries({  # skfem warns when it has to copy
         "root": on_root,
         "pad_bottom": lambda x: np.isclose(x[1], -pad_thickness, atol=1e-9 * pad_width),
     })
