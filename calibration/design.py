@@ -161,6 +161,7 @@ class _Problem:
         self.hi = np.where(self.log, np.log(np.where(hi > 0, hi, 1)), hi)
         self.evaluations = 0
         self.history: list = []
+        self.points: list = []  # the unit-cube point of each history entry
 
     def values(self, u) -> dict:
         x = self.lo + np.clip(u, 0, 1) * (self.hi - self.lo)
@@ -186,6 +187,7 @@ class _Problem:
             out["detach_energy"] = detach_energy(model, region, self.spec.low_force)
             out["closed"] = region.closed
         self.history.append((p, out))
+        self.points.append(np.array(u, dtype=float))
         return out
 
 
@@ -244,6 +246,10 @@ def design(scene, spec: DesignSpec | None = None) -> DesignResult:
     prob = _Problem(scene, spec, robust)
     names = tuple(spec.targets)
     target = np.array([spec.targets[n] for n in names])
+
+    def cost_of(out):
+        return _robust_cost(out, spec) if robust else float(np.sum(np.log([out[n] for n in names] / target) ** 2))
+
     best, best_cost = None, math.inf
     failures = []
     for u0 in _halton(spec.starts, len(prob.names)):
@@ -263,8 +269,12 @@ def design(scene, spec: DesignSpec | None = None) -> DesignResult:
             best, best_cost = r.x, cost
     if best is None:
         raise ValueError(f"design: every start failed to calibrate; first error: {failures[0]}")
-    achieved = prob.evaluate(best)
-    params = prob.values(best)
+    # the answer is the best point evaluated, not the optimiser's last iterate: a finite-difference probe or
+    # an earlier iterate can be better than where the optimiser stopped
+    costs = [cost_of(out) for _, out in prob.history]
+    i_best = int(np.nanargmin(costs)) if np.isfinite(costs).any() else len(costs) - 1
+    best = np.clip(prob.points[i_best], 0, 1)
+    params, achieved = prob.history[i_best]
     rel = {n: achieved[n] / spec.targets[n] - 1.0 for n in names}
     if robust:
         # the penalty lands on the limit from above: accept it within the relative tolerance

@@ -31,6 +31,7 @@ import numpy as np
 
 from .errors import ReducedModelError
 from .mechanics import axial_load
+from .spring_laws import LinearSpring
 
 #: absolute tolerance of the chord rotation at a root, rad
 XTOL = 1e-13
@@ -165,8 +166,15 @@ def bracketed_root(fun, a, b, ra, max_iter=200, x0=None):
     )
 
 
-def radial_branch(spring, theta0: float, f_t, f_n, k_t: float, step: float = 0.01) -> BranchState:
-    """Solve every load of the flat arrays ``f_t, f_n`` on its branch from zero (module docstring)."""
+def radial_branch(spring, theta0: float, f_t, f_n, k_t: float, step: float = 0.01,
+                  watch_folds: bool = True) -> BranchState:
+    """Solve every load of the flat arrays ``f_t, f_n`` on its branch from zero (module docstring).
+
+    ``watch_folds=False`` is for callers that need the final state only (the adhesion regions): where the
+    march cannot certify a stride it may still take it whole when ``|R|`` at its start exceeds a Lipschitz
+    bound of ``R`` times its length (no root inside; linear springs: ``|dR/dx| <= k + |f| + |f|^2 / k_t``).
+    The final state is the same; folds passed inside such a stride go unrecorded (``snapped`` and the
+    ``snap_*`` fields are then not reliable)."""
     f_t = np.asarray(f_t, dtype=float).ravel()
     f_n = np.asarray(f_n, dtype=float).ravel()
     n = f_t.size
@@ -221,7 +229,7 @@ def radial_branch(spring, theta0: float, f_t, f_n, k_t: float, step: float = 0.0
         a[marched] = 0.0
         b[marched] = np.nan
         _march(marched, a, b, d, spring, theta0, f_t, f_n, k_t, step, (x_lo, x_hi),
-               snapped, snap_load, snap_from, snap_to, np.where(bifurcated, d * 1e-9, 0.0))
+               snapped, snap_load, snap_from, snap_to, np.where(bifurcated, d * 1e-9, 0.0), watch_folds)
         _solve_brackets(marched[np.isfinite(b[marched])], a, b, dtheta, spring, theta0, f_t, f_n, k_t)
     _, tangent = residual(np.nan_to_num(dtheta), f_t, f_n, theta0, k_t, spring)
     admissible = np.isfinite(dtheta)
@@ -262,7 +270,7 @@ def _solve_brackets(idx, a, b, out, spring, theta0, f_t, f_n, k_t):
 
 
 def _march(idx, a, b, d, spring, theta0, f_t, f_n, k_t, step, x_range,
-           snapped, snap_load, snap_from, snap_to, start):
+           snapped, snap_load, snap_from, snap_to, start, watch_folds=True):
     """Bracket the first root for the entries ``idx`` by marching; record the first fold (in place).
 
     The step adapts: a stride over which ``R`` is certified increasing (no fold, at most one root) is
@@ -282,10 +290,19 @@ def _march(idx, a, b, d, spring, theta0, f_t, f_n, k_t, step, x_range,
     landed = np.zeros(m, dtype=bool)
     act = np.arange(m)
     max_iter = 64 * int(math.ceil((x_hi - x_lo) / step))
+    lipschitz = None
+    if not watch_folds and isinstance(spring, LinearSpring):
+        fm = np.hypot(ft, fn)
+        lipschitz = spring.k + fm + (fm * fm / k_t if math.isfinite(k_t) else 0.0)
     for _ in range(max_iter):
+        if lipschitz is not None:  # a stride with no root in it, by the Lipschitz bound (docstring)
+            safe = np.minimum(0.9 * np.abs(r_prev[act]) / lipschitz[act], 1.0)
+            stride[act] = np.maximum(stride[act], safe)
         xp = x_prev[act]
         x = np.clip(xp + dd[act] * stride[act], lo_edge, hi_edge)
         ok = certified(np.minimum(xp, x), np.maximum(xp, x), ft[act], fn[act], theta0, k_t, spring)
+        if lipschitz is not None:
+            ok |= np.abs(r_prev[act]) > lipschitz[act] * np.abs(x - xp)
         retry = ~ok & (stride[act] > step)
         stride[act[retry]] *= 0.5
         go = ~retry
@@ -330,7 +347,7 @@ def _march(idx, a, b, d, spring, theta0, f_t, f_n, k_t, step, x_range,
     lost = ~np.isfinite(b[idx])
     snap_load[idx[lost]] = np.nan
     k = idx[snapped[idx]]
-    if k.size:  # the fold to better than the march's grid: the maximum of q around the grid's best point
+    if k.size and watch_folds:  # the fold to better than the march's grid: the maximum of q around the grid's best point
         snap_from[k], snap_load[k] = _refine_fold(snap_from[k], 2.0 * step, f_t[k], f_n[k], theta0, k_t, spring)
 
 

@@ -274,14 +274,21 @@ def _extensible_region(model, f_n) -> AdhesionRegion:
     return _intervals_region(model, f_n, cand, cand_dth, _EXTENSIBLE_METHOD)
 
 
-def _extensible_fold_locus(model, f_n, n_grid=4000, n_bisect=45):
+def _stuck(model, f_t, f_n):
+    """``model.equilibrium(f_t, f_n).stuck`` (flat arrays) without the fold bookkeeping of the path."""
+    br = radial_branch(model.spring_law, model.theta0, f_t, f_n, model.tensile_stiffness, watch_folds=False)
+    return model._state(f_t, f_n, br.dtheta, br.tangent, br.snapped, br.snap_load, br.snap_from,
+                        br.snap_to, br.bifurcated).stuck
+
+
+def _extensible_fold_locus(model, f_n, n_grid=1200, n_iter=16):
     """Loads at which the state at ``s = 1`` is a double root of ``R`` (``R = 0``, ``dR/dx = 0``): there the
     first root in the direction of motion jumps, and with it the stuck state. With ``u = p``, ``v = h`` the
     load components along and across the chord and ``w = 1 + u / k_t``, ``R = 0`` is ``v = g / w`` and
     ``dR/dx = 0`` becomes the quartic ``w^4 - w^3 + (g' / k_t) w^2 - g^2 / k_t^2 = 0``; each real root
     ``w > 0`` at rotation ``x`` is a point ``f_t = u cos theta - v sin theta``, ``f_n = u sin theta +
     v cos theta`` of the locus. Its branches (roots ranked by ``w``) are bracketed against each ``f_n`` on
-    ``n_grid`` rotations and bisected. Returns lists of ``(n,)`` arrays (NaN = none): loads, rotations."""
+    ``n_grid`` rotations and refined by regula falsi. Returns lists of ``(n,)`` arrays (NaN = none): loads, rotations."""
     spring, theta0, k_t = model.spring_law, model.theta0, model.tensile_stiffness
 
     def locus(x):
@@ -317,14 +324,28 @@ def _extensible_fold_locus(model, f_n, n_grid=4000, n_bisect=45):
         level, k = level[srt], k[srt]
         lo, hi = x[k], x[k + 1]
         target = f_n[level]
-        s_lo = np.sign(fn_x[k, j] - target)
-        for _ in range(n_bisect):
-            mid = 0.5 * (lo + hi)
-            fm = locus(mid)[1][:, j] - target
-            below = (np.sign(fm) == s_lo) | ~np.isfinite(fm)
-            lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
-        xm = 0.5 * (lo + hi)
+        # regula falsi (Illinois) on the smooth f_n(x) of the branch, bisection where a root goes missing
+        f_lo, f_hi = fn_x[k, j] - target, fn_x[k + 1, j] - target
+        side = np.zeros(level.size)
+        for _ in range(n_iter):
+            with np.errstate(invalid="ignore", divide="ignore"):
+                xm = np.where(f_hi != f_lo, (lo * f_hi - hi * f_lo) / (f_hi - f_lo), 0.5 * (lo + hi))
+            xm = np.where((xm > np.minimum(lo, hi)) & (xm < np.maximum(lo, hi)), xm, 0.5 * (lo + hi))
+            fm = locus(xm)[1][:, j] - target
+            missing = ~np.isfinite(fm)
+            left = (np.sign(fm) == np.sign(f_lo)) | missing
+            lo, f_lo = np.where(left, xm, lo), np.where(left, np.where(missing, f_lo, fm), f_lo)
+            hi, f_hi = np.where(left, hi, xm), np.where(left, f_hi, fm)
+            # Illinois: halve the value kept twice in a row on the same side
+            f_hi = np.where(left & (side > 0), 0.5 * f_hi, f_hi)
+            f_lo = np.where(~left & (side < 0), 0.5 * f_lo, f_lo)
+            side = np.where(left, 1.0, -1.0)
+        xm = np.where(np.abs(f_lo) < np.abs(f_hi), lo, hi)
         ftm = locus(xm)[0][:, j]
+        # a sign change across a pole of f_n(x) (w -> 0) is no crossing: keep the points that are folds
+        r, dr = residual(xm, ftm, target, theta0, k_t, spring)
+        scale = 1.0 + np.hypot(ftm, target) ** 2 / k_t
+        ftm = np.where((np.abs(r) <= 1e-8 * scale) & (np.abs(dr) <= 1e-6 * scale), ftm, np.nan)
         rank = np.arange(level.size) - np.searchsorted(level, level)
         for q in range(int(rank.max()) + 1):
             sel = rank == q
@@ -361,7 +382,7 @@ def _intervals_region(model, f_n, cand, cand_dth, method) -> AdhesionRegion:
         out = np.maximum(1.0, 0.5 * np.abs(c[[0, -1]]))
         mids.append(np.concatenate([[c[0] - out[0]], 0.5 * (c[1:] + c[:-1]), [c[-1] + out[1]]]))
     level = np.concatenate([np.full(m.size, fn) for m, fn in zip(mids, f_n)])
-    stuck_all = model.equilibrium(np.concatenate(mids), level).stuck if level.size else np.empty(0, bool)
+    stuck_all = _stuck(model, np.concatenate(mids), level) if level.size else np.empty(0, bool)
     splits = np.cumsum([m.size for m in mids])[:-1]
     intervals = []
     for i, ((c, d), stuck) in enumerate(zip(rows, np.split(stuck_all, splits))):

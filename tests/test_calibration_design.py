@@ -47,6 +47,17 @@ def test_round_trip_recovers_a_known_geometry(scene):
     assert res.evaluations > 2
 
 
+def test_targets_design_returns_the_best_evaluated_point(scene):
+    spec = DesignSpec("targets", {"eta": 0.1}, {"taper": (0.6, 1.0)}, tolerance=1e-3, starts=2)
+    res = design(scene, spec)
+
+    def cost(out):
+        return math.log(out["eta"] / 0.1) ** 2
+
+    assert cost(res.achieved) == min(cost(out) for _, out in res.history)
+    assert (res.parameters, res.achieved) in res.history
+
+
 def test_infeasible_target_is_reported(scene):
     # eta = 0.1 needs taper ~0.17 (beta_m = 11, docs/model.md); a taper of at least 0.6 cannot reach it
     spec = DesignSpec("targets", {"eta": 0.1}, {"taper": (0.6, 1.0)}, tolerance=1e-3, starts=2)
@@ -58,21 +69,54 @@ def test_infeasible_target_is_reported(scene):
 
 
 def test_robustness_objective_improves_on_the_starts(scene):
-    spec = DesignSpec("robustness", {}, {"taper": (0.2, 1.0)}, starts=2)
+    spec = DesignSpec("robustness", {}, {"taper": (0.4, 1.0)}, starts=2)
     res = design(scene, spec)
     assert res.feasible and res.achieved["closed"]
     valid = [out["robustness"] for _, out in res.history if out["closed"]]
-    # the best closed region met, to the optimiser's tolerance (finite-difference probes can land a hair higher)
-    assert res.achieved["robustness"] == pytest.approx(max(valid), rel=1e-5)
+    # the best closed region evaluated, exactly: the optimiser's last iterate can be a hair worse than a
+    # finite-difference probe (scipy 1.17: 0.3626272 returned against 0.3626763 evaluated)
+    assert res.achieved["robustness"] == max(valid)
+    assert (res.parameters, res.achieved) in res.history
     assert res.achieved["robustness"] > valid[0]  # better than the first start (the box centre)
     # a circle of that radius fits in the region: pi r^2 <= area
     assert math.pi * res.achieved["robustness"] ** 2 <= res.achieved["area"]
 
 
+@pytest.mark.parametrize("optimiser", ["minimize", "least_squares"])
+def test_design_returns_the_best_point_evaluated_whatever_the_optimiser_answers(scene, monkeypatch, optimiser):
+    """An optimiser that answers with its starting point (worse than points it evaluated after it): the design
+    still returns the best point evaluated (it had returned the optimiser's answer: on scipy 1.17 the last
+    L-BFGS-B iterate, 0.3626272, against 0.3626763 evaluated)."""
+    import numpy as np
+    import scipy.optimize as so
+
+    real = getattr(so, optimiser)
+
+    def answers_its_start(fun, x0, **kw):
+        r = real(fun, x0, **kw)
+        r.x = np.array(x0, dtype=float)
+        if optimiser == "minimize":
+            r.fun = fun(r.x)
+        else:
+            r.cost = 0.5 * float(np.sum(fun(r.x) ** 2))
+        return r
+
+    monkeypatch.setattr(so, optimiser, answers_its_start)
+    if optimiser == "minimize":
+        res = design(scene, DesignSpec("robustness", {}, {"taper": (0.4, 1.0)}, starts=1))
+        valid = [out["robustness"] for _, out in res.history if out["closed"]]
+        assert res.achieved["robustness"] == max(valid) > valid[0]
+    else:
+        res = design(scene, DesignSpec("targets", {"eta": 0.3}, {"taper": (0.2, 1.0)}, starts=1))
+        errs = [abs(math.log(out["eta"] / 0.3)) for _, out in res.history]
+        assert abs(math.log(res.achieved["eta"] / 0.3)) == min(errs) < errs[0]
+    assert (res.parameters, res.achieved) in res.history
+
+
 def test_low_energy_detachment_limit_trades_robustness(scene):
-    free = design(scene, DesignSpec("robustness", {}, {"taper": (0.2, 1.0)}, starts=1))
+    free = design(scene, DesignSpec("robustness", {}, {"taper": (0.4, 1.0)}, starts=1))
     limit = 0.5 * free.achieved["detach_energy"]
-    held = design(scene, DesignSpec("robustness", {}, {"taper": (0.2, 1.0)}, starts=1, max_detach_energy=limit))
+    held = design(scene, DesignSpec("robustness", {}, {"taper": (0.4, 1.0)}, starts=1, max_detach_energy=limit))
     assert held.feasible and held.achieved["detach_energy"] <= limit * 1.01
     assert held.achieved["robustness"] < free.achieved["robustness"]
     with pytest.raises(ValueError, match="max_detach_energy"):
