@@ -240,10 +240,10 @@ class CoupledSettings:
 
 
 def window_radius(phi: float, f_n_min: float, r_cap: float) -> float:
-    """Load magnitude at which the ray ``phi`` leaves ``f_n_min <= f_n <= 1`` (or ``r_cap``)."""
+    """Load magnitude at which the ray ``phi`` leaves ``f_n_min <= f_n <= 1.05`` (or ``r_cap``)."""
     s = math.sin(phi)
-    if s > 1e-12:
-        return min(1.0 / s, r_cap)
+    if s > 1e-12:  # 5 % past f_n = 1, so that a load between two rays is covered up to f_n = 1 as well
+        return min(1.05 / s, r_cap)
     if s < -1e-12:
         return min(f_n_min / s, r_cap)
     return r_cap

@@ -82,7 +82,9 @@ def region_from_rays(model, n: int, f_n_min: float, rays: int) -> AdhesionRegion
         raise ValueError(f"f_n_min = {f_n_min!r}, but this CoupledSeta was tabulated down to f_n = {window:g} only "
                          "(calibrate it with a lower f_n_min)")
     poly, status = ray_polygon(model, rays)
-    uncertified = status != "detached"
+    # a ray that ends in a fold (the seta snaps) or lies flat ends the stuck states reached from zero: a boundary,
+    # as the two-spring regions' collapse side; one that ran out of table or failed leaves the region uncertified
+    uncertified = (status == "window") | (status == "failed")
     f_n = normal_load_samples(n, f_n_min)
     row, x, edge = _scan_rows(poly, f_n)
     rows = np.arange(f_n.size)
@@ -102,7 +104,9 @@ def region_from_rays(model, n: int, f_n_min: float, rays: int) -> AdhesionRegion
                           for a, b, k in zip(first, end, ok))
     dth_lo, dth_hi = _rotation(model, lo, f_n), _rotation(model, hi, f_n)
     counts = {s: int(np.sum(status == s)) for s in sorted(set(status.tolist())) if s != "detached"}
-    notes = "".join(f"; {k} rays {v} of {rays} (uncertified there)" for k, v in counts.items())
+    words = {"inadmissible": "the seta lies flat before its pad lets go", "fold": "the seta snaps first",
+             "window": "uncertified: beyond the table", "failed": "uncertified: the beam failed"}
+    notes = "".join(f"; {v} of {rays} rays end '{k}' ({words[k]})" for k, v in counts.items())
     return AdhesionRegion(f_n, lo, hi, dth_lo, dth_hi, _METHOD.format(rays=rays, notes=notes), model, intervals,
                           open_lo, open_hi)
 

@@ -120,7 +120,7 @@ def test_main_job_writes_the_coupled_region_and_model_and_reuses_the_cache(job):
     np.testing.assert_array_equal(again.criterion(ft, fn), res.models["coupled"].criterion(ft, fn))
     summary = json.loads((out / "summary.json").read_text())
     assert summary["trusted_model"]["model"] == "coupled"
-    assert "Which model to trust" in (out / "report.md").read_text()
+    assert "Which model to trust: the coupled seta" in (out / "report.md").read_text()
     res2, _ = _job(tmp)  # the same scene again: the table comes from the cache
     assert "coupled" not in res2.fe_calls and res2.cache_hits.get("coupled") == 1
 
