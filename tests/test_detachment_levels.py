@@ -44,3 +44,16 @@ def test_tangential_load_difference_is_the_pad_lever_arm(models):
     excess = {t_p: m.solve(1e-3, 0.0).peak / beam - 1 for t_p, m in models.items()}
     assert 0 < excess[0.55] < excess[1.1] < 0.04
     assert excess[1.1] / excess[0.55] == pytest.approx(2.0, rel=0.25)
+
+
+@pytest.mark.parametrize("load", [(1e-3, 0.0), (0.0, 1e-3), (1e-3, 1e-3)])
+def test_criterion_matched_2d_equals_beam(models, load):
+    """With the 1-D level's criterion (Eq. 2 of the resultants, moment about the strip's tip) the pad lever arm
+    drops out: the two levels agree to the continuum-vs-beam difference under any load, for either t_p."""
+    beam = BeamPad(SETA, CONTACT).criterion(*load)
+    for m in models.values():
+        s = m.solve(*load)
+        F, M = m.eq2_resultants(s)
+        c, b = m.setup.contact, m.geometry.pad_depth
+        eq2 = (F / (c.pad_width * b) + 6 * abs(M) / (c.pad_width**2 * b)) / c.sigma_ad
+        assert eq2 == pytest.approx(beam, rel=5e-3)

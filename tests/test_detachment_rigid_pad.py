@@ -50,3 +50,22 @@ def test_detachment_load_is_rigid_wedge_eq3(rigid, direction):
     # (1, 1) nearly cancels the moment (m_c ~ t_p / L0), so residual deformation weighs 10x more
     tol = 5e-4 if direction == (1, 1) else 5e-5
     np.testing.assert_allclose(r.t, t_ref, rtol=tol)
+
+
+@pytest.fixture(scope="module")
+def rigid_eq2(rigid):
+    import dataclasses
+
+    return ContinuumModel(dataclasses.replace(rigid.setup, measure="eq2"))
+
+
+@pytest.mark.parametrize("direction", [(1, 0), (0, 1), (-1, 2), (2, 1)])
+def test_eq2_measure_takes_moments_about_the_tip(rigid_eq2, direction):
+    """measure="eq2": Eq. 3 with the lever arm L0 sin(theta) of the 1-D level (no t_p: moments about the tip)."""
+    d = np.asarray(direction, float) / np.hypot(*direction)
+    seta, c = rigid_eq2.setup.seta, rigid_eq2.setup.contact
+    lam = seta.chord_length / c.pad_width
+    m_c = d[0] * np.sin(THETA) - d[1] * np.cos(THETA)
+    r = detach_along(rigid_eq2, d, rtol=1e-6)
+    assert r.status == "detached"
+    np.testing.assert_allclose(r.t, 1.0 / (d[1] + 6 * lam * abs(m_c)), rtol=5e-5)

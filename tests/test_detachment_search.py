@@ -59,3 +59,21 @@ def test_solve_from_a_guess_reaches_the_same_equilibrium(model):
     np.testing.assert_allclose(near.z, model.solve(*(0.031 * d)).z, atol=1e-9 * np.abs(near.z).max())
     with pytest.raises(ValueError, match="guess: expected a finite array"):
         model.solve(0.01, 0.01, guess=np.zeros(3))
+
+
+def test_adaptive_region_starts_from_the_given_rays_and_refines_between_them():
+    from fem import Contact, Seta
+    from fem.continuum import MicroSeta, micro_contact
+    from fem.continuum.detachment import adaptive_region, adhesion_region, ray_directions
+
+    seta = Seta(section="rectangle", depth=4.2e-6, height=4.2e-6)
+    setup = ContinuumSetup(MicroSeta(seta), micro_contact(Contact()), mesh=MeshSpec(8, 1, 1))
+    d = ray_directions(8, aspect=3.0)
+    first = adhesion_region(setup, d, workers=1)
+    a = adaptive_region(setup, d, workers=1, max_rays=24)
+    assert 8 < a.n_rays <= 24 and a.levels[0][0] == 8 and len(a.levels) >= 2
+    # the first level's rays are among the result's, with the same boundary points (to the root tolerance)
+    for p in first.polygon():
+        k = int(np.argmin(np.hypot(*(a.points - p).T)))
+        np.testing.assert_allclose(a.points[k], p, rtol=1e-4)
+    assert np.isfinite(a.area) and a.area > 0

@@ -222,17 +222,24 @@ def ray_directions(n: int, aspect: float = 1.0, offset: float = 0.5) -> np.ndarr
 _MODELS: dict = {}
 
 
-def _chunk(setup: ContinuumSetup, directions, t_max, rtol):
-    """Rays of one worker, continued from ray to ray (the model is built once per process)."""
+def _chunk(setup: ContinuumSetup, directions, t_max, rtol, hints=None):
+    """Rays of one worker, continued from ray to ray (the model is built once per process).
+
+    ``hints`` (one expected load or None per ray), if given, replace the previous ray's load as each ray's
+    ``t_guess``; the previous ray's states still seed Newton when it is within 0.1 rad of the ray."""
     key = repr(setup)
     model = _MODELS.get(key)
     if model is None:
         _MODELS.clear()  # keep one model per process: a sweep over setups must not pile them up
         model = _MODELS.setdefault(key, ContinuumModel(setup))
-    out, guess, previous = [], None, ()
-    for d in directions:
-        r, previous = detach_with_states(model, d, t_guess=guess, t_max=t_max, rtol=rtol, neighbour=previous)
-        guess = r.t if r.status == "detached" else None
+    out, guess, previous, last = [], None, (), None
+    for i, d in enumerate(directions):
+        near = last is None or np.arccos(np.clip(np.dot(d, last) / np.hypot(*d) / np.hypot(*last), -1, 1)) < 0.1
+        if hints is not None:
+            guess = hints[i]
+        r, previous = detach_with_states(model, d, t_guess=guess, t_max=t_max, rtol=rtol,
+                                         neighbour=previous if near else ())
+        guess, last = (r.t if r.status == "detached" else None), np.asarray(d, dtype=float)
         out.append(r)  # the states stay in the worker
     return out
 
@@ -267,3 +274,70 @@ def adhesion_region(setup: ContinuumSetup, directions, t_max: float = 50.0, rtol
             results = list(pool.map(_chunk, [setup] * len(chunks), chunks,
                                     [t_max] * len(chunks), [rtol] * len(chunks)))
     return FERegion.from_rays(r for chunk in results for r in chunk)
+
+
+def adaptive_region(setup: ContinuumSetup, directions=None, t_max: float = 50.0, rtol: float = 1e-4,
+                    workers: int = 2, **adaptive):
+    """The FE adhesion region with rays added where neighbours disagree (:func:`fem.rays.adaptive_rays`).
+
+    Each level's new rays (bisections in angle) start from the expected load of their two known neighbours
+    (the geometric mean of their detachment loads, or the one that detached); the worker processes, and the
+    model each builds, are kept from level to level.
+
+    Parameters
+    ----------
+    setup : ContinuumSetup
+    directions : array_like, shape (n, 2), optional
+        First level (e.g. the 48 rays of ``calibration.model_error``); default :func:`fem.rays.adaptive_rays`'s.
+    t_max, rtol, workers
+        As :func:`adhesion_region`.
+    **adaptive
+        ``n_initial``, ``load_tol``, ``tol``, ``max_rays``, ``min_angle`` of :func:`fem.rays.adaptive_rays`.
+
+    Returns
+    -------
+    fem.rays.AdaptiveRays
+        With the ray count, the area and its sampling uncertainty (``area_change``, ``iou_change``).
+    """
+    from ..rays import adaptive_rays
+
+    if int(workers) != workers or workers < 1:
+        raise ValueError(f"workers = {workers!r}, allowed an integer >= 1")
+    known_angle, known_t = [], []  # detached rays so far
+
+    def hints_for(theta):
+        if not known_angle:
+            return [None] * len(theta)
+        a = np.asarray(known_angle)
+        t = np.asarray(known_t)
+        order = np.argsort(a)
+        a, t = a[order], t[order]
+        k = np.searchsorted(a, theta)
+        lo, hi = t[(k - 1) % a.size], t[k % a.size]
+        return [float(np.sqrt(x * y)) for x, y in zip(lo, hi)]
+
+    def detach(d, pool):
+        d = np.asarray(d, dtype=float)
+        theta = np.arctan2(d[:, 1], d[:, 0])
+        order = np.argsort(theta)
+        hints = hints_for(theta[order])
+        parts = [(c, [hints[i] for i in idx]) for c, idx in
+                 zip(np.array_split(d[order], workers), np.array_split(np.arange(d.shape[0]), workers)) if len(c)]
+        if pool is None:
+            results = [_chunk(setup, c, t_max, rtol, h) for c, h in parts]
+        else:
+            results = list(pool.map(_chunk, [setup] * len(parts), [c for c, _ in parts], [t_max] * len(parts),
+                                    [rtol] * len(parts), [h for _, h in parts]))
+        rays = [r for chunk in results for r in chunk]
+        out = [None] * len(rays)
+        for i, r in zip(order, rays):
+            out[i] = r
+            if r.status == "detached":
+                known_angle.append(float(np.arctan2(r.direction[1], r.direction[0])))
+                known_t.append(r.t)
+        return FERegion.from_rays(out)
+
+    if workers == 1:
+        return adaptive_rays(lambda d: detach(d, None), directions, **adaptive)
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        return adaptive_rays(lambda d: detach(d, pool), directions, **adaptive)

@@ -26,7 +26,7 @@ from .mesh import MeshSpec, seta_mesh
 from .sparse import FACTORS, FixedPattern
 
 ROOTS = ("fixed", "free")
-MEASURES = ("averaged", "peak")
+MEASURES = ("averaged", "peak", "eq2")
 
 
 @dataclass(frozen=True)
@@ -79,8 +79,11 @@ class ContinuumSetup:
     mesh : MeshSpec
     root : {"fixed", "free"}
         Root rotation held (the foot) or free (no root moment).
-    measure : {"averaged", "peak"}
-        Detachment measure of the normal traction (:mod:`fem.continuum.cohesive`).
+    measure : {"averaged", "peak", "eq2"}
+        Detachment measure of the normal traction (:mod:`fem.continuum.cohesive`): its mean over a window
+        (``"averaged"``), its peak, or (``"eq2"``) the rigid-pad Eq. 2 of the traction's resultants
+        ``F_n / (w b) + 6 |M_tip| / (w^2 b)`` with the moment about the strip's tip, as the 1-D beam + pad level
+        applies it (a criterion-matched comparison of the two levels; :meth:`ContinuumModel.eq2_resultants`).
     averaging_length : float or None
         Window of the ``"averaged"`` measure (length unit); None means ``pad_width / 20``.
     rtol : float
@@ -402,19 +405,44 @@ class ContinuumModel:
             self._zero_dz_df = self._dz_df()
         return self._state(z, (0.0, 0.0), 0, self._zero_dz_df)
 
+    def _pad_tractions(self, values):
+        """Nodal normal and shear tractions ``(k_n v_y, k_s v_x)`` at the pad-bottom nodes of the displacement-like
+        ``values`` (full nodal vector (2 N,), or reduced rates (k, nz) -- the pad-bottom dofs are free)."""
+        k = self.setup.interface
+        if values.ndim == 1:
+            return k.k_n * values[2 * self.trace.nodes + 1], k.k_s * values[2 * self.trace.nodes]
+        return (k.k_n * values[:, self._zmap[2 * self.trace.nodes + 1]],
+                k.k_s * values[:, self._zmap[2 * self.trace.nodes]])
+
+    def _eq2(self, sigma, tau):
+        """Eq. 2 per unit ``sigma_ad`` of the traction resultants: ``(F_n/w + 6 |M_tip|/w^2)`` per depth and the
+        signed ``M_tip`` (per depth), ``M_tip = int (x sigma_n + t_p tau) dx`` about the strip's tip (x, y) = (0, 0)."""
+        w, tp = self.setup.contact.pad_width, self.geometry.pad_thickness
+        F, Mx = self.trace.resultants(sigma)
+        M = Mx + tp * self.trace.resultants(tau)[0]
+        return F / w + 6.0 * abs(M) / w**2, F, M
+
     def _state(self, z, load, iterations, dz_df=None) -> Equilibrium:
         u = self.displacement(z)
-        k_n = self.setup.interface.k_n
-        sigma = k_n * u[2 * self.trace.nodes + 1]
+        sigma, tau = self._pad_tractions(u)
         sad = self.setup.contact.sigma_ad
+        measure = self.setup.measure
         grad = None
-        if dz_df is not None and np.any(sigma != 0):
+        if measure == "eq2":
+            crit, _, M = self._eq2(sigma, tau)
+            crit /= sad
+            if dz_df is not None and M != 0:
+                w = self.setup.contact.pad_width
+                ds, dt = self._pad_tractions(dz_df)
+                grad = np.array([(self._eq2(a, b)[1] / w + 6.0 * np.sign(M) * self._eq2(a, b)[2] / w**2) / sad
+                                 for a, b in zip(ds, dt)])
+        elif dz_df is not None and np.any(sigma != 0):
             # the pad-bottom nodes are free dofs: their displacement is linear in z (at zero load the
             # measure, a maximum of zeros, has one-sided rates only: criterion_rate_at_zero)
-            dsigma = k_n * dz_df[:, self._zmap[2 * self.trace.nodes + 1]]
-            crit, grad = measure_with_gradient(self.trace, sigma, dsigma, self.setup.measure, self.setup.ell)
+            crit, grad = measure_with_gradient(self.trace, sigma, self._pad_tractions(dz_df)[0], measure,
+                                               self.setup.ell)
             crit, grad = crit / sad, grad / sad
-        elif self.setup.measure == "averaged":
+        elif measure == "averaged":
             crit = window_peak(self.trace, sigma, self.setup.ell) / sad
         else:
             crit = peak(self.trace, sigma) / sad
@@ -426,14 +454,28 @@ class ContinuumModel:
     def criterion_rate_at_zero(self, direction) -> float:
         """``d criterion / dt`` at ``t = 0+`` along the load ray ``f = t d`` (the linear response).
 
-        The measure of the linear traction ``t sigma_d`` is ``t`` times the measure of ``sigma_d``.
+        Every measure is positively homogeneous in the traction, so the measure of the linear traction
+        ``t sigma_d`` is ``t`` times that of ``sigma_d``.
         """
         d = np.asarray(direction, dtype=float).reshape(2)
-        rate = self.setup.interface.k_n * (d @ self.zero_state().dz_df)[self._zmap[2 * self.trace.nodes + 1]]
+        rate, rate_tau = self._pad_tractions((d @ self.zero_state().dz_df)[None, :])
         sad = self.setup.contact.sigma_ad
+        if self.setup.measure == "eq2":
+            return self._eq2(rate[0], rate_tau[0])[0] / sad
         if self.setup.measure == "averaged":
-            return window_peak(self.trace, rate, self.setup.ell) / sad
-        return peak(self.trace, rate) / sad
+            return window_peak(self.trace, rate[0], self.setup.ell) / sad
+        return peak(self.trace, rate[0]) / sad
+
+    def eq2_resultants(self, state: Equilibrium):
+        """The rigid-pad criterion's inputs as the 1-D level takes them: ``(F_n, M_tip)`` (force unit, force x length).
+
+        ``F_n = b int sigma_n dx``; ``M_tip = b int (x sigma_n + t_p k_s u_x) dx``: the moment of the interface
+        tractions about the strip's tip, the point ``(0, 0)`` where the strip meets the pad (the 1-D beam's guided
+        tip), in the sign of :meth:`interface_resultants` (which takes moments about the pad's underside).
+        """
+        b = self.geometry.pad_depth
+        _, F, M = self._eq2(*self._pad_tractions(state.u))
+        return F * b, M * b
 
     def solve(self, f_t: float, f_n: float, steps: int = 1, start: Equilibrium | None = None,
               min_fraction: float = 1.0 / 256, guess: np.ndarray | None = None) -> Equilibrium:

@@ -8,7 +8,7 @@ Keys (SI like the rest of the scene; every one optional, defaults in brackets)::
     pad_thickness = 1.1e-6   # m                                           [w / 10]
     pad_modulus = 1.6e9      # Pa                                          [the seta's at the tip]
     root = "fixed"           # "fixed" (the foot keeps its orientation) or "free" (Sec. 3.3)
-    measure = "averaged"     # "averaged" over averaging_length, or "peak"
+    measure = "averaged"     # "averaged" over averaging_length, "peak", or "eq2" (rigid-pad Eq. 2 of the resultants)
     averaging_length = 0.55e-6  # m                                        [w / 20]
     mesh = [60, 6, 6]        # n_along, n_across, n_pad
     corner_grading = 2.0     # radical grading exponent toward the strip–pad corners, 1..4
