@@ -10,9 +10,11 @@ Two FE products go in:
   go (criterion ``f_n + 6 lam |m_c|`` past ``margin`` times its first crossing), the window ``f_n_min <= f_n <= 1``
   is left, or the beam meets a limit point. Their states give the remainders ``g_m``, ``g_w`` on a polar grid.
 
-A second set of rays halfway between the first (``check_rays``) is *not* tabulated: the table is evaluated there
-and the differences are the model's a-posteriori interpolation error, stored in ``table.error`` (largest pad-moment
-and displacement error, and the boundary shift they imply).
+A second set of rays halfway between the tabulated ones is *not* tabulated: the table is evaluated there and the
+differences are the model's a-posteriori interpolation error; where it exceeds the tolerance the held-out ray joins
+the table (and new ones are held out). ``table.error`` keeps the last held-out errors (criterion, displacement,
+boundary) and the beam's own discretisation error (two rays again on twice the elements: ``fe_criterion``,
+``fe_u``).
 """
 from __future__ import annotations
 
@@ -215,7 +217,7 @@ class CoupledSettings:
     f_n_min: float = -0.5
     r_cap: float = 5.0
     order: int = 3
-    n_elements: int | None = 16
+    n_elements: int | None = 8
 
     def __post_init__(self):
         from common import validate
@@ -386,9 +388,33 @@ def calibrate_coupled(seta, contact, settings: CoupledSettings = CoupledSettings
         "unresolved_deg": [round(math.degrees(m), 3) for m in unresolved],
         "unresolved_criterion": max((errors[m]["criterion"] for m in unresolved), default=0.0),
         "unresolved_boundary": max((errors[m]["boundary"] for m in unresolved), default=0.0)})
+    table.error.update(_discretisation_error(rays, seta, contact, settings, lam, C, a))
+    n_fe += 2
     source = {"f_n_min": settings.f_n_min, "rays": len(rays), "fe_rays": n_fe, "steps": settings.steps,
               "order": settings.order, "n_elements": settings.n_elements, "seconds": time.perf_counter() - t0}
     return CoupledSeta(seta.theta0, lam, C, a, table, source)
+
+
+def _discretisation_error(rays: dict, seta, contact, settings, lam, C, a) -> dict:
+    """The beam's own discretisation error: the rays with the largest and the smallest detachment load again on
+    twice the elements, compared on their stuck states (criterion ``6 lam |dm_c|`` and displacement, ``L0``)."""
+    loads = {p: first_crossing(r, lam) for p, r in rays.items()}
+    finite = [p for p in loads if math.isfinite(loads[p])]
+    if not finite:
+        return {"fe_criterion": math.nan, "fe_u": math.nan}
+    picks = {max(finite, key=loads.get), min(finite, key=loads.get)}
+    fine = replace(settings, n_elements=2 * (settings.n_elements or 8))
+    crit, du = 0.0, 0.0
+    for p in picks:
+        ray = rays[p]
+        ref = _follow(seta, contact, p, fine, lam, C, a, keep_to=float(ray.r[-1]))
+        # the same load steps on both meshes where neither path control halved one: compare those states
+        i, j = np.nonzero(np.isclose(ray.r[:, None], ref.r[None, :], rtol=1e-12, atol=0.0) &
+                          (ray.r[:, None] <= loads[p]))
+        if i.size:
+            crit = max(crit, float(np.abs(6.0 * lam * (ray.m_c[i] - ref.m_c[j])).max()))
+            du = max(du, float(np.hypot(ray.u_t[i] - ref.u_t[j], ray.u_n[i] - ref.u_n[j]).max()))
+    return {"fe_criterion": crit, "fe_u": du, "fe_elements": [settings.n_elements, fine.n_elements]}
 
 
 def _cover_neighbours(rays: dict, seta, contact, settings, lam, C, a):
