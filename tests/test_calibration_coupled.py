@@ -164,3 +164,20 @@ def test_settings_are_checked():
         CoupledSettings(margin=0.5)
     with pytest.raises(ValueError, match="f_n_min"):
         CoupledSettings(f_n_min=1.5)
+
+
+def test_readme_coupled_example_runs_on_the_main_jobs_output(job, monkeypatch):
+    # the README's second Python block loads seta-out/coupled_seta.json: run it where the main job wrote one
+    import os
+    import re
+    import shutil
+
+    tmp, _, _ = job
+    os.makedirs(tmp / "readme" / "seta-out", exist_ok=True)
+    shutil.copy(tmp / "out" / "coupled_seta.json", tmp / "readme" / "seta-out" / "coupled_seta.json")
+    monkeypatch.chdir(tmp / "readme")
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    with open(os.path.join(root, "README.md"), encoding="utf-8") as fh:
+        code = re.findall(r"```python\n(.*?)\n```", fh.read(), flags=re.S)[1]
+    assert "CoupledSeta" in code
+    exec(compile(code, "README.md", "exec"), {})
