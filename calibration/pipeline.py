@@ -270,15 +270,27 @@ def compute(scene, *, cache: Cache | None = None, progress=None) -> Results:
 def run(scene, out_dir, *, cache_dir=None, progress=None):
     """:func:`compute` then :func:`calibration.report.write_outputs`; returns ``(Results, files)``.
 
+    The files are written into a fresh sibling folder and swapped in whole at the end
+    (:mod:`calibration.runfolder`): a killed run leaves ``out_dir`` as the previous complete run or this one.
     ``cache_dir`` defaults to ``OUT/.cache`` (:func:`calibration.cache.default_cache_dir`)."""
+    import os
+
+    from . import runfolder
     from .cache import default_cache_dir
     from .report import write_outputs
 
+    out_dir = os.path.abspath(os.fspath(out_dir))
+    runfolder.clean_stale(out_dir)
     cache = Cache(cache_dir if cache_dir is not None else default_cache_dir(out_dir))
     res = compute(scene, cache=cache, progress=progress)
     if progress is not None:
         progress("write", 0, 1)
-    files = write_outputs(res, out_dir)
+    run_id = runfolder.new_run_id()
+    stage = runfolder.staging_dir(out_dir, run_id)
+    files = write_outputs(res, stage, run_id=run_id)
+    runfolder.commit(stage, out_dir, run_id)
+    files = {k: os.path.join(out_dir, os.path.relpath(v, stage)) for k, v in files.items()}
+    files["manifest"] = os.path.join(out_dir, runfolder.MANIFEST)
     if progress is not None:
         progress("write", 1, 1)
     return res, files

@@ -221,17 +221,19 @@ def model_error_figure(me, path: str) -> str:
 
 
 def stiffness_csv(stiff, contact) -> str:
-    """The stiffness table: name, value, unit, dimensionless value (docs/model.md scales)."""
+    """The stiffness table: name, value, unit, dimensionless value (docs/model.md scales); every value a plain
+    float (``repr`` of a Python float: exact, and the same text whether the stiffness came from the cache)."""
     d = stiff.dimensionless(contact)
     rows = ["name,value,unit,dimensionless"]
     for name, unit, dn in (("K_f", "N m/rad", "k_f"), ("K_m", "N m/rad", "k_m"), ("K_c", "N m/rad", "k_c"),
                            ("K_g", "N m/rad", "k_g"), ("K_t", "N/m", "k_t")):
-        rows.append(f"{name},{getattr(stiff, name)!r},{unit},{float(d[dn])!r}")
+        rows.append(f"{name},{float(getattr(stiff, name))!r},{unit},{float(d[dn])!r}")
     for name in ("beta_f", "beta_m", "eta"):
         v = float(getattr(stiff, name))
         rows.append(f"{name},{v!r},-,{v!r}")
     rows.append(f"lam,{float(d['lam'])!r},-,{float(d['lam'])!r}")
-    rows.append(f"theta0,{stiff.theta0!r},rad,{math.degrees(stiff.theta0)!r} deg")
+    rows.append(f"theta0,{float(stiff.theta0)!r},rad,{float(stiff.theta0)!r}")
+    rows.append(f"theta0_deg,{math.degrees(stiff.theta0)!r},deg,{math.degrees(stiff.theta0)!r}")
     for k, v in stiff.couplings.items():
         rows.append(f"coupling_{k},{float(v)!r},-,{float(v)!r}")
     return "\n".join(rows) + "\n"
@@ -296,8 +298,9 @@ def _npz_bytes(**arrays) -> bytes:
     return buf.getvalue()
 
 
-def write_outputs(res, out_dir) -> dict:
-    """Write every file the scene asked for into ``out_dir``; returns ``{label: path}``."""
+def write_outputs(res, out_dir, run_id: str | None = None) -> dict:
+    """Write every file the scene asked for into ``out_dir``; returns ``{label: path}``. ``run_id`` (the
+    manifest's, :mod:`calibration.runfolder`) goes into ``summary.json``."""
     from reduced.export import region_csv, region_json
     from reduced.figures._draw import energy_figure
 
@@ -344,6 +347,8 @@ def write_outputs(res, out_dir) -> dict:
                                                                                      res.model_error.info) + "\n")
         files["model_error_figure"] = model_error_figure(res.model_error, p("model_error.png"))
     doc = summary(res)
+    if run_id is not None:
+        doc["run_id"] = run_id
     doc["files"] = {k: os.path.relpath(v, str(out_dir)) for k, v in files.items()}
     if sc.wants("report"):
         files["report_md"] = write_text(p("report.md"), report_markdown(doc, embed=False, out_dir=str(out_dir)))

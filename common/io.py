@@ -6,6 +6,27 @@ import os
 import tempfile
 
 
+#: every temporary file the writer makes is named ``.{base}.seta-tmp.XXXXXXXX{ext}`` beside its target
+TEMP_MARK = ".seta-tmp."
+#: glob of those names (``fnmatch``/``glob`` syntax), for clean-up and for tests that look for leftovers
+TEMP_GLOB = f".*{TEMP_MARK}*"
+
+
+def is_temporary(name: str) -> bool:
+    """True if the file name ``name`` (no folder) is one of the writer's temporary files."""
+    import fnmatch
+
+    return fnmatch.fnmatchcase(os.path.basename(name), TEMP_GLOB)
+
+
+def temporaries(folder) -> list[str]:
+    """The writer's temporary files under ``folder`` (recursively): leftovers of a killed write."""
+    out = []
+    for root, _dirs, files in os.walk(os.fspath(folder)):
+        out.extend(os.path.join(root, f) for f in files if is_temporary(f))
+    return sorted(out)
+
+
 def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)
@@ -20,7 +41,7 @@ def atomic(path, writer) -> str:
     folder = os.path.dirname(os.path.abspath(path))
     os.makedirs(folder, exist_ok=True)
     base, ext = os.path.splitext(os.path.basename(path))
-    fd, tmp = tempfile.mkstemp(prefix=f".{base}.", suffix=ext, dir=folder)
+    fd, tmp = tempfile.mkstemp(prefix=f".{base}{TEMP_MARK}", suffix=ext, dir=folder)
     os.close(fd)
     try:
         writer(tmp)

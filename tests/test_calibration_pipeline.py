@@ -16,6 +16,7 @@ from fem import Seta
 from reduced._base import SetaModel
 
 from scenes import CONTACT_TOML, SETA_TOML
+from common.io import temporaries
 
 FE = "[fe]\nelements = 16\nfit_levels = 3\n[region]\nn = 40\n[energy]\nn = [21, 17]\n"
 
@@ -131,7 +132,7 @@ def test_seta_run_default_scene(tmp_path, capsys):
                  "robustness.json", "fit.json", "fit.png", "vtk/seta.pvd", "report.md", "report.html",
                  "region_gecko.csv", "region_thesis.json", "shapes.png"):
         assert (out / name).is_file(), name
-    assert not glob.glob(str(out / "**" / ".tmp-*"), recursive=True)  # atomic writes leave no temporaries
+    assert temporaries(out) == []  # atomic writes leave no temporaries (the writer's naming, common.io.TEMP_GLOB)
     def strict(c):
         raise AssertionError(f"summary.json is not strict JSON: {c}")
 

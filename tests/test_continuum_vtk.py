@@ -7,6 +7,7 @@ import pytest
 
 from fem.continuum import ArcStrip, ContinuumModel, ContinuumSetup, MeshSpec
 from fem.continuum.vtk import VTK_BIQUADRATIC_QUAD, nodal_stress, ray_path, write_series
+from common.io import temporaries
 
 
 @pytest.fixture(scope="module")
@@ -44,7 +45,7 @@ def test_series_round_trip(model, tmp_path):
     assert pv.read(tmp_path / "ray_0000_seta.vtu").field_data["stuck"][0] == 1
     assert pad.field_data["f_t"][0] == s.f_t and pad.field_data["f_n"][0] == s.f_n
     assert (tmp_path / "ray_state.py").exists()
-    assert not list(tmp_path.glob(".*tmp*"))
+    assert temporaries(tmp_path) == []  # the atomic writer's own naming (common.io.TEMP_GLOB)
 
 
 def test_nodal_stress_of_a_homogeneous_stretch_is_the_closed_form(model):

@@ -10,13 +10,14 @@ import pytest
 
 from calibration.cli import main
 from reduced import figures
+from common.io import temporaries
 
 
 @pytest.mark.parametrize("name", figures.FIGURES)
 def test_figure_draws(name, tmp_path):
     path = figures.make(name, str(tmp_path))
     assert os.path.getsize(path) > 10_000
-    assert not [p for p in os.listdir(tmp_path) if p.startswith(".tmp-")]
+    assert temporaries(tmp_path) == []  # the atomic writer's own naming (common.io.TEMP_GLOB)
 
 
 def test_fig_3_2a_flexible_regions_contain_more_than_the_rigid_wedges():
