@@ -180,3 +180,10 @@ def fit_from_path(path, stiff, contact) -> Eq5Fit:
         raise ValueError(f"path.case = {path.case!r}: the Eq. 5 fit needs the 'guided' (pad held flat) path")
     m = np.asarray(path.M_F) / (stiff.chord_length * contact.force_scale)
     return fit_eq5(np.asarray(path.dtheta), m, stiff.theta0)
+
+
+#: the reduced model that sweeps and inverse design use, and why (they say so in their JSON): a sweep point or a
+#: design step has a budget of milliseconds; the coupled seta's table costs seconds of FE rays per seta
+BUDGET_MODEL = ("two springs + extension (reduced.GeckoSeta, Eq. 6-10, calibrated from the linear beam): a sweep "
+                "point or design step costs milliseconds, the coupled seta's table seconds of FE rays per seta; "
+                "docs/reduced.md gives its error (IoU 0.1-0.2 against the 1-D beam + pad on curved setae)")

@@ -36,6 +36,7 @@ import numpy as np
 
 from fem.errors import ConvergenceError
 
+from .calibrate import BUDGET_MODEL
 from .parameters import PARAMETERS, changed
 
 TARGETS = ("eta", "k_c", "k_g", "k_t")
@@ -145,7 +146,8 @@ class DesignResult:
     def as_dict(self) -> dict:
         return {"objective": self.objective, "parameters": self.parameters, "achieved": self.achieved,
                 "targets": self.targets, "rel_errors": self.rel_errors, "feasible": self.feasible,
-                "active_bounds": self.active_bounds, "evaluations": self.evaluations, "message": self.message}
+                "active_bounds": self.active_bounds, "evaluations": self.evaluations, "message": self.message,
+                "model": BUDGET_MODEL}
 
 
 class _Problem:

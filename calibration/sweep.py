@@ -25,6 +25,7 @@ import numpy as np
 
 from common.io import json_text
 
+from .calibrate import BUDGET_MODEL
 from .parameters import PARAMETERS, changed
 
 #: quantities mapped by a sweep
@@ -265,7 +266,7 @@ def _finish(scene, spec, jobs, results, n_resumed, n_computed, out_dir) -> Sweep
     n_failed = sum("error" in r for r in results.values())
     files = {}
     doc = {"scene": scene.source, "parameters": list(spec.names), "values": [list(v) for v in spec.values],
-           "metrics": list(METRICS), "points": points, "n_failed": n_failed}
+           "metrics": list(METRICS), "model": BUDGET_MODEL, "points": points, "n_failed": n_failed}
 
     files["json"] = write_text(os.path.join(str(out_dir), "sweep.json"), json_text(doc, indent=1))
     cols = list(spec.names) + list(METRICS) + ["error"]
