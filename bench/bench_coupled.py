@@ -47,6 +47,11 @@ FAMILY = (
 )
 
 
+#: largest load magnitude followed on a reference ray (the coupled calibration's r_cap): a ray still stuck there is
+#: "open" (only rays close to the surface's direction can get there: every other ray leaves the window first)
+T_MAX = 5.0
+
+
 def family_member(arc_deg, taper, slenderness, theta0_deg):
     """The seta and its pad: 110 um long, root diameter L / slenderness, keratin; pad w = L0 / 10, b = d_root,
     sigma_ad = 1 MPa (the default scene's choices, docs/model.md)."""
@@ -97,7 +102,8 @@ def measure(name, arc, taper, slenderness, theta0, repeat=9) -> dict:
     model = calibrate_coupled(seta, contact, CoupledSettings())
     t_cal = time.perf_counter() - t0
     t0 = time.perf_counter()
-    ref = adaptive_rays(lambda d: BeamPad(seta, contact).adhesion_region(d))
+    pad = BeamPad(seta, contact)
+    ref = adaptive_rays(lambda d: pad.adhesion_region(d, t_max=T_MAX))
     t_ref = time.perf_counter() - t0
     ok = np.all(np.isfinite(ref.points), axis=1)
     gecko = calibrate(stiffness(seta), contact).gecko()
@@ -148,15 +154,21 @@ def main(argv=None) -> int:
     ap.add_argument("--only", nargs="*", default=None, help="names (substrings) of family members to run")
     ap.add_argument("--out", default="seta-out/bench", help="folder for coupled_family.json and .md")
     args = ap.parse_args(argv)
-    rows = []
-    members = [m for m in FAMILY if not args.only or any(s in m[0] for s in args.only)]
-    for k, member in enumerate(members):
-        t0 = time.perf_counter()
-        rows.append(measure(*member))
-        print(f"[{k + 1}/{len(members)}] {member[0]}: {time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
     import os
 
     os.makedirs(args.out, exist_ok=True)
+    rows = []
+    members = [m for m in FAMILY if not args.only or any(s in m[0] for s in args.only)]
+    partial = os.path.join(args.out, "coupled_family.partial.json")  # each finished member, so a stop loses one
+    done = {}
+    if os.path.exists(partial):
+        with open(partial) as fh:
+            done = {r["name"]: r for r in json.load(fh)}
+    for k, member in enumerate(members):
+        t0 = time.perf_counter()
+        rows.append(done.get(member[0]) or measure(*member))
+        write_text(partial, json.dumps(rows, indent=1))
+        print(f"[{k + 1}/{len(members)}] {member[0]}: {time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
     stamp = {"date": time.strftime("%Y-%m-%d"), "command": "python bench/bench_coupled.py " + " ".join(argv or sys.argv[1:])}
     write_text(os.path.join(args.out, "coupled_family.json"), json.dumps({**stamp, "rows": rows}, indent=1))
     write_text(os.path.join(args.out, "coupled_family.md"), markdown(rows))

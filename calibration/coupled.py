@@ -95,11 +95,15 @@ def guided_ray(seta, contact, phi: float, r_max: float, *, steps: int, order: in
         # the first 4 % of the ray in 4 steps of its own: the table's O(r^2) remainders need states near zero load
         start = guided_path(seta, _NEAR_ZERO * T, _NEAR_ZERO * P, steps=4, order=order, n_elements=n_elements)
     except ConvergenceError as exc:
+        # the beam stopped on the way: the ray ends just short of where it stopped ('failed'), or, if it stopped
+        # in its first 5 %, is tried again ten times shorter (a ray that cannot be loaded at all is an error)
         reached = max(float(exc.load_factor), 0.0)
-        if reached <= 0.05:
-            raise
-        ray = guided_ray(seta, contact, phi, 0.98 * reached * r_max, steps=steps, order=order,
-                         n_elements=n_elements, margin=margin, keep_to=keep_to)
+        if r_max < 1e-6:
+            raise ConvergenceError(f"guided beam along the load direction {math.degrees(phi):.4g} deg: {exc}",
+                                   reached) from exc
+        shorter = 0.98 * reached * r_max if reached > 0.05 else 0.1 * r_max
+        ray = guided_ray(seta, contact, phi, shorter, steps=steps, order=order, n_elements=n_elements,
+                         margin=margin, keep_to=keep_to)
         return ray if ray.end == "detached" else replace(ray, end="failed")
     early = path.load_factor > _NEAR_ZERO * (1 + 1e-9)
     lf = np.concatenate([_NEAR_ZERO * start.load_factor, path.load_factor[early]])

@@ -194,14 +194,6 @@ class _Interpolant:
                 out[name + "'"] = (d00 * y0 + d10 * m0 + d01 * y1 + d11 * m1) / hj
         return out
 
-    def moment(self, r, phi):
-        """``dm`` at ``(r, phi)``."""
-        j0, j1, t, width = self.bracket(phi)
-        s = np.arcsinh(r / self.r_scale)
-        a, b = self._radial(j0, s, ("dm", "dm_p"), False), self._radial(j1, s, ("dm", "dm_p"), False)
-        (h00, h10, h01, h11), _ = _hermite(t)
-        return h00 * a["dm"] + h10 * width * a["dm_p"] + h01 * b["dm"] + h11 * width * b["dm_p"]
-
     def fields(self, r, phi):
         """``dm``, ``dW`` and the polar components of ``grad dW`` (``d dW/dr``, ``(1/r) d dW/d phi``) at ``(r, phi)``."""
         j0, j1, t, width = self.bracket(phi)
@@ -224,7 +216,7 @@ class _RayMoment:
     def __init__(self, sp: _Interpolant, phi):
         j0, j1, t, width = sp.bracket(phi)
         (h00, h10, h01, h11), _ = _hermite(t)
-        self.sp, self.n_r, self.r_scale = sp, sp.n_r, sp.r_scale
+        self.n_r, self.r_scale = sp.n_r, sp.r_scale
         self.w = (h00, h10 * width, h01, h11 * width)
         self.base = (j0 * sp.n_r, j1 * sp.n_r)
         self.h = (sp.h[j0], sp.h[j1])
