@@ -27,6 +27,9 @@ import numpy as np
 #: fraction of each ray followed first on its own, so that the states near zero load are dense
 _NEAR_ZERO = 0.04
 
+#: fewest converged states a tabulated ray needs (its splines, and a resolved start)
+_MIN_STATES = 8
+
 
 @dataclass(frozen=True)
 class RayStates:
@@ -276,12 +279,22 @@ def _follow(seta, contact, phi, settings, lam, C, a, keep_to=0.0):
     denom = e[1] + 6.0 * lam * abs(a @ e)
     r_lin = 1.0 / denom if denom > 0 else r_win
     r_max = min(r_win, max(4.0 * r_lin, settings.margin * keep_to, 0.05))
-    while True:
+    for _ in range(8):
         ray = guided_ray(seta, contact, phi, r_max, steps=settings.steps, order=settings.order,
                          n_elements=settings.n_elements, margin=settings.margin, keep_to=keep_to)
+        if ray.r.size < _MIN_STATES and ray.end != "window":
+            # the ray ended (flat, folded, failed) within a step or two: follow it again, finer, to that end
+            r_max = max(2.0 * float(ray.r[-1]), 0.1 * r_max)
+            continue
         if ray.end != "window" or r_max >= r_win:
             return ray
         r_max = min(2.0 * r_max, r_win)
+    if ray.r.size < _MIN_STATES:
+        from fem import ConvergenceError
+
+        raise ConvergenceError(f"guided beam along the load direction {math.degrees(phi):.4g} deg: it ends "
+                               f"({ray.end}) within {ray.r[-1]:.3g} sigma_ad w b, too early to tabulate", 0.0)
+    return ray
 
 
 def _table(rays: list, C, a, settings, lam):
