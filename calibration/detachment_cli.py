@@ -1,7 +1,7 @@
 """``seta detachment``: the FE adhesion region of a scene's seta, 2-D continuum or 1-D beam + rigid pad (issue 5).
 
 Registered through :func:`add_parsers` (listed in ``calibration/cli.py``'s ``_COMMAND_MODULES``). The scene
-needs ``[seta]`` (``section = "rectangle"``) and ``[contact]``; an optional ``[continuum]`` table sets the
+needs ``[seta]`` (any section: a circle becomes its equivalent strip, docs/detachment.md) and ``[contact]``; an optional ``[continuum]`` table sets the
 interface, pad, root and mesh (:mod:`fem.continuum.tables`). ``--model beam`` uses the 1-D beam + rigid pad
 (:class:`fem.beampad.BeamPad`, any section; ``[continuum]`` is not read). It lives in calibration/ because it joins
 both ends of the pipeline: the rays pass through points of the calibrated two-spring region (:mod:`reduced`), the

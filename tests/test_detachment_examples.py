@@ -47,3 +47,15 @@ def test_pad_sensitivity_cases_include_the_default():
     from fem.continuum import Interface, PadContact
 
     assert (PadContact().pad_thickness, Interface().k_n) in ex.cases()
+
+
+def test_criteria_example_compares_three_levels_on_a_coarse_mesh():
+    import detachment_criteria as ex
+
+    s = ex.setae()
+    assert len(s) == 2 and {x.section for x, _ in s.values()} == {"rectangle", "circle"}
+    seta, contact = s["default scene (circle 4.2 -> 1.68 µm, tapered)"]
+    out = ex.regions(seta, contact, n_rays=6, mesh=(12, 2, 2), workers=1)
+    assert len(out) == 3 and all(st.count("detached") >= 4 for _, _, st in out.values())
+    rows = ex.table({"tapered": out})
+    assert len(rows) == 2 + 3 + 1 + 2 + 3
