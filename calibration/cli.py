@@ -102,9 +102,20 @@ def _os_message(exc: OSError) -> str:
     return f"{os.fsdecode(name)!r}: {what[0].lower() + what[1:]}"
 
 
+def _raised_in(exc: BaseException, packages=("distributed", "tornado")) -> bool:
+    """True if the innermost frame of ``exc``'s traceback is in one of ``packages`` (e.g. Dask's comm layer raises a
+    plain ``OSError`` for a scheduler it cannot reach)."""
+    tb = exc.__traceback__
+    last = None
+    while tb is not None:
+        last, tb = tb, tb.tb_next
+    name = last.tb_frame.f_globals.get("__name__", "") if last is not None else ""
+    return name.split(".")[0] in packages
+
+
 def _is_scheduler_error(exc: BaseException) -> bool:
     mod = type(exc).__module__ or ""
-    return mod.startswith(("distributed", "tornado")) or isinstance(exc, TimeoutError)
+    return mod.startswith(("distributed", "tornado")) or isinstance(exc, TimeoutError) or _raised_in(exc)
 
 
 def classify(exc: BaseException) -> tuple[str, str]:

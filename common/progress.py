@@ -90,12 +90,14 @@ class StepProgress:
 
     One line per step when it ends (``[  3.1 s] 4/9 region:gecko (0.02 s)``), none while the whole run stays
     under ``after`` seconds; when it first goes over, the lines of the steps already done are printed too, so no
-    step is skipped and none is repeated. A step still running after ``slow`` seconds gets one line saying so;
+    step is skipped and none is repeated. A step still running after ``slow`` seconds gets a line saying so, and
+    another every ``repeat`` seconds;
     the ETA of a run of unequal steps is not guessed (steps with many parts report their own).
     """
 
-    def __init__(self, quiet: bool = False, *, after: float = 1.0, slow: float = 2.0, stream=None):
-        self.quiet, self.after, self.slow = quiet, after, slow
+    def __init__(self, quiet: bool = False, *, after: float = 1.0, slow: float = 2.0, repeat: float = 15.0,
+                 stream=None):
+        self.quiet, self.after, self.slow, self.repeat = quiet, after, slow, repeat
         self.stream = sys.stderr if stream is None else stream
         self.t0 = time.perf_counter()
         self._pending: list[str] = []
@@ -119,8 +121,17 @@ class StepProgress:
         self.stream.write(text + "\n")
         self.stream.flush()
 
-    def _still_running(self, label: str) -> None:
-        self._emit(f"[{time.perf_counter() - self.t0:6.1f} s] {label}: running ...")
+    def _still_running(self, label: str, step: str) -> None:
+        import threading
+
+        if getattr(self, "_open", None) != step:  # the step ended while this timer fired
+            return
+        now = time.perf_counter()
+        self._emit(f"[{now - self.t0:6.1f} s] {label}: running for {human_seconds(now - self._step_t0)} ...")
+        if not self.quiet:  # then every `repeat` seconds until the step ends
+            self._timer = threading.Timer(self.repeat, self._still_running, args=(label, step))
+            self._timer.daemon = True
+            self._timer.start()
 
     def __call__(self, step: str, i: int, total: int) -> None:
         import threading
@@ -133,7 +144,7 @@ class StepProgress:
         if getattr(self, "_open", None) != step:  # a step starts (the pipeline calls before and after each)
             self._open, self._step_t0 = step, now
             if not self.quiet:
-                self._timer = threading.Timer(self.slow, self._still_running, args=(label,))
+                self._timer = threading.Timer(self.slow, self._still_running, args=(label, step))
                 self._timer.daemon = True
                 self._timer.start()
             return

@@ -232,3 +232,34 @@ def test_detachment_output_checked_first_and_rays_kept_when_a_file_fails(tmp_pat
     captured = capsys.readouterr()
     assert len(json.loads(captured.out)["f_t"]) == 4  # the computed rays are out before the file fails
     assert "no space left on device" in captured.err
+
+
+def test_a_long_step_says_it_is_still_running():
+    import time as _time
+
+    import common.progress as pr
+
+    stream = io.StringIO()
+    p = pr.StepProgress(after=0.0, slow=0.05, repeat=0.05, stream=stream)
+    p("model_error", 0, 1)
+    deadline = _time.monotonic() + 10.0  # poll (a loaded machine delays timers): no speed is asserted
+    while stream.getvalue().count("running for") < 2 and _time.monotonic() < deadline:
+        _time.sleep(0.01)
+    p("model_error", 1, 1)
+    n = stream.getvalue().count("running for")
+    _time.sleep(0.12)
+    lines = stream.getvalue().splitlines()
+    assert n >= 2 and stream.getvalue().count("running for") == n  # repeated while running, silent after
+    assert lines[-1].split("] ")[1].startswith("1/1 model_error (")
+
+
+def test_an_os_error_raised_inside_dask_is_a_scheduler_error():
+    code = compile("def f():\n    raise OSError('Timed out trying to connect to tcp://127.0.0.1:1 after 30 s')\n",
+                   "<dask>", "exec")
+    ns = {"__name__": "distributed.comm.core"}  # a function defined in Dask's namespace
+    exec(code, ns)
+    try:
+        ns["f"]()
+    except OSError as exc:
+        kind, line = classify(exc)
+    assert kind == "scheduler" and "tcp://127.0.0.1:1" in line
