@@ -180,7 +180,7 @@ def annotation(title: str, keys) -> str:
     """The ParaView ``PythonAnnotation`` expression of a series whose field data has ``keys``."""
     shown = [k for k in SHOWN if k in keys]
     fmt = "   ".join([f"{title}: load factor %.4g"] + [f"{k} = %.4g" for k in shown])
-    args = ", ".join(f"{k}[0]" for k in ("load_factor", *shown))
+    args = ", ".join(f"{k}[0] + 0.0" for k in ("load_factor", *shown))  # + 0.0: no "-0"
     return f"{fmt!r} % ({args},)"
 
 
