@@ -263,3 +263,21 @@ def test_an_os_error_raised_inside_dask_is_a_scheduler_error():
     except OSError as exc:
         kind, line = classify(exc)
     assert kind == "scheduler" and "tcp://127.0.0.1:1" in line
+
+
+def test_the_written_default_scene_works_in_every_scene_command(tmp_path, capsys):
+    """`seta scene` gives a scene that stiffness, solve, calibrate and detachment (the circle's equivalent strip)
+    all take; detachment also runs with no scene at all (the embedded default)."""
+    scene = tmp_path / "scene.toml"
+    assert main(["scene", "--out", str(scene)]) == 0
+    capsys.readouterr()
+    assert main(["stiffness", str(scene), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["order"] == 2  # the scene's [fe], as seta run
+    assert main(["solve", str(scene), "--shear", "1e-7", "--steps", "1"]) == 0
+    assert main(["calibrate", str(scene), "--no-fit"]) == 0
+    capsys.readouterr()
+    coarse = tmp_path / "coarse.toml"
+    coarse.write_text(scene.read_text() + "\n[continuum]\nmesh = [12, 2, 2]\n")
+    assert main(["detachment", str(coarse), "--rays", "3", "--workers", "1", "--json", "--quiet"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["status"] == ["detached"] * 3
