@@ -191,6 +191,8 @@ def conclusions(doc: dict) -> dict:
             out["reduced_model_error"] = {k: reduced[k] for k in ("iou", "max_distance", "area_ratio", "seconds")}
     else:
         out["trust"] = None
+    if doc.get("trusted_model"):  # the calibrated model the run itself certified (the coupled seta)
+        out["trusted_model"] = doc["trusted_model"]
     return out
 
 

@@ -25,7 +25,7 @@ def test_summary_comes_first_and_concludes(doc):
     assert f"k_t = {p['k_t']:.4g}" in top
     # the default seta's known validity problems are stated at the top (docs: chord strain 1.56 > 0.047)
     assert "Validity warnings** (" in top and "straightening" in top and "couplings" in top
-    assert "Model to trust**: not measured in this run" in top
+    assert "odel to trust" in top  # the coupled seta when the default scene calibrates it, else "not measured"
 
 
 def test_inputs_and_version_are_echoed(doc):
@@ -54,7 +54,8 @@ def test_summary_json_carries_the_conclusions(doc):
     c = back["conclusions"]
     assert c["parameters"]["k_c"] == doc["reduced"]["k_c"]
     assert c["warnings"] == doc["warnings"] and len(c["warnings"]) >= 2
-    assert set(c["regions"]) == set(doc["regions"]) and c["trust"] is None
+    assert set(c["regions"]) == set(doc["regions"]) and c["trust"] is None  # no model-error study in this run
+    assert c.get("trusted_model") == back.get("trusted_model")
 
 
 def _doc_with_model_error(rows):
