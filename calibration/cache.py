@@ -2,8 +2,11 @@
 
 The key is the SHA-256 of a canonical JSON of everything the result depends on: the seta and contact
 parameters, the solver settings, the package version and a digest of the ``fem`` sources (so that an edited
-solver never serves a stale result). Entries are JSON files written atomically; a corrupt entry is
-treated as a miss and overwritten.
+solver never serves a stale result). Entries are JSON files written atomically, each with a digest: the SHA-256
+of its key, kind and value. An entry read back is used only if it is a JSON object of this layout whose key,
+kind and digest match and whose value decodes into the result type (a schema check by the reader); anything
+else — unreadable, another layout, a value edited after it was written (``K_c x 2``, ``states = []``) — is a
+miss, counted in ``Cache.rejected`` with the reason, recomputed and overwritten; never used, never fatal.
 """
 from __future__ import annotations
 
@@ -64,33 +67,76 @@ def cache_key(kind: str, **inputs) -> str | None:
     return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()
 
 
+#: the layout of an entry: {"format", "key", "kind", "value", "digest"}
+FORMAT = 2
+
+
+def digest(key: str, kind: str, value) -> str:
+    """SHA-256 of an entry's key, kind and value (canonical JSON)."""
+    return hashlib.sha256(json.dumps([key, kind, value], sort_keys=True, allow_nan=False).encode()).hexdigest()
+
+
 class Cache:
     """JSON entries under ``directory`` (``None``: a cache that never hits and stores nothing).
 
-    ``hits`` and ``misses`` count the look-ups, by kind."""
+    ``hits`` and ``misses`` count the look-ups, by kind; ``rejected`` lists, by kind, why an entry present on
+    disk was not used (it is recomputed and overwritten)."""
 
     def __init__(self, directory=None):
         self.directory = None if directory is None else Path(directory)
         self.hits: dict[str, int] = {}
         self.misses: dict[str, int] = {}
+        self.rejected: dict[str, list] = {}
 
     def _path(self, kind: str, key: str) -> Path:
         return self.directory / f"{kind}-{key[:32]}.json"
 
+    def _check(self, kind: str, key: str):
+        """The entry's value, or the reason it cannot be used (a str) — ``None`` if there is no entry."""
+        try:
+            with open(self._path(kind, key), encoding="utf-8") as fh:
+                text = fh.read()
+        except FileNotFoundError:
+            return None
+        except OSError as exc:
+            return f"unreadable ({exc.strerror})"
+        try:
+            doc = json.loads(text)
+        except ValueError:
+            return "not JSON"
+        if not isinstance(doc, dict) or doc.get("format") != FORMAT or set(doc) != {"format", "key", "kind",
+                                                                                     "value", "digest"}:
+            return f"not an entry of layout {FORMAT}"
+        if doc["key"] != key or doc["kind"] != kind:
+            return "key or kind differs from its name"
+        try:
+            ok = doc["digest"] == digest(key, kind, doc["value"])
+        except (TypeError, ValueError):
+            ok = False
+        if not ok:
+            return "digest does not match the value (edited after it was written)"
+        return ("ok", doc["value"])
+
     def get(self, kind: str, key: str | None):
-        """The stored value (a JSON-ready object) or ``None``."""
+        """The stored value (a JSON-ready object) or ``None`` (a miss; see ``rejected``)."""
         value = None
         if self.directory is not None and key is not None:
-            try:
-                with open(self._path(kind, key), encoding="utf-8") as fh:
-                    doc = json.load(fh)
-                if doc.get("key") == key:
-                    value = doc["value"]
-            except (OSError, ValueError, KeyError):
-                value = None
+            got = self._check(kind, key)
+            if isinstance(got, tuple):
+                value = got[1]
+            elif isinstance(got, str):
+                self.reject(kind, got)
         counter = self.misses if value is None else self.hits
         counter[kind] = counter.get(kind, 0) + 1
         return value
+
+    def reject(self, kind: str, reason: str) -> None:
+        """Record that an entry of ``kind`` was not used (the reader's schema check failed, or :meth:`get`'s);
+        a hit counted for it becomes a miss."""
+        self.rejected.setdefault(kind, []).append(reason)
+        if reason.startswith("schema:") and self.hits.get(kind):
+            self.hits[kind] -= 1
+            self.misses[kind] = self.misses.get(kind, 0) + 1
 
     def put(self, kind: str, key: str | None, value) -> None:
         """Store a JSON-ready ``value`` atomically (no-op without a directory or key)."""
@@ -98,7 +144,20 @@ class Cache:
             return
         from common.io import write_text
 
-        write_text(str(self._path(kind, key)), json.dumps({"key": key, "kind": kind, "value": value}))
+        doc = {"format": FORMAT, "key": key, "kind": kind, "value": value, "digest": digest(key, kind, value)}
+        write_text(str(self._path(kind, key)), json.dumps(doc, allow_nan=False))
+
+
+def decoded(cache: Cache, kind: str, doc, decode):
+    """``decode(doc)`` for a value :meth:`Cache.get` returned, or ``None`` (rejected, with the reason) if it
+    does not decode: the schema check of an entry read back."""
+    if doc is None:
+        return None
+    try:
+        return decode(doc)
+    except Exception as exc:  # noqa: BLE001 - any failure to decode means: not usable, recompute
+        cache.reject(kind, f"schema: {type(exc).__name__}: {exc}")
+        return None
 
 
 # --- (de)serialisation of the fem results ---------------------------------------------------------
@@ -130,7 +189,12 @@ def to_json(result) -> dict:
 
 
 def from_json(cls, doc: dict):
-    """Inverse of :func:`to_json` for the dataclass ``cls``."""
+    """Inverse of :func:`to_json` for the dataclass ``cls``; raises ``ValueError`` unless ``doc`` has exactly the
+    fields of ``cls`` with values of the types they were written with (numbers, arrays, tuples, dicts)."""
+    names = {f.name for f in dataclasses.fields(cls)}
+    if not isinstance(doc, dict) or set(doc) != names:
+        raise ValueError(f"{cls.__name__} entry: expected the fields {sorted(names)}, got "
+                         f"{sorted(doc) if isinstance(doc, dict) else type(doc).__name__}")
     kw = {k: _unplain(v) for k, v in doc.items()}
     if "events" in kw:
         kw["events"] = tuple(kw["events"])
@@ -140,14 +204,29 @@ def from_json(cls, doc: dict):
 def cached(cache: Cache, kind: str, cls, compute, **inputs):
     """``compute()`` through the cache: the stored ``cls`` instance if the inputs' key is present."""
     key = cache_key(kind, **inputs)
-    doc = cache.get(kind, key)
-    if doc is not None:
-        try:
-            return from_json(cls, doc)
-        except (TypeError, ValueError):
-            pass  # an entry of an older layout: recompute and overwrite
+    result = decoded(cache, kind, cache.get(kind, key), lambda doc: _checked(from_json(cls, doc)))
+    if result is not None:
+        return result
     result = compute()
     cache.put(kind, key, to_json(result))
+    return result
+
+
+def _checked(result):
+    """``result`` if its numeric fields have the types a fresh computation gives (floats, float arrays,
+    non-empty sequences where it has sequences); else ``ValueError``."""
+    for f in dataclasses.fields(result):
+        v = getattr(result, f.name)
+        if isinstance(v, bool) or v is None or isinstance(v, (str, dict)):
+            continue
+        if isinstance(v, (int, float)):
+            continue
+        if isinstance(v, np.ndarray):
+            if v.dtype.kind != "f":
+                raise ValueError(f"{f.name}: expected a float array, got {v.dtype}")
+            continue
+        if isinstance(v, tuple) and not v and f.name not in ("events",):
+            raise ValueError(f"{f.name}: expected a non-empty sequence, got ()")
     return result
 
 

@@ -88,6 +88,8 @@ def run_main(args) -> int:
         print(line)
     if res.cache_hits:
         print("  reused cached FE work: " + ", ".join(f"{k} {v}" for k, v in res.cache_hits.items()))
+    for kind, reasons in res.cache_rejected.items():
+        print(f"seta run: cache entry '{kind}' not used ({reasons[0]}): recomputed", file=sys.stderr)
     if "report_md" in files:
         print(f"  report: {files['report_html']}")
     print(f"  summary: {files['summary']}")

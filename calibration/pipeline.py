@@ -25,7 +25,8 @@ class Results:
     "thesis"; ``models``: name -> the reduced model; ``solution``: the guided-tip FE solve (deformed shapes);
     ``vtk_load``: its root load ``(f_t, f_n)`` (``solution`` is a :class:`Shapes`); ``model_error``: a
     :class:`ModelError` (the reduced model against the 1-D beam + pad and the 2-D continuum); ``computed``: the steps run, in order;
-    ``fe_calls``: FE computations actually run (cache misses); ``seconds``: wall time per step."""
+    ``fe_calls``: FE computations actually run (cache misses); ``cache_rejected``: kind -> the reasons cache entries
+    on disk were not used (recomputed); ``seconds``: wall time per step."""
 
     scene: object
     stiffness: object = None
@@ -41,6 +42,7 @@ class Results:
     computed: tuple = ()
     fe_calls: dict = field(default_factory=dict)
     cache_hits: dict = field(default_factory=dict)
+    cache_rejected: dict = field(default_factory=dict)
     seconds: dict = field(default_factory=dict)
 
 
@@ -99,17 +101,20 @@ def fe_shapes(scene, T: float, P: float, cache: Cache, counter: dict | None = No
     the cache (the states are stored, so a cached run writes the same .vtu files)."""
     from fem.solver import State
 
-    from .cache import _plain, _unplain, cache_key
+    from .cache import _plain, _unplain, cache_key, decoded
 
     inputs = dict(T=float(T), P=float(P), steps=10, **_fe_inputs(scene))
     key = cache_key("shapes", **inputs)
-    doc = cache.get("shapes", key)
-    if doc is not None:
-        try:
-            states = tuple(State(**_unplain(st)) for st in doc["states"])
-            return Shapes(states, doc["chord_rotation"], doc["chord_strain"], scene.seta)
-        except (TypeError, KeyError, ValueError):
-            pass  # an entry of an older layout: recompute
+
+    def decode(doc):
+        states = tuple(State(**_unplain(st)) for st in doc["states"])
+        if not states:
+            raise ValueError("states: expected one state per load step, got none")
+        return Shapes(states, float(doc["chord_rotation"]), float(doc["chord_strain"]), scene.seta)
+
+    got = decoded(cache, "shapes", cache.get("shapes", key), decode)
+    if got is not None:
+        return got
     from fem import solve
 
     if counter is not None:
@@ -145,14 +150,19 @@ def fe_model_error(scene, cache: Cache, counter: dict | None = None) -> ModelErr
     inputs = dict(seta=scene.seta, contact=scene.contact, meshes=me.meshes, rays=me.rays, beam=me.beam,
                   f_n_min=scene.f_n_min)
     key = cache_key("model_error", **inputs)
-    doc = cache.get("model_error", key)
-    if doc is not None:
-        try:
-            rows = tuple(HierarchyRow(r["name"], np.asarray(r["polygon"], float).reshape(-1, 2), r["seconds"],
-                                      r["metrics"]) for r in doc["rows"])
-            return ModelError(rows, doc["info"], cached=True)
-        except (TypeError, KeyError, ValueError):
-            pass  # an entry of an older layout: recompute
+
+    def decode(doc):
+        rows = tuple(HierarchyRow(str(r["name"]), np.asarray(r["polygon"], float).reshape(-1, 2), float(r["seconds"]),
+                                  dict(r["metrics"])) for r in doc["rows"])
+        if not rows:
+            raise ValueError("rows: expected one row per model level, got none")
+        return ModelError(rows, dict(doc["info"]), cached=True)
+
+    from .cache import decoded
+
+    got = decoded(cache, "model_error", cache.get("model_error", key), decode)
+    if got is not None:
+        return got
     if counter is not None:
         counter["model_error"] = counter.get("model_error", 0) + 1
     rows, info = hierarchy(scene.seta, scene.contact, [MeshSpec(*m) for m in me.meshes], n_rays=me.rays,
@@ -172,12 +182,11 @@ def fe_coupled(scene, cache: Cache, counter: dict | None = None):
 
     settings = CoupledSettings(f_n_min=min(scene.f_n_min, -0.5))
     key = cache_key("coupled", seta=scene.seta, contact=scene.contact, settings=settings)
-    doc = cache.get("coupled", key)
-    if doc is not None:
-        try:
-            return CoupledSeta.from_dict(doc)
-        except (TypeError, KeyError, ValueError):
-            pass  # an entry of an older layout: recompute
+    from .cache import decoded
+
+    got = decoded(cache, "coupled", cache.get("coupled", key), CoupledSeta.from_dict)
+    if got is not None:
+        return got
     if counter is not None:
         counter["coupled"] = counter.get("coupled", 0) + 1
     model = calibrate_coupled(scene.seta, scene.contact, settings)
@@ -207,6 +216,7 @@ def compute(scene, *, cache: Cache | None = None, progress=None) -> Results:
     """
     cache = cache if cache is not None else Cache(None)
     hits0 = dict(cache.hits)
+    rejected0 = {k: len(v) for k, v in cache.rejected.items()}
     want = scene.wants
     calibrated = [m for m in scene.calibrated]
     region_models = list(calibrated) if want("region") else []
@@ -264,7 +274,9 @@ def compute(scene, *, cache: Cache | None = None, progress=None) -> Results:
         if progress is not None:
             progress(name, i + 1, total)
     hits = {k: v - hits0.get(k, 0) for k, v in cache.hits.items() if v - hits0.get(k, 0)}
-    return Results(scene=scene, computed=tuple(computed), fe_calls=counter, cache_hits=hits, **out)
+    rejected = {k: v[rejected0.get(k, 0):] for k, v in cache.rejected.items() if v[rejected0.get(k, 0):]}
+    return Results(scene=scene, computed=tuple(computed), fe_calls=counter, cache_hits=hits,
+                   cache_rejected=rejected, **out)
 
 
 def run(scene, out_dir, *, cache_dir=None, progress=None):

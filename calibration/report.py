@@ -36,6 +36,7 @@ def summary(res) -> dict:
     sc = res.scene
     doc: dict = {"scene": sc.source, "outputs": list(sc.outputs), "computed": list(res.computed),
                  "fe_calls": dict(res.fe_calls), "cache_hits": dict(res.cache_hits),
+                 "cache_rejected": {k: list(v) for k, v in getattr(res, "cache_rejected", {}).items()},
                  "reused_fe_work": bool(res.cache_hits) and not res.fe_calls,
                  "seconds": {k: float(v) for k, v in res.seconds.items()}}
     if res.stiffness is not None:
