@@ -193,6 +193,8 @@ def run_sweep(args) -> int:
           f"{res.n_failed} failed) -> {args.out}")
     for k, v in res.files.items():
         print(f"  {k}: {v}")
+    for reason in res.rejected:
+        print(f"seta sweep: point file {reason}: computed again", file=sys.stderr)
     return 0
 
 

@@ -11,8 +11,10 @@ A scene asks for a sweep with one sub-table per swept parameter (a grid over all
 
 Each grid point is a calibration of the scene's seta with the swept values (see :data:`PARAMETERS`). Points run on
 all local cores (a process pool), or on a Dask distributed cluster given its scheduler address. Every finished
-point is written at once, atomically, to ``OUT/points/<key>.json`` (key: the hash of the point's inputs); a rerun
-of an interrupted sweep loads those and computes only the rest.
+point is written at once, atomically, to ``OUT/points/<key>.json`` (key: the hash of the point's inputs, with a
+digest of key, parameters and result); a rerun of an interrupted sweep loads those and computes only the rest. A
+point file that is not of this layout, belongs to other parameters or was edited is computed again and listed in
+``SweepResult.rejected`` (never used, never fatal).
 """
 from __future__ import annotations
 
@@ -132,6 +134,7 @@ class SweepResult:
     n_computed: int
     n_failed: int
     files: dict = field(default_factory=dict)
+    rejected: tuple = ()  #: point files found but not used (schema, parameters or digest), with the reason
 
 
 def _jobs(scene, spec):
@@ -149,13 +152,56 @@ def _jobs(scene, spec):
     return jobs
 
 
-def _load(path: str, key: str):
+def _point_digest(key: str, parameters: dict, result: dict) -> str:
+    """SHA-256 of a point file's key, parameters and result, as strict JSON (NaN and inf as null)."""
+    import hashlib
+
+    return hashlib.sha256(json_text([key, parameters, result], indent=None).encode()).hexdigest()
+
+
+def _check_point(doc, key: str, parameters: dict):
+    """The result of a point file read back, or the reason it cannot be used (a str): the schema (an object with
+    ``key``, ``parameters``, ``result`` and ``digest``; the result the metrics as numbers or null, or an
+    ``error`` string), the key and parameters of this point, and the digest."""
+    if not isinstance(doc, dict) or set(doc) != {"key", "parameters", "result", "digest"}:
+        return "not a point file of this layout (key, parameters, result, digest)"
+    if doc["key"] != key:
+        return "key differs from its name"
+    r = doc["result"]
+    if not isinstance(r, dict):
+        return f"result: expected an object, got {type(r).__name__}"
+    if "error" in r:
+        if set(r) != {"error"} or not isinstance(r["error"], str):
+            return "result: an error entry must be {\"error\": message}"
+    else:
+        want = set(METRICS) | {"beta_f", "beta_m"}
+        if set(r) != want:
+            return f"result: expected the metrics {sorted(want)}, got {sorted(r)}"
+        bad = [m for m, v in r.items() if not (v is None or (isinstance(v, (int, float)) and not isinstance(v, bool)))]
+        if bad:
+            return f"result: {bad[0]} = {r[bad[0]]!r}, expected a number or null"
+    if doc["parameters"] != parameters:
+        return f"parameters {doc['parameters']!r} are not this point's {parameters!r}"
+    if doc["digest"] != _point_digest(key, doc["parameters"], r):
+        return "digest does not match (edited after it was written)"
+    return ("ok", r)
+
+
+def _load(path: str, key: str, parameters: dict):
+    """``(result or None, reason or None)`` for the point file ``path``: ``(None, None)`` if there is none."""
     try:
         with open(path, encoding="utf-8") as fh:
-            doc = json.load(fh)
-        return doc if doc.get("key") == key else None
-    except (OSError, ValueError):
-        return None
+            text = fh.read()
+    except FileNotFoundError:
+        return None, None
+    except OSError as exc:
+        return None, f"unreadable ({exc.strerror})"
+    try:
+        doc = json.loads(text)
+    except ValueError:
+        return None, "not JSON"
+    got = _check_point(doc, key, parameters)
+    return (got[1], None) if isinstance(got, tuple) else (None, got)
 
 
 def run_sweep(scene, out_dir, *, workers: int | None = None, scheduler: str | None = None, progress=None) -> SweepResult:
@@ -185,11 +231,14 @@ def run_sweep(scene, out_dir, *, workers: int | None = None, scheduler: str | No
     pdir = os.path.join(str(out_dir), "points")
     os.makedirs(pdir, exist_ok=True)
     results: dict[int, dict] = {}
-    todo = []
+    todo, rejected = [], []
     for i, (p, key, args) in enumerate(jobs):
-        doc = _load(os.path.join(pdir, f"{key[:32]}.json"), key) if key else None
-        if doc is not None and "error" not in doc["result"]:  # failed points are tried again
-            results[i] = doc["result"]
+        path = os.path.join(pdir, f"{key[:32]}.json") if key else None
+        result, reason = _load(path, key, p) if key else (None, None)
+        if reason is not None:
+            rejected.append(f"{os.path.basename(path)}: {reason}")
+        if result is not None and "error" not in result:  # failed points are tried again
+            results[i] = result
         else:
             todo.append(i)
     n_resumed = len(results)
@@ -197,10 +246,12 @@ def run_sweep(scene, out_dir, *, workers: int | None = None, scheduler: str | No
 
     def done(i, result):
         p, key, _ = jobs[i]
-        results[i] = result
+        plain = json.loads(json_text(result, indent=None))  # as a resumed point reads back: NaN and inf as null
+        results[i] = plain
         if key:
             write_text(os.path.join(pdir, f"{key[:32]}.json"),
-                       json_text({"key": key, "parameters": p, "result": result}, indent=None))
+                       json_text({"key": key, "parameters": p, "result": plain,
+                                  "digest": _point_digest(key, p, plain)}, indent=None))
         if progress is not None:
             progress("sweep", len(results), total)
 
@@ -209,7 +260,7 @@ def run_sweep(scene, out_dir, *, workers: int | None = None, scheduler: str | No
             _run_dask(scheduler, jobs, todo, done)
         else:
             _run_local(workers or os.cpu_count() or 1, jobs, todo, done)
-    return _finish(scene, spec, jobs, results, n_resumed, len(todo), out_dir)
+    return _finish(scene, spec, jobs, results, n_resumed, len(todo), out_dir, tuple(rejected))
 
 
 def _run_local(workers: int, jobs, todo, done) -> None:
@@ -250,7 +301,16 @@ def _outcome(fut) -> dict:
         return {"error": f"{type(exc).__name__}: {exc}"}
 
 
-def _finish(scene, spec, jobs, results, n_resumed, n_computed, out_dir) -> SweepResult:
+def _cell(v) -> str:
+    """A CSV cell: empty for null, a quoted string for a message, else the exact float."""
+    if v is None:
+        return ""
+    if isinstance(v, str):
+        return json.dumps(v)
+    return repr(float(v))
+
+
+def _finish(scene, spec, jobs, results, n_resumed, n_computed, out_dir, rejected=()) -> SweepResult:
     from common.io import write_text
 
     points = []
@@ -269,12 +329,11 @@ def _finish(scene, spec, jobs, results, n_resumed, n_computed, out_dir) -> Sweep
 
     files["json"] = write_text(os.path.join(str(out_dir), "sweep.json"), json_text(doc, indent=1))
     cols = list(spec.names) + list(METRICS) + ["error"]
-    lines = [",".join(cols)] + [",".join("" if p.get(c) is None else (json.dumps(p[c]) if c == "error" else repr(p[c]))
-                                         for c in cols) for p in points]
+    lines = [",".join(cols)] + [",".join(_cell(p.get(c)) for c in cols) for p in points]
     files["csv"] = write_text(os.path.join(str(out_dir), "sweep.csv"), "\n".join(lines) + "\n")
     if len(spec.names) <= 2:
         files["figure"] = sweep_figure(spec, maps, os.path.join(str(out_dir), "sweep.png"), scene.source)
-    return SweepResult(spec, tuple(points), maps, len(jobs), n_resumed, n_computed, n_failed, files)
+    return SweepResult(spec, tuple(points), maps, len(jobs), n_resumed, n_computed, n_failed, files, rejected)
 
 
 def sweep_figure(spec: SweepSpec, maps: dict, path: str, title: str = "") -> str:

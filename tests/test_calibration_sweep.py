@@ -184,3 +184,58 @@ def test_an_exception_in_a_future_becomes_that_points_error():
             raise RuntimeError("worker died")
 
     assert sweep_mod._outcome(Boom()) == {"error": "RuntimeError: worker died"}
+
+
+@pytest.fixture(scope="module")
+def finished_sweep(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("finished")
+    p = tmp / "sweep.toml"
+    p.write_text(SWEEP)
+    sc = load_scene(str(p))
+    return sc, tmp / "out", run_sweep(sc, tmp / "out", workers=1)
+
+
+@pytest.mark.parametrize("damage", ["a list", "no result", "result a list", "edited k_c", "another point",
+                                    "a string metric", "not json"])
+def test_a_damaged_point_file_is_computed_again_and_reported(finished_sweep, tmp_path, damage):
+    """Issue 11 item 4: a point file that is a JSON list or lacks ``result`` had crashed the resume; an edited
+    value had been used. Now each is computed again, listed in ``rejected``, and the maps are the fresh ones."""
+    import json
+    import shutil
+
+    scene, done, ref = finished_sweep
+    out = tmp_path / "out"
+    shutil.copytree(done, out)
+    files = sorted((out / "points").glob("*.json"))
+    docs = [json.loads(f.read_text()) for f in files]
+    doc = docs[0]
+    if damage == "a list":
+        new = [doc]
+    elif damage == "no result":
+        new = {k: v for k, v in doc.items() if k != "result"}
+    elif damage == "result a list":
+        new = {**doc, "result": list(doc["result"].values())}
+    elif damage == "edited k_c":
+        new = {**doc, "result": {**doc["result"], "k_c": 2 * doc["result"]["k_c"]}}
+    elif damage == "another point":
+        new = {**docs[1], "key": doc["key"]}
+    elif damage == "a string metric":
+        new = {**doc, "result": {**doc["result"], "eta": "0.3"}}
+    files[0].write_text("{oops" if damage == "not json" else json.dumps(new))
+    res = run_sweep(scene, out, workers=1)
+    assert res.n_computed == 1 and res.n_resumed == len(files) - 1 and len(res.rejected) == 1
+    np.testing.assert_array_equal(res.maps["k_c"], ref.maps["k_c"])
+    assert json.loads(files[0].read_text()) == doc  # rewritten as it was
+    assert run_sweep(scene, out, workers=1).rejected == ()
+
+
+def test_resumed_and_fresh_sweeps_write_the_same_files(finished_sweep, tmp_path):
+    import shutil
+
+    scene, done, ref = finished_sweep
+    shutil.copytree(done, tmp_path / "a")
+    resumed = run_sweep(scene, tmp_path / "a", workers=1)
+    assert resumed.n_resumed == ref.n_points
+    for name in ("sweep.json", "sweep.csv"):
+        assert (tmp_path / "a" / name).read_bytes() == (done / name).read_bytes(), name
+    assert b"np.float64" not in (done / "sweep.csv").read_bytes()
