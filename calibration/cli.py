@@ -95,6 +95,8 @@ def _os_message(exc: OSError) -> str:
     """``[Errno 13] Permission denied: 'x'`` -> ``cannot write 'x': permission denied``-style one line."""
     what = exc.strerror or str(exc)
     name = exc.filename if exc.filename is not None else None
+    if exc.errno == errno.EEXIST and name is not None and not os.path.isdir(name):
+        return f"{os.fsdecode(name)!r}: exists and is not a folder (a folder is needed there)"
     if exc.errno == errno.ENAMETOOLONG and name is not None:
         return f"path too long ({len(os.fsdecode(name))} characters): {os.fsdecode(name)[:80]}..."
     if name is None:

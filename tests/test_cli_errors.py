@@ -57,6 +57,8 @@ def test_file_system_errors_are_code_4_and_checked_before_the_work(scene, tmp_pa
     assert "too long" in _one_line_error(capsys, "solve")
     assert main(["run", "--out", str(a_file), "--quiet"]) == 4
     _one_line_error(capsys, "run")
+    assert main(["run", "--out", str(tmp_path / "o"), "--cache", str(a_file), "--quiet"]) == 4
+    assert "exists and is not a folder" in _one_line_error(capsys, "run")
     assert main(["stiffness", str(tmp_path / "missing.toml")]) in (2, 4)
     _one_line_error(capsys, "stiffness")
 
