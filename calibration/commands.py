@@ -90,10 +90,24 @@ def run_main(args) -> int:
         print("  reused cached FE work: " + ", ".join(f"{k} {v}" for k, v in res.cache_hits.items()))
     for kind, reasons in res.cache_rejected.items():
         print(f"seta run: cache entry '{kind}' not used ({reasons[0]}): recomputed", file=sys.stderr)
+    warnings = _summary_warnings(files)
+    if warnings:
+        print(f"  validity warnings: {len(warnings)} (the report's summary lists them)")
     if "report_md" in files:
         print(f"  report: {files['report_html']}")
     print(f"  summary: {files['summary']}")
     return 0
+
+
+def _summary_warnings(files) -> list:
+    """The validity warnings summary.json carries (empty if it has none or cannot be read)."""
+    import json
+
+    try:
+        with open(files["summary"], encoding="utf-8") as fh:
+            return list(json.load(fh).get("warnings") or [])
+    except (OSError, ValueError, KeyError):
+        return []
 
 
 def result_lines(res) -> list:

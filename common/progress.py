@@ -42,7 +42,9 @@ class Progress:
         now = time.perf_counter()
         if stage != self._stage:
             self._end_line()
-            self._stage, self._stage_t0, self._shown = stage, now, False
+            # a stage whose first report already counts work done began when the previous one ended (or at start)
+            self._stage, self._shown = stage, False
+            self._stage_t0 = now if done == 0 else getattr(self, "_stage_end", self.t0)
             if done == 0:
                 return
         if self.quiet:
@@ -62,6 +64,8 @@ class Progress:
             text = f"[{now - self.t0:6.1f} s] {stage}: {done}/{total}"
         self._print(text, final=finished)
         self._last, self._shown = now, True
+        if finished:
+            self._stage_end = now
 
     def note(self, text: str) -> None:
         """One line of its own (e.g. what is about to run), unless quiet."""

@@ -283,3 +283,16 @@ def test_the_written_default_scene_works_in_every_scene_command(tmp_path, capsys
     assert main(["detachment", str(coarse), "--rays", "3", "--workers", "1", "--json", "--quiet"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["status"] == ["detached"] * 3
+
+
+def test_progress_whose_first_report_counts_work_measures_from_the_start(monkeypatch):
+    """`seta sweep` reports after each point (never 0 done): the ETA still uses the time since the start."""
+    import common.progress as pr
+
+    now = [0.0]
+    monkeypatch.setattr(pr.time, "perf_counter", lambda: now[0])
+    stream = io.StringIO()
+    p = pr.Progress(after=0.0, every=0.0, stream=stream)
+    now[0] = 5.0
+    p("sweep", 1, 3)
+    assert stream.getvalue().strip().endswith("sweep: 1/3, ETA 10 s")
