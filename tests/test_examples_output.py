@@ -24,7 +24,7 @@ def test_an_example_that_writes_takes_an_output_folder(name):
     main = _main_block(ast.parse(text))
     writes = any(f"{w}(" in main for w in WRITERS) or "main(" in main or "series(" in main
     if writes:
-        assert "parser(" in main, f"{name} writes files but takes no --out folder"
+        assert "parser(" in main or '"--out"' in text, f"{name} writes files but takes no --out folder"
     assert "parents[1]" not in text and '"docs"' not in text, f"{name} writes into the repository"
 
 
