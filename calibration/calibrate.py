@@ -16,6 +16,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from common import validate
+
 
 @dataclass(frozen=True)
 class Calibration:
@@ -80,8 +82,8 @@ def calibrate(stiff, contact, theta0: float | None = None) -> Calibration:
     for name in ("k_c", "k_g", "k_t", "k_f", "k_m"):
         v = float(d[name])
         if not (math.isfinite(v) and v > 0):
-            raise ValueError(f"{name} = {v!r} from the FE stiffnesses: the two-spring model needs a finite value > 0 "
-                             f"(beta_f = {stiff.beta_f:.6g}, beta_m = {stiff.beta_m:.6g})")
+            raise ValueError(f"{name} from the FE stiffnesses: expected a finite value > 0 (the two-spring model), "
+                             f"got {v!r} (beta_f = {stiff.beta_f:.6g}, beta_m = {stiff.beta_m:.6g})")
     th = stiff.theta0 if theta0 is None else theta0
     return Calibration(
         theta0=float(th), lam=float(d["lam"]), k_c=float(d["k_c"]), k_g=float(d["k_g"]), eta=float(d["eta"]),
@@ -147,11 +149,10 @@ def fit_eq5(dtheta, m_F, theta0: float) -> Eq5Fit:
     th = np.asarray(dtheta, dtype=float).ravel()
     m = np.asarray(m_F, dtype=float).ravel()
     if th.shape != m.shape or th.size < 3:
-        raise ValueError(f"len(dtheta) = {th.size}, len(m_F) = {m.size}: need equal lengths >= 3")
+        raise ValueError(f"dtheta, m_F: expected equal lengths >= 3, got len(dtheta) = {th.size}, len(m_F) = {m.size}")
     if not (np.all(np.isfinite(th)) and np.all(np.isfinite(m))):
-        raise ValueError("dtheta and m_F must be finite")
-    if not (math.isfinite(theta0) and theta0 > 0):
-        raise ValueError(f"theta0 = {theta0!r}: must be finite and > 0 (rad)")
+        raise ValueError("dtheta, m_F: expected finite numbers, got NaN or inf")
+    theta0 = validate.positive("theta0 (rad)", theta0)
     x = th / theta0
     A = np.column_stack([th, th * x, th * x * x])  # Eq. 5: m = (k1 + k2 x + k3 x^2) dtheta, linear in k
     scale = float(np.max(np.abs(m)))
@@ -177,6 +178,6 @@ def fit_levels(stiff, n: int, max_rotation: float) -> np.ndarray:
 def fit_from_path(path, stiff, contact) -> Eq5Fit:
     """Eq. 5 fitted to a guided-tip :class:`fem.StiffnessPath` (``M_F`` vs ``dtheta``), dimensionless."""
     if path.case != "guided":
-        raise ValueError(f"path.case = {path.case!r}: the Eq. 5 fit needs the 'guided' (pad held flat) path")
+        raise validate.expected("path.case", "'guided' (the Eq. 5 fit needs the pad held flat)", path.case)
     m = np.asarray(path.M_F) / (stiff.chord_length * contact.force_scale)
     return fit_eq5(np.asarray(path.dtheta), m, stiff.theta0)

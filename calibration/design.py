@@ -34,6 +34,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from common import validate
 from fem.errors import ConvergenceError
 
 from .parameters import PARAMETERS, changed
@@ -55,58 +56,50 @@ class DesignSpec:
     low_force: float = 0.5
 
     def __post_init__(self):
-        if self.objective not in OBJECTIVES:
-            raise ValueError(f"objective = {self.objective!r}: must be one of {', '.join(OBJECTIVES)}")
+        validate.one_of("objective", self.objective, OBJECTIVES)
         if not self.bounds:
-            raise ValueError("bounds: give at least one parameter to design, from " + ", ".join(PARAMETERS))
+            raise validate.expected("bounds", f"at least one parameter to design, from {', '.join(PARAMETERS)}",
+                                    self.bounds)
         for k, (lo, hi) in self.bounds.items():
-            if k not in PARAMETERS:
-                raise ValueError(f"bounds: unknown parameter {k!r}; allowed: {', '.join(PARAMETERS)}")
+            validate.one_of("bounds: parameter", k, PARAMETERS)
             a, b = PARAMETERS[k].bounds
             if not (a <= lo < hi <= b):
-                raise ValueError(f"bounds: {k} = [{lo!r}, {hi!r}]: need {a:g} <= low < high <= {b:g}")
+                raise validate.expected(f"bounds: {k}", f"[low, high] with {a:g} <= low < high <= {b:g}", [lo, hi])
         for k, v in self.targets.items():
-            if k not in TARGETS:
-                raise ValueError(f"targets: unknown target {k!r}; allowed: {', '.join(TARGETS)}")
-            if not (math.isfinite(v) and v > 0):
-                raise ValueError(f"targets: {k} = {v!r}: must be finite and > 0")
+            validate.one_of("targets: target", k, TARGETS)
+            validate.positive(f"targets: {k}", v)
         if self.objective == "targets" and not self.targets:
             raise ValueError("objective = 'targets' needs a [design.targets] table")
-        if not (0 < self.tolerance < 1):
-            raise ValueError(f"tolerance = {self.tolerance!r}: must be in (0, 1)")
-        if not (isinstance(self.starts, int) and 1 <= self.starts <= 64):
-            raise ValueError(f"starts = {self.starts!r}: must be an integer in [1, 64]")
-        if self.max_detach_energy is not None and not (self.max_detach_energy > 0 and self.objective == "robustness"):
-            raise ValueError(f"max_detach_energy = {self.max_detach_energy!r}: must be > 0, with objective = "
-                             "'robustness'")
-        if not (0 < self.low_force <= 2):
-            raise ValueError(f"low_force = {self.low_force!r}: must be in (0, 2]")
+        validate.number("tolerance", self.tolerance, 0.0, 1.0, lo_open=True, hi_open=True)
+        validate.count("starts", self.starts, 1, 64)
+        if self.max_detach_energy is not None:
+            validate.positive("max_detach_energy", self.max_detach_energy)
+            if self.objective != "robustness":
+                raise ValueError(f"max_detach_energy: expected only with objective = 'robustness', got objective = "
+                                 f"{self.objective!r}")
+        validate.number("low_force", self.low_force, 0.0, 2.0, lo_open=True)
 
 
 def design_spec(scene) -> DesignSpec:
     """Parse the scene's ``[design]`` table; errors name the key and the file."""
-    from common.toml import get_number
+    from common.toml import check_keys, get_number
 
     t = scene.design
     where = f"{scene.source}: [design]"
-    extra = sorted(set(t) - {"objective", "targets", "bounds", "tolerance", "starts", "max_detach_energy",
-                             "low_force"})
-    if extra:
-        raise ValueError(f"{where}: unknown key(s) {', '.join(map(repr, extra))}; allowed: objective, targets, bounds, "
-                         "tolerance, starts")
+    check_keys(t, {"objective", "targets", "bounds", "tolerance", "starts", "max_detach_energy", "low_force"}, where)
     objective = t.get("objective", "targets")
     targets, bounds = {}, {}
     for name, store in (("targets", targets), ("bounds", bounds)):
         sub = t.get(name, {})
         if not isinstance(sub, dict):
-            raise ValueError(f"{where}: key {name!r} must be a table")
+            raise validate.expected(f"{where}: key {name!r}", "a table", t.get(name))
         for k, v in sub.items():
             if name == "targets":
                 store[k] = get_number(sub, k, f"{where}.targets")
             else:
                 if not (isinstance(v, list) and len(v) == 2 and all(
                         isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)):
-                    raise ValueError(f"{where}.bounds: key {k!r} = {v!r}: must be [low, high]")
+                    raise validate.expected(f"{where}.bounds: key {k!r}", "[low, high]", v)
                 store[k] = (float(v[0]), float(v[1]))
     if scene.contact is None:
         raise ValueError(f"{scene.source}: a design needs a [contact] table")

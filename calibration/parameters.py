@@ -11,6 +11,8 @@ import math
 from dataclasses import dataclass
 from typing import Callable
 
+from common import validate
+
 _rep = dataclasses.replace
 
 
@@ -53,12 +55,9 @@ def changed(seta, contact, name: str, value: float):
 
     Raises ``ValueError`` for an unknown name, a value outside the parameter's range, or a seta that cannot take
     it (a taper of a rectangle section, an arc angle of a straight seta, a callable profile)."""
-    if name not in PARAMETERS:
-        raise ValueError(f"parameter {name!r}: must be one of {', '.join(PARAMETERS)}")
+    validate.one_of("parameter", name, PARAMETERS)
     p = PARAMETERS[name]
-    lo, hi = p.bounds
-    if not (math.isfinite(value) and lo <= value <= hi):
-        raise ValueError(f"{name} = {value!r} {p.unit}: must be in [{lo:g}, {hi:g}]")
+    value = validate.number(f"{name} ({p.unit})", value, *p.bounds)
     try:
         return p.changed(seta, contact, value)
     except ValueError as exc:

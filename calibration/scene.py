@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 from importlib import resources
 from typing import Any
 
+from common import validate
 from common.toml import check_keys, get_names, get_number, get_pair, loads_toml, read_toml
 from fem import Contact, Seta
 from fem.tables import contact_from_table, seta_from_table
@@ -69,14 +70,11 @@ class FESettings:
     fit_max_rotation_deg: float = 25.0
 
     def __post_init__(self):
-        if not (isinstance(self.order, int) and 1 <= self.order <= 8):
-            raise ValueError(f"order = {self.order!r}: must be an integer in [1, 8]")
-        if self.elements is not None and not (isinstance(self.elements, int) and self.elements >= 1):
-            raise ValueError(f"elements = {self.elements!r}: must be None or an integer >= 1")
-        if not (isinstance(self.fit_levels, int) and 2 <= self.fit_levels <= 100):
-            raise ValueError(f"fit_levels = {self.fit_levels!r}: must be an integer in [2, 100]")
-        if not (0.0 < self.fit_max_rotation_deg <= 60.0):
-            raise ValueError(f"fit_max_rotation_deg = {self.fit_max_rotation_deg!r}: must be in (0, 60]")
+        validate.count("order", self.order, 1, 8)
+        if self.elements is not None:
+            validate.count("elements", self.elements, 1)
+        validate.count("fit_levels", self.fit_levels, 2, 100)
+        validate.number("fit_max_rotation_deg", self.fit_max_rotation_deg, 0.0, 60.0, lo_open=True)
 
 
 @dataclass(frozen=True)
@@ -92,14 +90,12 @@ class ModelErrorSettings:
 
     def __post_init__(self):
         if not self.meshes:
-            raise ValueError("meshes = (): give at least one 2-D mesh")
+            raise validate.expected("meshes", "at least one 2-D mesh", self.meshes)
         for m in self.meshes:
             if not (len(m) == 3 and all(isinstance(v, int) and v >= 1 for v in m) and m[0] >= 4):
-                raise ValueError(f"mesh {m!r}: must be [n_along >= 4, n_across >= 1, n_pad >= 1] integers")
-        if not (isinstance(self.rays, int) and 4 <= self.rays <= 1000):
-            raise ValueError(f"rays = {self.rays!r}: must be an integer in [4, 1000]")
-        if not (isinstance(self.workers, int) and 1 <= self.workers <= 256):
-            raise ValueError(f"workers = {self.workers!r}: must be an integer in [1, 256]")
+                raise validate.expected("meshes", "[n_along >= 4, n_across >= 1, n_pad >= 1] integers", m)
+        validate.count("rays", self.rays, 4, 1000)
+        validate.count("workers", self.workers, 1, 256)
 
 
 @dataclass(frozen=True)
@@ -125,10 +121,10 @@ class Scene:
     def __post_init__(self):
         bad = [o for o in self.outputs if o not in OUTPUTS]
         if bad:
-            raise ValueError(f"{self.source}: outputs {bad!r}: allowed are {', '.join(OUTPUTS)}")
+            raise validate.expected(f"{self.source}: outputs", f"names from {', '.join(OUTPUTS)}", bad)
         bad = [m for m in self.calibrated if m not in MODELS]
         if bad:
-            raise ValueError(f"{self.source}: calibrated models {bad!r}: allowed are {', '.join(MODELS)}")
+            raise validate.expected(f"{self.source}: calibrated models", f"names from {', '.join(MODELS)}", bad)
         if "thesis_region" in self.outputs and self.thesis is None:
             raise ValueError(f"{self.source}: output 'thesis_region' needs [models] thesis = true")
         if self.needs_calibration() and self.contact is None:
@@ -165,7 +161,7 @@ def parse_scene(data: dict, source: str = "<scene>") -> Scene:
     kw["calibrated"] = get_names(t, "calibrated", w, MODELS, Scene.calibrated)
     want_thesis = t.get("thesis", True)
     if not isinstance(want_thesis, bool):
-        raise ValueError(f"{w}: key 'thesis' = {want_thesis!r}: must be true or false")
+        raise validate.expected(f"{w}: key 'thesis'", "true or false", want_thesis)
 
     w = f"{source}: [thesis]"
     t = check_keys(data.get("thesis", {}), {"theta0_deg", "lam", "k_c", "eta", "k_t"}, w)
@@ -212,19 +208,19 @@ def parse_scene(data: dict, source: str = "<scene>") -> Scene:
     for key in ("f_t", "f_n"):
         lo, hi = kw[f"energy_{key}"]
         if not lo < hi:
-            raise ValueError(f"{w}: key {key!r} = [{lo:g}, {hi:g}]: the first value must be below the second")
+            raise validate.expected(f"{w}: key {key!r}", "[low, high] with low < high", [lo, hi])
     if min(kw["energy_n"]) < 2 or max(kw["energy_n"]) > 2000:
-        raise ValueError(f"{w}: key 'n' = {list(kw['energy_n'])}: each must be in [2, 2000]")
+        raise validate.expected(f"{w}: key 'n'", "two integers in [2, 2000]", list(kw["energy_n"]))
 
     w = f"{source}: [model_error]"
     t = check_keys(data.get("model_error", {}), {"meshes", "rays", "beam", "workers"}, w)
     d = ModelErrorSettings()
     meshes = t.get("meshes", [list(m) for m in d.meshes])
     if not (isinstance(meshes, list) and meshes and all(isinstance(m, list) for m in meshes)):
-        raise ValueError(f"{w}: key 'meshes' = {meshes!r}: must be a list of [n_along, n_across, n_pad] lists")
+        raise validate.expected(f"{w}: key 'meshes'", "a list of [n_along, n_across, n_pad] lists", meshes)
     beam = t.get("beam", d.beam)
     if not isinstance(beam, bool):
-        raise ValueError(f"{w}: key 'beam' = {beam!r}: must be true or false")
+        raise validate.expected(f"{w}: key 'beam'", "true or false", beam)
     try:
         kw["model_error"] = ModelErrorSettings(
             meshes=tuple(tuple(m) for m in meshes), beam=beam,
@@ -236,7 +232,7 @@ def parse_scene(data: dict, source: str = "<scene>") -> Scene:
     for name in ("sweep", "design"):
         if name in data:
             if not isinstance(data[name], dict):
-                raise ValueError(f"{source}: [{name}]: must be a table, got {type(data[name]).__name__}")
+                raise ValueError(f"{source}: [{name}]: expected a table, got {type(data[name]).__name__}")
             kw[name] = data[name]
     scene = Scene(**kw)
     # parse now so that a bad [sweep] / [design] fails when the scene is read, not half-way through a run

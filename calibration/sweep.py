@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from common import validate
 from common.io import json_text
 
 from .parameters import PARAMETERS, changed
@@ -52,30 +53,27 @@ class SweepSpec:
 
 def sweep_spec(scene) -> SweepSpec:
     """Parse the scene's ``[sweep]`` table (see the module docstring); errors name the key and the file."""
-    from common.toml import get_number
+    from common.toml import check_keys, get_number
 
     table = scene.sweep
     where = f"{scene.source}: [sweep]"
     if not table:
-        raise ValueError(f"{where}: no swept parameter; give one or more of {', '.join(PARAMETERS)}")
+        raise validate.expected(where, f"one or more swept parameters from {', '.join(PARAMETERS)}", table)
     names, values = [], []
     for name, sub in table.items():
         w = f"{where}.{name}"
-        if name not in PARAMETERS:
-            raise ValueError(f"{where}: unknown parameter {name!r}; allowed: {', '.join(PARAMETERS)}")
+        validate.one_of(f"{where}: parameter", name, PARAMETERS)
         if not isinstance(sub, dict):
-            raise ValueError(f"{w}: must be a table with values = [...] or start, stop, n")
-        extra = sorted(set(sub) - {"values", "start", "stop", "n"})
-        if extra:
-            raise ValueError(f"{w}: unknown key(s) {', '.join(map(repr, extra))}; allowed: values, start, stop, n")
+            raise validate.expected(w, "a table with values = [...] or start, stop, n", sub)
+        check_keys(sub, {"values", "start", "stop", "n"}, w)
         lo, hi = PARAMETERS[name].bounds
         if "values" in sub:
             if set(sub) != {"values"}:
-                raise ValueError(f"{w}: give either values or start, stop, n, not both")
+                raise ValueError(f"{w}: expected either values or start, stop, n, got both")
             v = sub["values"]
             if not (isinstance(v, list) and v and all(isinstance(x, (int, float)) and not isinstance(x, bool)
                                                       for x in v)):
-                raise ValueError(f"{w}: key 'values' = {v!r}: must be a non-empty list of numbers")
+                raise validate.expected(f"{w}: key 'values'", "a non-empty list of numbers", v)
             vals = tuple(float(x) for x in v)
         else:
             a = get_number(sub, "start", w, lo=lo, hi=hi)
@@ -84,12 +82,12 @@ def sweep_spec(scene) -> SweepSpec:
             vals = tuple(float(x) for x in np.linspace(a, b, n))
         for x in vals:
             if not (math.isfinite(x) and lo <= x <= hi):
-                raise ValueError(f"{w}: value {x!r} {PARAMETERS[name].unit}: must be in [{lo:g}, {hi:g}]")
+                raise validate.expected(f"{w}: value ({PARAMETERS[name].unit})", f"a number in [{lo:g}, {hi:g}]", x)
         names.append(name)
         values.append(vals)
     spec = SweepSpec(tuple(names), tuple(values))
     if math.prod(spec.shape) > 100000:
-        raise ValueError(f"{where}: {math.prod(spec.shape)} grid points: at most 100000")
+        raise validate.expected(f"{where}: grid points", "at most 100000", math.prod(spec.shape))
     seta, contact = scene.seta, scene.contact
     if contact is None:
         raise ValueError(f"{scene.source}: a sweep needs a [contact] table")
@@ -224,8 +222,8 @@ def run_sweep(scene, out_dir, *, workers: int | None = None, scheduler: str | No
 
     if scene.sweep is None:
         raise ValueError(f"{scene.source}: no [sweep] table")
-    if workers is not None and not (isinstance(workers, int) and workers >= 1):
-        raise ValueError(f"workers = {workers!r}: must be an integer >= 1")
+    if workers is not None:
+        validate.count("workers", workers, 1)
     spec = sweep_spec(scene)
     jobs = _jobs(scene, spec)
     pdir = os.path.join(str(out_dir), "points")

@@ -1,12 +1,15 @@
 """Scene files: reading TOML and typed values from its tables.
 
-Every error is a ``ValueError`` that names where the value came from (``"scene.toml: [fe]"``), the key, the
-value and what is allowed, so that a user can find the line to fix.
+Every error is a ``ValueError`` that names where the value came from (``"scene.toml: [fe]"``) and the key, then
+says what is allowed and what was given, in :mod:`common.validate`'s words
+(``scene.toml: [fe]: key 'order': expected an integer in [1, 8], got 9``), so that a user can find the line to fix.
 """
 from __future__ import annotations
 
 import math
 from typing import Any
+
+from .validate import expected, interval
 
 
 def is_number(v: Any) -> bool:
@@ -17,10 +20,11 @@ def is_number(v: Any) -> bool:
 def check_keys(table: Any, allowed: set, where: str) -> dict:
     """``table`` itself, after checking that it is a table with no key outside ``allowed``."""
     if not isinstance(table, dict):
-        raise ValueError(f"{where}: must be a table, got {type(table).__name__}")
+        raise ValueError(f"{where}: expected a table, got {type(table).__name__}")
     extra = sorted(set(table) - allowed)
     if extra:
-        raise ValueError(f"{where}: unknown key(s) {', '.join(map(repr, extra))}; allowed: {', '.join(sorted(allowed))}")
+        raise ValueError(f"{where}: expected keys from {', '.join(sorted(allowed))}; got unknown key(s) "
+                         f"{', '.join(map(repr, extra))}")
     return table
 
 
@@ -42,12 +46,11 @@ def get_number(table: dict, key: str, where: str, default=None, *, lo=-math.inf,
             raise ValueError(f"{where}: missing required key {key!r}")
         return default
     v = table[key]
+    allowed = f"{'an integer' if integer else 'a finite number'} in {interval(lo, hi, lo_open)}"
     if integer and not (isinstance(v, int) and not isinstance(v, bool)):
-        raise ValueError(f"{where}: key {key!r} = {v!r}: must be an integer")
-    if not is_number(v) or not math.isfinite(v):
-        raise ValueError(f"{where}: key {key!r} = {v!r}: must be a finite number")
-    if v < lo or v > hi or (lo_open and v == lo):
-        raise ValueError(f"{where}: key {key!r} = {v!r}: must be in {'(' if lo_open else '['}{lo:g}, {hi:g}]")
+        raise expected(f"{where}: key {key!r}", allowed, v)
+    if not is_number(v) or not math.isfinite(v) or v < lo or v > hi or (lo_open and v == lo):
+        raise expected(f"{where}: key {key!r}", allowed, v)
     return int(v) if integer else float(v)
 
 
@@ -59,8 +62,7 @@ def get_pair(table: dict, key: str, where: str, default, *, integer=False) -> tu
     ok = isinstance(v, list) and len(v) == 2 and all(
         (isinstance(x, int) and not isinstance(x, bool)) if integer else is_number(x) for x in v)
     if not ok:
-        kind = "integers" if integer else "numbers"
-        raise ValueError(f"{where}: key {key!r} = {v!r}: must be a list of two {kind}")
+        raise expected(f"{where}: key {key!r}", f"a list of two {'integers' if integer else 'numbers'}", v)
     return tuple(int(x) if integer else float(x) for x in v)
 
 
@@ -70,11 +72,11 @@ def get_names(table: dict, key: str, where: str, allowed: tuple, default: tuple)
         return default
     v = table[key]
     if not (isinstance(v, list) and all(isinstance(x, str) for x in v)):
-        raise ValueError(f"{where}: key {key!r} = {v!r}: must be a list of strings from {', '.join(allowed)}")
+        raise expected(f"{where}: key {key!r}", f"a list of names from {', '.join(allowed)}", v)
     bad = [x for x in v if x not in allowed]
     if bad:
-        raise ValueError(f"{where}: key {key!r}: unknown value(s) {', '.join(map(repr, bad))}; allowed: "
-                         f"{', '.join(allowed)}")
+        raise ValueError(f"{where}: key {key!r}: expected names from {', '.join(allowed)}; got unknown value(s) "
+                         f"{', '.join(map(repr, bad))}")
     return tuple(dict.fromkeys(v))
 
 

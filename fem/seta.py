@@ -15,6 +15,8 @@ from typing import Any, Callable, Protocol, Union, runtime_checkable
 
 import numpy as np
 
+from common import validate
+
 #: a profile along s: uniform value, (root, tip) linear in s, or a callable of s (m)
 Profile = Union[float, tuple, Callable[[np.ndarray], Any]]
 
@@ -43,13 +45,13 @@ def cowper_shear_coefficient(section: str, poisson: float) -> float:
         return 6.0 * (1.0 + nu) / (7.0 + 6.0 * nu)
     if section == "rectangle":
         return 10.0 * (1.0 + nu) / (12.0 + 11.0 * nu)
-    raise ValueError(f"section = {section!r}: must be one of {SECTIONS}")
+    raise validate.expected("section", f"one of {', '.join(SECTIONS)}", section)
 
 
 def _as_profile(name: str, value: Any, length: float) -> Profile:
     """Normalise and validate a profile; lists become tuples, values must be finite and > 0."""
     if value is None:
-        raise ValueError(f"{name} is required for this section (got None)")
+        raise validate.expected(name, "a value for this section", None)
     if callable(value):
         s = np.linspace(0.0, length, _N_CHECK)
         try:
@@ -59,22 +61,19 @@ def _as_profile(name: str, value: Any, length: float) -> Profile:
         bad = ~np.isfinite(v) | (v <= 0.0)
         if bad.any():
             i = int(np.argmax(bad))
-            raise ValueError(f"{name}(s = {s[i]:.6g} m) = {v[i]!r}: must be finite and > 0")
+            raise validate.expected(f"{name}(s = {s[i]:.6g} m)", "a finite number > 0", float(v[i]))
         return value
     if isinstance(value, (list, tuple, np.ndarray)):
         vals = tuple(float(x) for x in np.asarray(value, dtype=float).ravel())
         if len(vals) != 2:
-            raise ValueError(f"{name} = {value!r}: give one number or [root, tip] (2 values), got {len(vals)} values")
+            raise validate.expected(name, "one number or [root, tip] (2 values)", value)
         for where, x in zip(("root", "tip"), vals):
             if not (math.isfinite(x) and x > 0.0):
-                raise ValueError(f"{name} ({where}) = {x!r}: must be finite and > 0")
+                raise validate.expected(f"{name} ({where})", "a finite number > 0", x)
         return vals
     if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-        raise ValueError(f"{name} = {value!r}: must be a number, [root, tip] or a callable of s")
-    x = float(value)
-    if not (math.isfinite(x) and x > 0.0):
-        raise ValueError(f"{name} = {x!r}: must be finite and > 0")
-    return x
+        raise validate.expected(name, "a number, [root, tip] or a callable of s", value)
+    return validate.positive(name, value)
 
 
 def _eval_profile(p: Profile, s: np.ndarray, length: float) -> np.ndarray:
@@ -299,28 +298,19 @@ class Seta:
 
     def __post_init__(self):
         set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731 - frozen dataclass normalisation
-        if self.shape not in SHAPES:
-            raise ValueError(f"shape = {self.shape!r}: must be one of {SHAPES}")
-        if self.section not in SECTIONS:
-            raise ValueError(f"section = {self.section!r}: must be one of {SECTIONS}")
-        for name in ("length", "chord_angle", "arc_angle", "poisson"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)):
-                raise ValueError(f"{name} = {v!r}: must be a number")
-            set_(name, float(v))
-        if not (math.isfinite(self.length) and self.length > 0.0):
-            raise ValueError(f"length = {self.length!r} m: must be finite and > 0")
+        validate.one_of("shape", self.shape, SHAPES)
+        validate.one_of("section", self.section, SECTIONS)
+        for name in ("chord_angle", "arc_angle", "poisson"):
+            set_(name, validate.real(name, getattr(self, name)))
+        set_("length", validate.positive("length (m)", self.length))
         if not (-math.pi < self.chord_angle <= math.pi):
-            raise ValueError(f"chord_angle = {self.chord_angle!r} rad: must be in (-pi, pi]")
+            raise validate.expected("chord_angle", "radians in (-pi, pi]", self.chord_angle)
         if self.shape == "arc" and not (abs(self.arc_angle) < 2.0 * math.pi):
-            raise ValueError(f"arc_angle = {self.arc_angle!r} rad: must satisfy |arc_angle| < 2 pi")
-        if not (-1.0 < self.poisson < 0.5):
-            raise ValueError(f"poisson = {self.poisson!r}: must be in (-1, 0.5)")
+            raise validate.expected("arc_angle", "radians with |arc_angle| < 2 pi", self.arc_angle)
+        set_("poisson", validate.number("poisson", self.poisson, -1.0, 0.5, lo_open=True, hi_open=True))
         if self.shear_coefficient is not None:
-            k = self.shear_coefficient
-            if isinstance(k, bool) or not isinstance(k, (int, float)) or not (0.0 < float(k) <= 1.0):
-                raise ValueError(f"shear_coefficient = {k!r}: must be None or a number in (0, 1]")
-            set_("shear_coefficient", float(k))
+            set_("shear_coefficient", validate.number("shear_coefficient", self.shear_coefficient, 0.0, 1.0,
+                                                      lo_open=True))
         if self.section == "circle":
             set_("diameter", _as_profile("diameter", self.diameter, self.length))
         else:
@@ -336,30 +326,31 @@ class Seta:
         try:
             pts = np.asarray(self.points, dtype=float)
         except (TypeError, ValueError) as exc:
-            raise ValueError(f"points = {self.points!r}: must be a list of [x, y] pairs") from exc
+            raise validate.expected("points", "a list of [x, y] pairs", self.points) from exc
         if pts.ndim != 2 or pts.shape[1] != 2 or len(pts) < 3:
-            raise ValueError(f"points: need at least 3 [x, y] pairs, got array of shape {pts.shape}")
+            raise ValueError(f"points: expected at least 3 [x, y] pairs, got an array of shape {pts.shape}")
         if not np.isfinite(pts).all():
-            raise ValueError("points: all coordinates must be finite")
+            raise validate.expected("points", "finite coordinates", self.points)
         d = np.diff(pts, axis=0)
         seg = np.linalg.norm(d, axis=1)
         if (seg <= 1e-12 * seg.max()).any():
             i = int(np.argmin(seg))
-            raise ValueError(f"points[{i}] and points[{i + 1}] coincide: consecutive points must differ")
+            raise ValueError(f"points: expected distinct consecutive points, got points[{i}] = points[{i + 1}]")
         cosang = (d[:-1] * d[1:]).sum(axis=1) / (seg[:-1] * seg[1:])
         if (cosang <= 0.0).any():
             i = int(np.argmax(cosang <= 0.0)) + 1
             turn = math.degrees(math.acos(max(-1.0, min(1.0, cosang[i - 1]))))
             raise ValueError(
-                f"points double back at points[{i}] (the polyline turns by {turn:.1f} deg): "
-                "turns between consecutive segments must be < 90 deg"
+                f"points: expected turns below 90 deg between consecutive segments, got {turn:.1f} deg at "
+                f"points[{i}] (the polyline doubles back)"
             )
         hit = _segments_intersect(pts)
         sp = _Spline.through(pts)
         if hit is None:
             hit = _segments_intersect(sp.point(np.linspace(0.0, sp.length, _N_CHECK)).T)
         if hit is not None:
-            raise ValueError(f"points: the centreline self-intersects (segments {hit[0]} and {hit[1]} cross)")
+            raise ValueError(f"points: expected a centreline that does not cross itself, got segments {hit[0]} and "
+                             f"{hit[1]} crossing")
         root, tip = pts[0], pts[-1]
         chord_dir = math.atan2(tip[1] - root[1], tip[0] - root[0])
         scale = self.length / sp.length
@@ -528,12 +519,7 @@ class Contact:
 
     def __post_init__(self):
         for name, unit in (("sigma_ad", "Pa"), ("pad_width", "m"), ("pad_depth", "m")):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)):
-                raise ValueError(f"{name} = {v!r}: must be a number ({unit})")
-            if not (math.isfinite(float(v)) and float(v) > 0.0):
-                raise ValueError(f"{name} = {v!r} {unit}: must be finite and > 0")
-            object.__setattr__(self, name, float(v))
+            object.__setattr__(self, name, validate.positive(f"{name} ({unit})", getattr(self, name)))
 
     @property
     def force_scale(self) -> float:

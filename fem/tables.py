@@ -9,6 +9,7 @@ import math
 from typing import Any
 
 from common.toml import check_keys, is_number, read_toml, require
+from common.validate import expected
 
 from .seta import SECTIONS, SHAPES, Contact, Seta
 
@@ -22,7 +23,7 @@ _CONTACT_KEYS = {"sigma_ad", "pad_width", "pad_depth"}
 def _number(table: dict, key: str, where: str) -> float:
     v = table[key]
     if not is_number(v):
-        raise ValueError(f"{where}: key {key!r} = {v!r}: must be a number")
+        raise expected(f"{where}: key {key!r}", "a number", v)
     return float(v)
 
 
@@ -32,7 +33,7 @@ def _profile(table: dict, key: str, where: str):
         return float(v)
     if isinstance(v, list) and len(v) == 2 and all(is_number(x) for x in v):
         return (float(v[0]), float(v[1]))
-    raise ValueError(f"{where}: key {key!r} = {v!r}: must be a number or [root, tip] (two numbers)")
+    raise expected(f"{where}: key {key!r}", "a number or [root, tip] (two numbers)", v)
 
 
 def seta_from_table(table: dict, source: str) -> Seta:
@@ -52,14 +53,14 @@ def seta_from_table(table: dict, source: str) -> Seta:
     """
     where = f"{source}: [seta]"
     if not isinstance(table, dict):
-        raise ValueError(f"{where}: must be a table, got {type(table).__name__}")
+        raise ValueError(f"{where}: expected a table, got {type(table).__name__}")
     check_keys(table, _SETA_KEYS, where)
     require(table, ("shape", "length", "chord_angle_deg", "section", "modulus", "poisson"), where)
     shape, section = table["shape"], table["section"]
     if shape not in SHAPES:
-        raise ValueError(f"{where}: key 'shape' = {shape!r}: must be one of {', '.join(SHAPES)}")
+        raise expected(f"{where}: key 'shape'", f"one of {', '.join(SHAPES)}", shape)
     if section not in SECTIONS:
-        raise ValueError(f"{where}: key 'section' = {section!r}: must be one of {', '.join(SECTIONS)}")
+        raise expected(f"{where}: key 'section'", f"one of {', '.join(SECTIONS)}", section)
     kw: dict[str, Any] = dict(
         shape=shape,
         section=section,
@@ -72,25 +73,25 @@ def seta_from_table(table: dict, source: str) -> Seta:
         require(table, ("arc_angle_deg",), where)
         kw["arc_angle"] = math.radians(_number(table, "arc_angle_deg", where))
     elif "arc_angle_deg" in table:
-        raise ValueError(f"{where}: key 'arc_angle_deg' is only allowed with shape = \"arc\" (shape = {shape!r})")
+        raise ValueError(f"{where}: key 'arc_angle_deg': expected only with shape = \"arc\", got shape = {shape!r}")
     if shape == "points":
         require(table, ("points",), where)
         pts = table["points"]
         if not (isinstance(pts, list) and all(isinstance(p, list) and len(p) == 2 and all(map(is_number, p)) for p in pts)):
-            raise ValueError(f"{where}: key 'points' must be a list of [x, y] number pairs")
+            raise expected(f"{where}: key 'points'", "a list of [x, y] number pairs", pts)
         kw["points"] = tuple((float(p[0]), float(p[1])) for p in pts)
     elif "points" in table:
-        raise ValueError(f"{where}: key 'points' is only allowed with shape = \"points\" (shape = {shape!r})")
+        raise ValueError(f"{where}: key 'points': expected only with shape = \"points\", got shape = {shape!r}")
     if section == "circle":
         require(table, ("diameter",), where)
         for k in ("depth", "height"):
             if k in table:
-                raise ValueError(f"{where}: key {k!r} is only allowed with section = \"rectangle\"")
+                raise ValueError(f"{where}: key {k!r}: expected only with section = \"rectangle\", got section = \"circle\"")
         kw["diameter"] = _profile(table, "diameter", where)
     else:
         require(table, ("depth", "height"), where)
         if "diameter" in table:
-            raise ValueError(f"{where}: key 'diameter' is only allowed with section = \"circle\"")
+            raise ValueError(f"{where}: key 'diameter': expected only with section = \"circle\", got section = \"rectangle\"")
         kw["depth"] = _profile(table, "depth", where)
         kw["height"] = _profile(table, "height", where)
         kw["diameter"] = None
@@ -106,7 +107,7 @@ def contact_from_table(table: dict, source: str) -> Contact:
     """Build a :class:`~fem.seta.Contact` from a scene's ``[contact]`` table (all three keys required)."""
     where = f"{source}: [contact]"
     if not isinstance(table, dict):
-        raise ValueError(f"{where}: must be a table, got {type(table).__name__}")
+        raise ValueError(f"{where}: expected a table, got {type(table).__name__}")
     check_keys(table, _CONTACT_KEYS, where)
     require(table, ("sigma_ad", "pad_width", "pad_depth"), where)
     kw = {k: _number(table, k, where) for k in ("sigma_ad", "pad_width", "pad_depth")}

@@ -56,9 +56,9 @@ def build_model(args):
         try:
             vals = [float(s) for s in parts]
         except ValueError:
-            raise ValueError(f"--k = {args.k!r}, but it must be a number or three numbers k1,k2,k3") from None
+            raise ValueError(f"--k: expected a number or three numbers k1,k2,k3, got {args.k!r}") from None
         if len(vals) not in (1, 3):
-            raise ValueError(f"--k = {args.k!r}, but it must be a number or three numbers k1,k2,k3")
+            raise ValueError(f"--k: expected a number or three numbers k1,k2,k3, got {args.k!r}")
         return SpringSeta(theta0, args.lam, vals[0] if len(vals) == 1 else tuple(vals))
     eta = 0.1 if args.eta is None and args.k_g is None else args.eta
     return GeckoSeta(theta0, args.lam, args.k_c, eta=eta, k_g=args.k_g, k_t=args.k_t)

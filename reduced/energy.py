@@ -40,6 +40,6 @@ def energy_map(model, f_t, f_n) -> EnergyMap:
     f_n = np.asarray(f_n, dtype=float)
     for name, a in (("f_t", f_t), ("f_n", f_n)):
         if a.ndim != 1 or a.size < 2:
-            raise ValueError(f"{name} has shape {a.shape}, but the grid axes must be 1-D with >= 2 values")
+            raise ValueError(f"{name}: expected a 1-D grid axis with >= 2 values, got shape {a.shape}")
     e = model.equilibrium(f_t[None, :], f_n[:, None])
     return EnergyMap(f_t, f_n, e.energy, e.stuck, e.u_t, e.u_n, e.dtheta, e.stable, e.snapped)

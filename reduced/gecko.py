@@ -40,7 +40,7 @@ class GeckoSeta(SetaModel):
         object.__setattr__(self, "lam", validate.positive("lam", self.lam))
         object.__setattr__(self, "k_c", validate.positive("k_c", self.k_c))
         if (self.eta is None) == (self.k_g is None):
-            raise ValueError(f"give exactly one of eta and k_g; got eta = {self.eta!r}, k_g = {self.k_g!r}")
+            raise ValueError(f"eta, k_g: expected exactly one of them, got eta = {self.eta!r}, k_g = {self.k_g!r}")
         if self.eta is not None:
             eta = validate.positive("eta", self.eta)
             object.__setattr__(self, "eta", eta)

@@ -7,9 +7,9 @@ compared: a reduced :class:`~reduced.region.AdhesionRegion` (:func:`reduced_poly
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
+
+from common import validate
 
 
 def reduced_polygon(region) -> np.ndarray:
@@ -57,10 +57,8 @@ def compare_regions(poly_a: np.ndarray, poly_b: np.ndarray, f_n_min: float = -0.
     """
     from scipy.spatial import cKDTree
 
-    if not (math.isfinite(f_n_min) and f_n_min < 1):
-        raise ValueError(f"f_n_min = {f_n_min!r}, allowed a finite number < 1")
-    if isinstance(n_lines, bool) or not isinstance(n_lines, (int, np.integer)) or n_lines < 1:
-        raise ValueError(f"n_lines = {n_lines!r}, allowed an integer >= 1")
+    f_n_min = validate.number("f_n_min", f_n_min, hi=1.0, hi_open=True)
+    n_lines = validate.count("n_lines", n_lines, 1)
     ys = f_n_min + (np.arange(n_lines) + 0.5) * (1.0 - f_n_min) / n_lines
     dy = (1.0 - f_n_min) / n_lines
     area_a = area_b = inter = 0.0

@@ -63,9 +63,9 @@ class LoadPath:
 def _vertices(points) -> np.ndarray:
     p = np.asarray(points, dtype=float)
     if p.ndim != 2 or p.shape[1] != 2 or p.shape[0] < 1:
-        raise ValueError(f"points has shape {p.shape}, but a load path is an (m, 2) array of (f_t, f_n) vertices")
+        raise ValueError(f"points: expected an (m, 2) array of (f_t, f_n) vertices, got shape {p.shape}")
     if not np.all(np.isfinite(p)):
-        raise ValueError("points contains NaN or inf, but load path vertices must be finite")
+        raise ValueError("points: expected finite vertices, got NaN or inf")
     if not np.allclose(p[0], 0.0):
         p = np.vstack([[0.0, 0.0], p])
     return p

@@ -178,8 +178,8 @@ def adhesion_region(model, n: int = 400, f_n_min: float = -0.5) -> AdhesionRegio
     n = validate.count("n", n, 3)
     f_n_min = validate.real("f_n_min", f_n_min)
     if not -100.0 <= f_n_min < 1:
-        raise ValueError(f"f_n_min = {f_n_min!r}, but it must be in [-100, 1): no load with f_n >= 1 sticks, and "
-                         "a pad pressed a hundred times its pull-off force is outside the model")
+        raise ValueError(f"f_n_min: expected a number in [-100, 1) (no load with f_n >= 1 sticks, and a pad pressed a "
+                         f"hundred times its pull-off force is outside the model), got {f_n_min!r}")
     f_n = normal_load_samples(n, f_n_min)
     if isinstance(getattr(model, "spring_law", None), CubicSpring):
         return _cubic_region(model, f_n)

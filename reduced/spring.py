@@ -38,15 +38,15 @@ class SpringSeta(SetaModel):
         object.__setattr__(self, "lam", validate.positive("lam", self.lam))
         if isinstance(self.k, (tuple, list)):
             if len(self.k) != 3:
-                raise ValueError(f"k = {self.k!r}: a nonlinear stiffness is a triple (k1, k2, k3), got {len(self.k)} values")
+                raise validate.expected("k", "a number or a triple (k1, k2, k3)", self.k)
             k1 = validate.real("k1", self.k[0])
             k2 = validate.real("k2", self.k[1])
             k3 = validate.real("k3", self.k[2])
             if k1 < 0 or k3 < 0:
-                raise ValueError(f"k = {self.k!r}: k1 and k3 must be >= 0 (a non-positive stiffness at small "
-                                 "or large rotation)")
+                raise validate.expected("k", "k1 >= 0 and k3 >= 0 (else a non-positive stiffness at small or large "
+                                        "rotation)", self.k)
             if k1 == 0 and k3 == 0:
-                raise ValueError(f"k = {self.k!r}: k1 and k3 cannot both be 0 (no stiffness at all)")
+                raise validate.expected("k", "k1 > 0 or k3 > 0 (else no stiffness at all)", self.k)
             object.__setattr__(self, "k", (k1, k2, k3))
         else:
             object.__setattr__(self, "k", validate.positive("k", self.k))

@@ -44,8 +44,8 @@ def test_model_error_runs_only_when_asked_and_is_cached(tmp_path):
     (("section = \"rectangle\"", "section = \"circle\"\ndiameter = 4.2e-6"), r"me.toml: output 'model_error' needs"),
     (("rays = 6", "rays = 2"), r"me.toml: \[model_error\]: .*rays"),
     (("meshes = [[8, 1, 1], [12, 1, 1]]", "meshes = [[2, 1, 1]]"), r"me.toml: \[model_error\]: mesh"),
-    (("beam = false", "beam = 1"), r"key 'beam' = 1"),
-    (("workers = 1", "workers = 1\nspeed = 3"), r"unknown key\(s\) 'speed'"),
+    (("beam = false", "beam = 1"), r"key 'beam': expected true or false, got 1"),
+    (("workers = 1", "workers = 1\nspeed = 3"), r"got unknown key\(s\) 'speed'"),
 ])
 def test_bad_model_error_settings_name_the_file_and_key(change, match):
     text = SCENE.format(wanted='["model_error"]')

@@ -106,9 +106,9 @@ def test_sections_and_materials():
         (dict(section="hexagon"), "section"),
         (dict(arc_angle=7.0), "arc_angle"),
         (dict(shear_coefficient=1.5), "shear_coefficient"),
-        (dict(shape="points", points=[(0, 0), (1, 0), (0.5, 0.0)]), "double back"),
-        (dict(shape="points", points=[(0, 0), (1, 0), (1, 0), (2, 0)]), "coincide"),
-        (dict(shape="points", points=LOOP), "self-intersect"),
+        (dict(shape="points", points=[(0, 0), (1, 0), (0.5, 0.0)]), "doubles back"),
+        (dict(shape="points", points=[(0, 0), (1, 0), (1, 0), (2, 0)]), "expected distinct consecutive points"),
+        (dict(shape="points", points=LOOP), "does not cross itself"),
         (dict(shape="points", points=[(0, 0), (1, 0)]), "at least 3"),
     ],
 )

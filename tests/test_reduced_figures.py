@@ -84,7 +84,7 @@ def test_seta_region_cli_writes_csv_json_png(tmp_path, capsys):
 
 def test_seta_region_cli_reports_bad_values(tmp_path, capsys):
     assert main(["region", "--model", "spring", "--k", "1,2", "--out", str(tmp_path)]) == 2
-    assert "--k = '1,2'" in capsys.readouterr().err
+    assert "--k: expected a number or three numbers k1,k2,k3, got '1,2'" in capsys.readouterr().err
     assert main(["region", "--theta0", "95", "--out", str(tmp_path)]) == 2
     assert "theta0" in capsys.readouterr().err
 

@@ -1,4 +1,5 @@
-"""Bad input: a ValueError that names the parameter, shows the value and says what is allowed."""
+"""Bad input: a ValueError that names the parameter, says what is allowed and shows the value ("name: expected ...,
+got ...", common.validate)."""
 import math
 
 import numpy as np
@@ -8,24 +9,24 @@ from reduced import GeckoSeta, RigidSeta, SpringSeta
 
 
 @pytest.mark.parametrize("make, match", [
-    (lambda: RigidSeta(0.0, 10), r"theta0 = 0.0 .*\(0, pi/2\]"),
-    (lambda: RigidSeta(2.0, 10), r"theta0 = 2.0 .*\(0, pi/2\]"),
-    (lambda: RigidSeta(math.nan, 10), r"theta0 = nan"),
-    (lambda: RigidSeta(0.5, 0), r"lam = 0.*> 0"),
-    (lambda: RigidSeta(0.5, -1), r"lam = -1.*> 0"),
-    (lambda: SpringSeta(0.5, 10, 0), r"k = 0.*> 0"),
-    (lambda: SpringSeta(0.5, 10, -0.1), r"k = -0.1.*> 0"),
-    (lambda: SpringSeta(0.5, 10, (1, 2)), r"triple"),
-    (lambda: SpringSeta(0.5, 10, (-1, 0, 1)), r"k1 and k3 must be >= 0"),
-    (lambda: SpringSeta(0.5, 10, (0, 1, 0)), r"cannot both be 0"),
-    (lambda: SpringSeta(0.5, 10, "stiff"), r"k = 'stiff'.*real number"),
-    (lambda: GeckoSeta(0.5, 10, 0.0375), r"exactly one of eta and k_g"),
-    (lambda: GeckoSeta(0.5, 10, 0.0375, eta=0.1, k_g=0.3), r"exactly one of eta and k_g"),
-    (lambda: GeckoSeta(0.5, 10, -0.0375, eta=0.1), r"k_c = -0.0375"),
-    (lambda: GeckoSeta(0.5, 10, 0.0375, eta=0), r"eta = 0"),
-    (lambda: GeckoSeta(0.5, 10, 0.0375, k_g=-1), r"k_g = -1"),
-    (lambda: GeckoSeta(0.5, 10, 0.0375, eta=0.1, k_t=0), r"k_t = 0"),
-    (lambda: GeckoSeta(0.5, 10, 0.0375, eta=0.1, k_t=math.nan), r"k_t = nan"),
+    (lambda: RigidSeta(0.0, 10), r"theta0: expected .*\(0, pi/2\].*got 0.0"),
+    (lambda: RigidSeta(2.0, 10), r"theta0: expected .*\(0, pi/2\].*got 2.0"),
+    (lambda: RigidSeta(math.nan, 10), r"theta0: expected .*got nan"),
+    (lambda: RigidSeta(0.5, 0), r"lam: expected a number > 0, got 0"),
+    (lambda: RigidSeta(0.5, -1), r"lam: expected a number > 0, got -1"),
+    (lambda: SpringSeta(0.5, 10, 0), r"k: expected a number > 0, got 0"),
+    (lambda: SpringSeta(0.5, 10, -0.1), r"k: expected a number > 0, got -0.1"),
+    (lambda: SpringSeta(0.5, 10, (1, 2)), r"k: expected a number or a triple \(k1, k2, k3\), got \(1, 2\)"),
+    (lambda: SpringSeta(0.5, 10, (-1, 0, 1)), r"k: expected k1 >= 0 and k3 >= 0 .*got \(-1, 0, 1\)"),
+    (lambda: SpringSeta(0.5, 10, (0, 1, 0)), r"k: expected k1 > 0 or k3 > 0 .*got \(0, 1, 0\)"),
+    (lambda: SpringSeta(0.5, 10, "stiff"), r"k: expected a finite number, got 'stiff'"),
+    (lambda: GeckoSeta(0.5, 10, 0.0375), r"expected exactly one of them, got eta = None, k_g = None"),
+    (lambda: GeckoSeta(0.5, 10, 0.0375, eta=0.1, k_g=0.3), r"expected exactly one of them, got eta = 0.1, k_g = 0.3"),
+    (lambda: GeckoSeta(0.5, 10, -0.0375, eta=0.1), r"k_c: expected a number > 0, got -0.0375"),
+    (lambda: GeckoSeta(0.5, 10, 0.0375, eta=0), r"eta: expected a number > 0, got 0"),
+    (lambda: GeckoSeta(0.5, 10, 0.0375, k_g=-1), r"k_g: expected a number > 0, got -1"),
+    (lambda: GeckoSeta(0.5, 10, 0.0375, eta=0.1, k_t=0), r"k_t: expected a number > 0 \(inf allowed\), got 0"),
+    (lambda: GeckoSeta(0.5, 10, 0.0375, eta=0.1, k_t=math.nan), r"k_t: expected a number \(inf allowed\), got nan"),
 ])
 def test_bad_parameters(make, match):
     with pytest.raises(ValueError, match=match):
@@ -38,12 +39,12 @@ def test_infinite_tensile_stiffness_is_allowed():
 
 @pytest.mark.parametrize("ft, fn, name", [(math.nan, 0.1, "f_t"), (0.1, math.inf, "f_n"), ([0, -math.inf], 0, "f_t")])
 def test_non_finite_loads(ft, fn, name):
-    with pytest.raises(ValueError, match=rf"{name} contains"):
+    with pytest.raises(ValueError, match=rf"{name}: expected finite numbers, got an entry"):
         GeckoSeta(0.5, 10, 0.0375, eta=0.1).equilibrium(ft, fn)
 
 
-@pytest.mark.parametrize("ft, fn, match", [("0.5", 0.1, r"f_t = '0.5'.*real numbers"), (0.1, 1j, r"f_n = 1j"),
-                                            (None, 0.0, r"f_t = None")])
+@pytest.mark.parametrize("ft, fn, match", [("0.5", 0.1, r"f_t: expected real numbers .*got '0.5'"), (0.1, 1j, r"f_n: expected .*got 1j"),
+                                            (None, 0.0, r"f_t: expected .*got None")])
 def test_loads_that_are_not_numbers(ft, fn, match):
     with pytest.raises(ValueError, match=match):
         GeckoSeta(0.5, 10, 0.0375, eta=0.1).equilibrium(ft, fn)
@@ -63,8 +64,8 @@ def test_pull_off_load_is_valid_but_never_stuck():
 
 
 @pytest.mark.parametrize("kwargs, match", [
-    ({"n": 2}, r"n = 2.*>= 3"), ({"n": 10.5}, r"n = 10.5"), ({"f_n_min": 1.0}, r"f_n_min = 1.0.*\[-100, 1\)"),
-    ({"f_n_min": math.nan}, r"f_n_min = nan"), ({"f_n_min": -1e300}, r"\[-100, 1\)"),
+    ({"n": 2}, r"n: expected an integer >= 3, got 2"), ({"n": 10.5}, r"n: expected .*got 10.5"),
+    ({"f_n_min": 1.0}, r"f_n_min: expected a number in \[-100, 1\).*got 1.0"), ({"f_n_min": math.nan}, r"f_n_min: .*got nan"), ({"f_n_min": -1e300}, r"\[-100, 1\)"),
 ])
 def test_bad_region_arguments(kwargs, match):
     with pytest.raises(ValueError, match=match):
@@ -72,7 +73,7 @@ def test_bad_region_arguments(kwargs, match):
 
 
 @pytest.mark.parametrize("points, match", [
-    ([[0.1, math.nan]], r"NaN or inf"), ([0.1, 0.2, 0.3], r"shape"),
+    ([[0.1, math.nan]], r"points: expected finite vertices, got NaN or inf"), ([0.1, 0.2, 0.3], r"shape"),
 ])
 def test_bad_load_paths(points, match):
     with pytest.raises(ValueError, match=match):
@@ -80,7 +81,7 @@ def test_bad_load_paths(points, match):
 
 
 def test_bad_energy_map_axes():
-    with pytest.raises(ValueError, match=r"f_t has shape"):
+    with pytest.raises(ValueError, match=r"f_t: expected a 1-D grid axis .*got shape"):
         SpringSeta(0.5, 10, 0.0375).energy_map([0.1], [0.0, 0.1])
 
 

@@ -17,7 +17,7 @@ FIGURES = ("fig3_2a", "fig3_2b", "fig3_4a", "fig3_4b", "fig3_6a", "fig3_6b", "fi
 def make(name: str, out_dir: str, fine: bool = False) -> str:
     """Compute and draw figure ``name`` into ``out_dir``; returns the PNG path."""
     if name not in FIGURES:
-        raise ValueError(f"figure = {name!r}, but it must be one of {', '.join(FIGURES)}")
+        raise ValueError(f"figure: expected one of {', '.join(FIGURES)}, got {name!r}")
     mod = importlib.import_module(f"{__name__}.{name}")
     data = mod.compute(fine=fine) if fine else mod.DATA
     path = os.path.join(out_dir, f"{name}.png")
