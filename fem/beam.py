@@ -22,6 +22,7 @@ Internal units: lengths in units of ``L`` (arc length), forces in ``EI(0)/L^2``,
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -42,10 +43,31 @@ def _element(order: int):
     return ElementLinePp(order)
 
 
+@functools.lru_cache(maxsize=32)
 def gauss_rule(n: int) -> tuple[np.ndarray, np.ndarray]:
-    """``n``-point Gauss-Legendre rule on the reference interval [0, 1] (points (1, n), weights (n,))."""
+    """``n``-point Gauss-Legendre rule on the reference interval [0, 1] (points (1, n), weights (n,)); read-only."""
     x, w = np.polynomial.legendre.leggauss(n)
-    return 0.5 * (x + 1.0)[None, :], 0.5 * w
+    x, w = 0.5 * (x + 1.0)[None, :], 0.5 * w
+    x.setflags(write=False)
+    w.setflags(write=False)
+    return x, w
+
+
+@functools.lru_cache(maxsize=64)
+def _reference_basis(order: int, points: tuple) -> tuple[np.ndarray, np.ndarray]:
+    """Values and derivatives, each (nloc, k), of the order's scikit-fem basis functions at ``points`` of the
+    reference element [0, 1], evaluated on a one-element mesh; read-only (cached)."""
+    from skfem import Basis, MeshLine
+
+    x = np.asarray(points, dtype=float)
+    b = Basis(MeshLine(np.array([0.0, 1.0])), _element(order), quadrature=(x[None, :], np.full(len(x), 1.0 / len(x))))
+    if not np.array_equal(b.element_dofs[:, 0], np.arange(order + 1)):  # left vertex, right vertex, interior
+        raise RuntimeError(f"unexpected local dof order of the P{order} line element: {b.element_dofs[:, 0]}")
+    N = np.stack([np.asarray(f[0])[0] for f in b.basis])
+    dN = np.stack([np.asarray(f[0].grad[0])[0] for f in b.basis])
+    N.setflags(write=False)
+    dN.setflags(write=False)
+    return N, dN
 
 
 @dataclass(frozen=True)
@@ -76,8 +98,6 @@ class BeamModel:
     """
 
     def __init__(self, seta, order: int = 2, n_elements: int = 16, quadrature_points: int | None = None, nodes=None):
-        from skfem import Basis, MeshLine
-
         if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or not 1 <= order <= 8:
             raise ValueError(f"order = {order!r}: must be an integer in [1, 8]")
         if isinstance(n_elements, bool) or not isinstance(n_elements, (int, np.integer)) or n_elements < 1:
@@ -94,18 +114,23 @@ class BeamModel:
             x = np.asarray(nodes, dtype=float) / L
             if x.ndim != 1 or len(x) < 2 or not np.all(np.diff(x) > 0) or abs(x[0]) > 1e-12 or abs(x[-1] - 1) > 1e-12:
                 raise ValueError("nodes: must be strictly increasing from 0 to length")
-        self.mesh = MeshLine(x)
-        self.n_elements = self.mesh.t.shape[1]
-        self.element = _element(self.order)
-        self.basis = Basis(self.mesh, self.element, quadrature=gauss_rule(nq))
+        self.vertex_s = x  # scaled
+        self.n_elements = len(x) - 1
+        h = np.diff(x)
         # scaling (module docstring): EI at the root
         self.EI_ref = float(seta.EI(np.array([0.0]))[0])
         self.F0 = self.EI_ref / L**2  # N
         self.M0 = self.EI_ref / L  # N m
         self._setup_dofs()
-        sq = np.asarray(self.basis.global_coordinates())[0]  # (ne, nq), scaled s
-        self.w_q = self.basis.dx  # (ne, nq) quadrature weights times Jacobian (scaled)
-        self.N_q, self.dN_q = self._shape(self.basis)
+        # the map from the reference element is affine: the basis values are the reference ones, derivatives and
+        # weights scale with the element length (scikit-fem's element evaluated once per order and rule)
+        xg, wg = gauss_rule(nq)
+        Nr, dNr = _reference_basis(self.order, tuple(xg[0]))
+        ne = self.n_elements
+        sq = x[:-1, None] + h[:, None] * xg  # (ne, nq), scaled s
+        self.w_q = wg[None, :] * h[:, None]  # (ne, nq) quadrature weights times Jacobian (scaled)
+        self.N_q = np.broadcast_to(Nr, (ne,) + Nr.shape)  # (ne, nloc, nq)
+        self.dN_q = dNr[None] / h[:, None, None]
         self.sections = Sections(
             EA=seta.EA(sq.ravel() * L).reshape(sq.shape) / self.F0,
             GA=seta.GA(sq.ravel() * L).reshape(sq.shape) / self.F0,
@@ -115,30 +140,21 @@ class BeamModel:
         self.psi0_q = psi0
         self.t0_q = np.stack([np.cos(psi0), np.sin(psi0)])  # exact r0' at the quadrature points
         self._setup_band()
-        # sample points for output: per element, order+1 equally spaced local points (vertices shared)
-        self._setup_output()
+        self._out_ready = False  # the output points (s_out, fields) are set up on first use
 
     # ---- numbering --------------------------------------------------------------------------
     def _setup_dofs(self):
-        ed = self.basis.element_dofs  # (nloc, ne) scalar dofs
-        nd = self.basis.N
-        nv = self.mesh.p.shape[1]
-        key = np.empty(nd)
-        key[:nv] = self.mesh.p[0]
-        # interior dofs: sort inside their element (so the band stays narrow)
-        mid = self.mesh.p[0, self.mesh.t].mean(axis=0)
-        h = np.diff(self.mesh.p[0, self.mesh.t], axis=0)[0]
-        nloc = ed.shape[0]
-        for k in range(2, nloc):
-            key[ed[k]] = mid - 0.5 * h + h * (k - 1) / (nloc - 1)
-        order = np.argsort(key, kind="stable")
-        rank = np.empty(nd, dtype=int)
-        rank[order] = np.arange(nd)
+        """Scalar dofs numbered along s (so the band stays narrow): element e's left vertex ``e p``, its interior
+        dofs ``e p + 1 .. e p + p - 1``, its right vertex ``(e + 1) p``; scikit-fem's local order is left vertex,
+        right vertex, interior (checked in :func:`_reference_basis`)."""
+        p, ne = self.order, self.n_elements
+        nd = ne * p + 1
+        pos = np.concatenate([[0, p], np.arange(1, p)])  # position along the element of each local dof
+        rank = np.arange(ne)[:, None] * p + pos[None, :]  # (ne, nloc)
         self.n = NF * nd
-        self._rank = rank
-        self.vertex_s = self.mesh.p[0].copy()  # scaled
+        self._vertex_rank = np.arange(ne + 1) * p
         # global dofs per element, (ne, NF, nloc), interleaved numbering 3 * rank + field
-        self.gdofs = NF * rank[ed].T[:, None, :] + np.arange(NF)[None, :, None]
+        self.gdofs = NF * rank[:, None, :] + np.arange(NF)[None, :, None]
 
     def dof(self, field: str, s: float) -> int:
         """Global index of ``field`` ("u", "v" or "phi") at the mesh vertex at arc length ``s`` (m)."""
@@ -147,34 +163,45 @@ class BeamModel:
         k = int(np.argmin(np.abs(self.vertex_s - x)))
         if abs(self.vertex_s[k] - x) > 1e-9:
             raise ValueError(f"s = {s!r} m is not a mesh vertex (nearest {self.vertex_s[k] * self.L!r} m)")
-        return NF * int(self._rank[k]) + f
+        return NF * int(self._vertex_rank[k]) + f
 
     def vertex_dofs(self, s: float) -> np.ndarray:
         """Global (u, v, phi) indices at the mesh vertex at ``s`` (m), (3,)."""
-        return np.array([self.dof(f, s) for f in ("u", "v", "phi")])
+        k = self.dof("u", s)
+        return np.array([k, k + 1, k + 2])
 
-    # ---- shape functions ------------------------------------------------------------------------
-    @staticmethod
-    def _shape(basis) -> tuple[np.ndarray, np.ndarray]:
-        N = np.stack([np.asarray(b[0]) for b in basis.basis], axis=1)  # (ne, nloc, nq)
-        dN = np.stack([b[0].grad[0] for b in basis.basis], axis=1)
-        return N, dN
+    # ---- output points ------------------------------------------------------------------------
+    @property
+    def s_out(self) -> np.ndarray:
+        """Output points in scaled s: per element, order+1 equally spaced local points (vertices shared)."""
+        self._setup_output()
+        return self._s_out
+
+    @property
+    def r0_out(self) -> np.ndarray:
+        """Reference positions at the output points, (2, n_out), scaled."""
+        self._setup_output()
+        return self._r0_out
 
     def _setup_output(self):
-        from skfem import Basis
-
+        if self._out_ready:
+            return
+        self._out_ready = True
         p = self.order
         loc = np.linspace(0.0, 1.0, p + 1)
-        ob = Basis(self.mesh, self.element, quadrature=(loc[None, :], np.full(p + 1, 1.0 / (p + 1))))
-        self._out_N, self._out_dN = self._shape(ob)
-        so = np.asarray(ob.global_coordinates())[0]  # (ne, p+1)
-        # unique output points: vertices shared between neighbouring elements
+        Nr, dNr = _reference_basis(p, tuple(loc))
+        x = self.vertex_s
+        h = np.diff(x)
         ne = self.n_elements
+        self._out_N = np.broadcast_to(Nr, (ne,) + Nr.shape)
+        self._out_dN = dNr[None] / h[:, None, None]
+        so = x[:-1, None] + h[:, None] * loc[None, :]  # (ne, p+1)
+        # unique output points: vertices shared between neighbouring elements
         idx = (np.arange(ne)[:, None] * p + np.arange(p + 1)[None, :])
         self._out_idx = idx
-        self.s_out = np.zeros(ne * p + 1)
-        self.s_out[idx] = so
-        self._out_count = np.bincount(idx.ravel(), minlength=len(self.s_out))
+        self._s_out = np.zeros(ne * p + 1)
+        self._s_out[idx] = so
+        self._out_count = np.bincount(idx.ravel(), minlength=len(self._s_out))
         L = self.L
         s_m = so.ravel() * L
         psi0 = self.seta.tangent_angle(s_m).reshape(so.shape)
@@ -185,7 +212,7 @@ class BeamModel:
             GA=self.seta.GA(s_m).reshape(so.shape) / self.F0,
             EI=self.seta.EI(s_m).reshape(so.shape) / (self.F0 * L**2),
         )
-        self.r0_out = self.seta.position(self.s_out * L) / L  # (2, n_out) scaled
+        self._r0_out = self.seta.position(self._s_out * L) / L  # (2, n_out) scaled
         # stress resultants are sampled at the Gauss points (where reduced-integration elements are accurate) and
         # extrapolated to the output points by the Lagrange polynomial through the Gauss points
         xg = gauss_rule(self.nq)[0][0]
@@ -205,16 +232,26 @@ class BeamModel:
         self.kl = self.ku = bw
         self.band_rows = 2 * bw + bw + 1
         self._band_size = self.band_rows * self.n
-        self._setup_operators()
+        w = self.w_q.ravel()
+        S = self.sections
+        self._EAw, self._GAw, self._EIw = S.EA.ravel() * w, S.GA.ravel() * w, S.EI.ravel() * w
+        self._psi0_z = self.psi0_q.ravel()
+        self._band_flat = self.band_flat_index(I, J)  # (ne, 3 nloc, 3 nloc): element matrix -> band memory
+        self._sparse = None  # the sparse maps, built at the SPARSE_AFTER-th assembly
+        self._assemblies = 0
 
     #: the generalised strains at a quadrature point, z = (u', v', phi, phi'): (field, uses dN) of each
     Z_FIELDS = ((0, True), (1, True), (2, False), (2, True))
+    #: assemblies done element by element before the sparse maps are built (measured: building them costs 6-16
+    #: direct assemblies, applying them a quarter to a half of one; a linear solve assembles once, an elastica
+    #: about 13 times, a ray region thousands of times)
+    SPARSE_AFTER = 8
     #: the entries (k, l) of the symmetric Hessian d2W/dz2 that are not zero (kappa couples only to itself)
     H_ENTRIES = ((0, 0), (0, 1), (1, 1), (0, 2), (1, 2), (2, 2), (3, 3))
 
     def _setup_operators(self):
-        """Sparse maps built once: nodal values -> z at the quadrature points (``_Z``, its transpose ``_Zt`` for
-        the residual), and Hessian entries at the quadrature points -> tangent in band storage (``_H``)."""
+        """Sparse maps built once: nodal values -> z at the quadrature points (``Z``, its transpose ``Zt`` for
+        the residual), and Hessian entries at the quadrature points -> tangent in band storage (``H``)."""
         from scipy.sparse import csr_matrix
 
         ne, nloc, nq = self.N_q.shape
@@ -224,8 +261,7 @@ class BeamModel:
         dofs = [np.broadcast_to(self.gdofs[:, f, :, None], (ne, nloc, nq)) for f, _ in self.Z_FIELDS]
         rows = np.concatenate([(k * nz + qi).ravel() for k in range(4)])
         cols = np.concatenate([d.ravel() for d in dofs])
-        self._Z = csr_matrix((np.concatenate([p.ravel() for p in phis]), (rows, cols)), shape=(4 * nz, self.n))
-        self._Zt = self._Z.T.tocsr()
+        Z = csr_matrix((np.concatenate([p.ravel() for p in phis]), (rows, cols)), shape=(4 * nz, self.n))
         # tangent: K[I, J] = sum_q h_kl (q) Phi_k,I (q) Phi_l,J (q), both orders for k != l
         rows, cols, vals = [], [], []
         for m, (k, l) in enumerate(self.H_ENTRIES):
@@ -236,12 +272,45 @@ class BeamModel:
                 rows.append(np.broadcast_to(self.band_flat_index(I, J), shape).ravel())
                 cols.append(np.broadcast_to(m * nz + qi[:, :1, None, :], shape).ravel())
                 vals.append((phis[kk][:, :, None, :] * phis[ll][:, None, :, :]).ravel())
-        self._H = csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                             shape=(self._band_size, len(self.H_ENTRIES) * nz))
-        w = self.w_q.ravel()
-        S = self.sections
-        self._EAw, self._GAw, self._EIw = S.EA.ravel() * w, S.GA.ravel() * w, S.EI.ravel() * w
-        self._psi0_z = self.psi0_q.ravel()
+        H = csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                       shape=(self._band_size, len(self.H_ENTRIES) * nz))
+        self._sparse = (Z, Z.T.tocsr(), H)
+
+    def _phis(self):
+        return [self.dN_q if uses_d else self.N_q for _, uses_d in self.Z_FIELDS]
+
+    def _z(self, U: np.ndarray) -> np.ndarray:
+        """z = (u', v', phi, phi') at the quadrature points, (4, ne nq)."""
+        if self._sparse is not None:
+            return (self._sparse[0] @ U).reshape(4, -1)
+        Ue = U[self.gdofs]  # (ne, 3, nloc)
+        return np.stack([(Ue[:, f, None, :] @ P)[:, 0, :].ravel() for (f, _), P in zip(self.Z_FIELDS, self._phis())])
+
+    def _residual_from(self, sig: np.ndarray) -> np.ndarray:
+        """``Z^T sig`` for ``sig`` (4, ne nq) of the z components."""
+        if self._sparse is not None:
+            return self._sparse[1] @ sig.ravel()
+        ne, nloc, nq = self.N_q.shape
+        re = np.zeros((ne, NF, nloc))
+        for (f, _), P, sg in zip(self.Z_FIELDS, self._phis(), sig):
+            re[:, f, :] += (P @ sg.reshape(ne, nq, 1))[:, :, 0]
+        return np.bincount(self.gdofs.ravel(), re.ravel(), minlength=self.n)
+
+    def _band_from(self, h: np.ndarray) -> np.ndarray:
+        """``sum_q Z_q^T (d2W/dz2) Z_q`` in band storage from the Hessian entries ``h`` (7, ne nq)."""
+        if self._sparse is not None:
+            return (self._sparse[2] @ h.ravel()).reshape(self.n, self.band_rows).T
+        ne, nloc, nq = self.N_q.shape
+        phis = self._phis()
+        Ke = np.zeros((ne, NF, nloc, NF, nloc))
+        for (k, l), hk in zip(self.H_ENTRIES, h):
+            (fk, _), (fl, _) = self.Z_FIELDS[k], self.Z_FIELDS[l]
+            blk = (phis[k] * hk.reshape(ne, 1, nq)) @ phis[l].transpose(0, 2, 1)
+            Ke[:, fk, :, fl, :] += blk
+            if k != l:
+                Ke[:, fl, :, fk, :] += blk.transpose(0, 2, 1)
+        flat = np.bincount(self._band_flat.ravel(), Ke.ravel(), minlength=self._band_size)
+        return flat.reshape(self.n, self.band_rows).T
 
     def band_flat_index(self, i: np.ndarray, j: np.ndarray) -> np.ndarray:
         """Positions of entries (i, j) in the band array (LAPACK gbtrf layout, row ``kl + ku + i - j`` of column
@@ -279,13 +348,17 @@ class BeamModel:
         """Internal forces (n,) and, if asked, the tangent in band storage (band_rows, n).
 
         The energy density depends on the nodal values only through ``z = (u', v', phi, phi')`` at the
-        quadrature points, so ``r = Z^T (w dW/dz)`` and ``K = sum_q Z_q^T (w d2W/dz2) Z_q``: three sparse
-        products with maps built once, and pointwise algebra on the quadrature-point arrays in between.
+        quadrature points, so ``r = Z^T (w dW/dz)`` and ``K = sum_q Z_q^T (w d2W/dz2) Z_q``: element by element
+        for the first :data:`SPARSE_AFTER` calls, then three sparse products with maps built once, with
+        pointwise algebra on the quadrature-point arrays in between.
         With ``c, s = cos, sin (psi0 + phi)`` and ``r' = t0 + (u', v')``:
         ``eps = -2 sin^2(phi/2) + u' c + v' s`` (``t0.t = cos phi``, written without the cancellation of 1 - 1)
         and ``gam = -sin phi - u' s + v' c``; ``d eps/d phi = gam``, ``d gam/d phi = -(1 + eps)``.
         """
-        a, b, phi, kap = (self._Z @ U).reshape(4, -1)
+        self._assemblies += 1
+        if self._sparse is None and self._assemblies > self.SPARSE_AFTER:
+            self._setup_operators()
+        a, b, phi, kap = self._z(U)
         psi = self._psi0_z + phi
         c, s = np.cos(psi), np.sin(psi)
         eps = -2.0 * np.sin(0.5 * phi) ** 2 + a * c + b * s
@@ -293,13 +366,12 @@ class BeamModel:
         EA, GA = self._EAw, self._GAw
         Nf, V = EA * eps, GA * gam  # section forces times the quadrature weights
         ope = 1.0 + eps
-        sig = np.concatenate([Nf * c - V * s, Nf * s + V * c, Nf * gam - V * ope, self._EIw * kap])
-        r = self._Zt @ sig
+        r = self._residual_from(np.stack([Nf * c - V * s, Nf * s + V * c, Nf * gam - V * ope, self._EIw * kap]))
         if not tangent:
             return r, None
         # d2W/dz2: material part D_a g_a g_a^T with g_eps = (c, s, gam, 0), g_gam = (-s, c, -ope, 0),
         # g_kap = (0, 0, 0, 1); geometric part N d2eps + V d2gam (only the phi rows and columns)
-        h = np.concatenate([
+        h = np.stack([
             EA * c * c + GA * s * s,
             (EA - GA) * c * s,
             EA * s * s + GA * c * c,
@@ -308,11 +380,12 @@ class BeamModel:
             EA * gam * gam + GA * ope * ope - Nf * ope - V * gam,
             self._EIw,
         ])
-        return r, (self._H @ h).reshape(self.n, self.band_rows).T
+        return r, self._band_from(h)
 
     # ---- output fields ------------------------------------------------------------------------
     def fields(self, U: np.ndarray) -> dict:
         """Fields at the output points ``s_out`` (scaled s), internal units, each (n_out,) or (2, n_out)."""
+        self._setup_output()
         N, dN = self._out_N, self._out_dN
         phi = self._strains(U, N, dN, self._out_t0, self._out_psi0)[5]
         eps, gam, kap = self._strains(U, self.N_q, self.dN_q, self.t0_q, self.psi0_q)[:3]

@@ -22,8 +22,30 @@ def default_elements(order: int) -> int:
     return DEFAULT_ELEMENTS.get(order, 8)
 
 
-def make_model(seta, order: int = 2, n_elements: int | None = None) -> BeamModel:
-    return BeamModel(seta, order=order, n_elements=default_elements(order) if n_elements is None else n_elements)
+def make_model(seta, order: int = 2, n_elements: int | None = None, nodes=None) -> BeamModel:
+    return BeamModel(seta, order=order, n_elements=default_elements(order) if n_elements is None else n_elements,
+                     nodes=nodes)
+
+
+def graded_nodes(seta, n_elements: int, samples: int = 257) -> np.ndarray:
+    """Mesh vertices (m), (n_elements + 1,), that equidistribute how fast the section and the shape change.
+
+    The monitor is ``1/L + |d ln EI/ds| / 4 + |d ln EA/ds| / 2 + |d psi0/ds| / (2 pi)``: the first term keeps a
+    uniform share, the next two are ``|d ln d/ds|`` for a solid section (``EI ~ d^4``, ``EA ~ d^2``), so a taper
+    gets elements in proportion to the diameter near the tip (geometric toward a sharp one), the last one counts
+    turns.  A uniform straight beam gets a uniform mesh.  Measured on the tapered default arc, taper 1 -> 0.001
+    (P3): the stiffnesses converge as h^6 on these meshes from 8 elements on, against 4 orders of magnitude
+    slower on uniform ones at taper 0.001 (29 x the stiffness at 32 uniform elements, 3e-5 graded).
+    """
+    L = float(seta.length)
+    s = np.linspace(0.0, L, samples)
+    # the monitor's integral over each sampling interval, from the differences of the logarithms
+    dM = (np.diff(s) / L + 0.25 * np.abs(np.diff(np.log(seta.EI(s)))) + 0.5 * np.abs(np.diff(np.log(seta.EA(s))))
+          + np.abs(np.diff(seta.tangent_angle(s))) / (2.0 * np.pi))
+    M = np.concatenate([[0.0], np.cumsum(dM)])
+    x = np.interp(np.linspace(0.0, M[-1], int(n_elements) + 1), M, s)
+    x[0], x[-1] = 0.0, L
+    return x
 
 
 def tip_load_vector(model: BeamModel, seta, tension: float, shear: float, moment: float) -> np.ndarray:

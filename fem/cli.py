@@ -98,11 +98,15 @@ def run_stiffness(args) -> int:
 
     import skfem  # noqa: F401 - imported before timing: ``seconds`` excludes imports
 
+    from common.toml import read_toml
+
     seta, contact = load_scene_tables(args.scene)
     order, elements = fe_settings(args)
     check_size(order, elements)
+    # no mesh asked for (option or [fe] elements): the adaptive default, to its stated tolerance
+    adaptive = args.elements is None and "elements" not in read_toml(args.scene).get("fe", {})
     t0 = time.perf_counter()
-    k = stiffness(seta, order=order, n_elements=elements)
+    k = stiffness(seta, order=order, n_elements=None if adaptive else elements)
     d = k.as_dict(contact)
     d["seconds"] = time.perf_counter() - t0  # the computation (model set-up and solves), imports excluded
     if args.json:
@@ -113,9 +117,10 @@ def run_stiffness(args) -> int:
     print(f"  L0 = {k.chord_length * 1e6:.4g} um, theta0 = {math.degrees(k.theta0):.4g} deg")
     rows = [("K_f", "N m/rad", "k_f"), ("K_m", "N m/rad", "k_m"), ("K_c", "N m/rad", "k_c"),
             ("K_g", "N m/rad", "k_g"), ("K_t", "N/m", "k_t")]
-    print(f"  {'':6s}{'value':>14s}  {'unit':8s}{'dimensionless':>15s}")
+    print(f"  {'':6s}{'value':>14s}  {'unit':8s}{'dimensionless':>15s}  {'est. rel. error':>15s}")
     for name, unit, dn in rows:
-        print(f"  {name:6s}{d[name]:14.6e}  {unit:8s}{dl[dn]:15.6g}")
+        print(f"  {name:6s}{d[name]:14.6e}  {unit:8s}{dl[dn]:15.6g}  {k.errors[name]:15.1e}")
+    print(f"  mesh: {k.mesh}" + (f", adaptive to tol = {k.tol:g}" if k.tol is not None else ""))
     print(f"  beta_f = {k.beta_f:.6g}, beta_m = {k.beta_m:.6g}, eta = {k.eta:.6g}, lam = {dl['lam']:.4g}")
     print(f"  guided-tip check: K_c direct = {k.K_c_direct:.6e}, K_g direct = {k.K_g_direct:.6e}")
     print("  couplings (C_ij / sqrt(C_ii C_jj)): "

@@ -49,6 +49,7 @@ class Solution:
     ``force`` (2,) N and ``moment`` (N m, counter-clockwise) applied by the support to the beam, and the same
     at the tip for a guided or pinned tip.  ``log``: one :class:`fem.path.StepRecord` per step;
     ``events``: tangent-determinant sign changes (limit points, bifurcations); ``notes``: switches of method.
+    ``warnings``: results outside the model's range of validity (:func:`validity_warnings`), one sentence each.
     """
 
     chord_strain: float
@@ -62,6 +63,7 @@ class Solution:
     notes: tuple
     loads: dict
     seta: object = field(repr=False)
+    warnings: tuple = ()
 
     def as_dict(self) -> dict:
         """JSON-ready summary (the ``seta solve --json`` object)."""
@@ -80,6 +82,7 @@ class Solution:
             ],
             "events": [{"kind": e.kind, "load_factor": e.load_factor, "between": list(e.between)} for e in self.events],
             "notes": list(self.notes),
+            "warnings": list(self.warnings),
         }
 
     def write_vtk(self, directory, *, pad_width: float | None = None) -> str:
@@ -97,13 +100,46 @@ class Solution:
         return plot_states(self.states, path, steps=steps)
 
 
+#: largest extreme-fibre strain |eps| + |kappa - kappa0| h/2 the model is meant for: the section law is linear in
+#: the Reissner strains with the reference section's area and shear correction, a small-strain idealisation
+STRAIN_LIMIT = 0.05
+#: largest change of the section rotation within one element (rad) before the mesh is said not to resolve the
+#: deformed shape (a 58-turn tip-moment coil on the default mesh was 1.4 % of L off in tip position). Measured on a
+#: 3-turn coil of the default seta, P2: up to 8.1 / 3.3 / 1.8 / 0.92 / 0.46 rad per element gave tip errors of
+#: 8e-2 / 9e-4 / 4e-5 / 2.3e-6 / 1.4e-7 L
+ROTATION_PER_ELEMENT = 1.0
+
+
+def validity_warnings(model: BeamModel, state: State) -> list:
+    """Sentences for a state outside the model's range: strain beyond :data:`STRAIN_LIMIT`, rotation per element
+    beyond :data:`ROTATION_PER_ELEMENT` (with the number of turns)."""
+    out = []
+    EI = model.seta.EI(state.s)
+    fibre = np.abs(state.axial_strain) + np.abs(state.bending_moment / EI) * 0.5 * state.thickness
+    shear = np.abs(state.shear_strain)
+    worst = float(max(fibre.max(), shear.max()))
+    if not math.isfinite(worst) or worst > STRAIN_LIMIT:
+        i = int(np.argmax(np.maximum(fibre, shear)))
+        out.append(f"strain {worst:.3g} at s = {state.s[i]:.4g} m (extreme fibre or shear) is beyond the model's "
+                   f"small-strain range ({STRAIN_LIMIT:g}): the linear section law does not hold there")
+    rot = state.rotation[::model.order]  # at the mesh vertices
+    per = np.abs(np.diff(rot))
+    if per.size and float(per.max()) > ROTATION_PER_ELEMENT:
+        turns = float(np.ptp(state.rotation)) / (2.0 * math.pi)
+        out.append(f"the section rotates by up to {per.max():.3g} rad within one element ({turns:.3g} turns along "
+                   f"the seta, {model.n_elements} P{model.order} elements): the mesh does not resolve the shape "
+                   f"(more than {ROTATION_PER_ELEMENT:g} rad per element); refine n_elements")
+    return out
+
+
 #: chord length / L0 below which the chord direction is not defined
 CHORD_VANISHES = 1e-6
 
 
 def solve(seta, tension: float = 0.0, shear: float = 0.0, moment: float = 0.0, *, steps: int = 10,
           tip: str = "free", tip_displacement=None, order: int = 2, n_elements: int | None = None,
-          method: str = "auto", settings: Settings = Settings(), max_steps: int = 2000) -> Solution:
+          method: str = "auto", settings: Settings = Settings(), max_steps: int = 2000,
+          allow_unstable: bool = False) -> Solution:
     """Equilibrium of the root-clamped seta under dead tip loads, by load stepping from zero.
 
     Parameters
@@ -124,6 +160,9 @@ def solve(seta, tension: float = 0.0, shear: float = 0.0, moment: float = 0.0, *
         Element order and count (``None``: the default for the order).
     method : {"auto", "load", "arc"}
         Load control, arc-length, or load control with an arc-length fall-back at a limit point.
+    allow_unstable : bool
+        Return a final state whose tangent determinant has the other sign than the unloaded one (an unstable
+        equilibrium past a bifurcation or limit point), with a warning; by default that is an error.
 
     Raises
     ------
@@ -131,6 +170,9 @@ def solve(seta, tension: float = 0.0, shear: float = 0.0, moment: float = 0.0, *
         Bad input (names the parameter).
     fem.errors.ConvergenceError
         The path could not be followed to the full load (carries the load factor reached).
+    fem.errors.UnstableError
+        The final state is unstable and ``allow_unstable`` is False (carries the load factor of the first
+        determinant sign change).
     """
     if tip not in TIPS:
         raise ValueError(f"tip = {tip!r}: must be one of {TIPS}")
@@ -185,6 +227,17 @@ def solve(seta, tension: float = 0.0, shear: float = 0.0, moment: float = 0.0, *
     elif np.any(chord < CHORD_VANISHES):
         notes.append("the chord vanished along the path (the tip passed through the root): chord_rotation is "
                      "continued across that point by unwrapping, which is a convention, not a measurement")
+    warnings = validity_warnings(model, states[-1])
+    if path.log[-1].det_sign != path.log[0].det_sign:
+        first = path.events[0] if path.events else None
+        where = (f"the tangent determinant changed sign near load factor {first.load_factor:.6g} ({first.kind})"
+                 if first else "the tangent determinant changed sign")
+        if not allow_unstable:
+            from .errors import UnstableError
+
+            raise UnstableError(f"the final state is unstable: {where}; pass allow_unstable=True for the state on "
+                                "the unstable branch", first.load_factor if first else path.lam[-1])
+        warnings.insert(0, f"the final state is unstable (an equilibrium a small disturbance leaves): {where}")
     return Solution(
         chord_strain=kin["chord_length"] / seta.chord_length - 1.0,
         chord_rotation=rotation,
@@ -197,6 +250,7 @@ def solve(seta, tension: float = 0.0, shear: float = 0.0, moment: float = 0.0, *
         notes=tuple(notes),
         loads={"tension": float(tension), "shear": float(shear), "moment": float(moment), "tip": tip},
         seta=seta,
+        warnings=tuple(warnings),
     )
 
 

@@ -33,6 +33,10 @@ class Stiffness:
     ``compliance`` maps ``(T [N], P [N], M [N m])`` to ``(dl [m], d_p [m], alpha [rad])`` (see module docstring);
     ``couplings`` are its off-diagonal terms relative to the diagonal, ``C_ij / sqrt(C_ii C_jj)``;
     ``symmetry_error`` is ``max |C_ij - C_ji| / sqrt(C_ii C_jj)`` (Maxwell-Betti: zero up to round-off).
+    ``errors``: a-posteriori estimate of the relative discretisation error of each of :data:`ESTIMATED`, from
+    solves on meshes a half and a quarter as fine (Richardson with the observed rate, bounded by one order below
+    the elements' ``h^(2 order)``: :func:`_estimate`); ``tol``: the tolerance the adaptive default met (None for a fixed mesh); ``mesh``: "graded"
+    (:func:`fem.clamped.graded_nodes`, the adaptive default) or "uniform".
     """
 
     K_f: float
@@ -53,6 +57,14 @@ class Stiffness:
     theta0: float
     order: int
     n_elements: int
+    errors: dict
+    tol: float | None
+    mesh: str
+
+    @property
+    def error(self) -> float:
+        """The largest estimated relative error over :data:`ESTIMATED`."""
+        return max(self.errors.values())
 
     def dimensionless(self, contact) -> dict:
         """docs/model.md scales: ``k = K / (L0 sigma_ad w b)``, ``k_t = K_t L0 / (sigma_ad w b)``, ``lam = L0 / w``."""
@@ -72,7 +84,8 @@ class Stiffness:
         d["compliance"] = self.compliance.tolist()
         d["compliance_units"] = "(dl [m], d_p [m], alpha [rad]) = C (T [N], P [N], M [N m])"
         d["couplings"] = {k: float(v) for k, v in self.couplings.items()}
-        d["order"], d["n_elements"] = self.order, self.n_elements
+        d["order"], d["n_elements"], d["mesh"], d["tol"] = self.order, self.n_elements, self.mesh, self.tol
+        d["relative_error_estimate"] = {k: float(v) for k, v in self.errors.items()}
         if contact is not None:
             d["dimensionless"] = self.dimensionless(contact)
         return d
@@ -96,29 +109,127 @@ def compliance_to_stiffness(C: np.ndarray, L0: float) -> dict:
     return dict(K_t=1.0 / C[0, 0], K_f=K_f, K_m=K_m, beta_f=beta_f, beta_m=beta_m, K_c=K_c, K_g=K_g, eta=K_c / K_g)
 
 
-def stiffness(seta, *, order: int = 3, n_elements: int | None = None) -> Stiffness:
-    """Linear stiffnesses of the root-clamped seta (see :class:`Stiffness`).
+#: the quantities whose discretisation error is estimated (and held to ``tol``)
+ESTIMATED = ("K_f", "K_m", "K_c", "K_g", "K_t", "beta_f", "beta_m", "eta")
+#: first mesh of the adaptive default, per order (then doubled)
+START_ELEMENTS = {1: 32, 2: 8, 3: 4, 4: 2}
+
+
+def stiffness(seta, *, order: int = 3, n_elements: int | None = None, tol: float = 1e-6,
+              max_elements: int = 1024) -> Stiffness:
+    """Linear stiffnesses of the root-clamped seta (see :class:`Stiffness`), each with an error estimate.
 
     Parameters
     ----------
     seta : Seta or BeamSpec
     order : int
-        Element order, 1..8. The default P3 (24 elements) reaches about 1e-8 relative even at L/d = 1000;
-        P2's round-off grows with refinement on slender setae (1.9e-5 at 128 elements, L/d = 1000).
+        Element order, 1..8. P3 (the default) converges as h^6; P2's round-off grows with refinement on slender
+        setae (1.9e-5 at 128 elements, L/d = 1000).
     n_elements : int or None
-        ``None``: :data:`fem.clamped.DEFAULT_ELEMENTS`.
+        ``None`` (default): adaptive, on meshes graded toward where the section or the shape changes fast
+        (:func:`fem.clamped.graded_nodes`), doubled from :data:`START_ELEMENTS` until the estimated relative
+        error of every quantity in :data:`ESTIMATED` (from the last three meshes, :func:`_estimate`) is below
+        ``tol``. An integer: that many uniform elements, the estimate from solves on a half and a quarter as
+        many (on 2 for a single element).
+    tol : float
+        Relative tolerance of the adaptive default (> 0).
+    max_elements : int
+        Resource cap of the adaptive default.
+
+    Raises
+    ------
+    fem.errors.ToleranceError
+        The adaptive default did not reach ``tol`` within ``max_elements`` (names the quantity and the estimate).
     """
     import skfem  # noqa: F401 - imported before the clock starts: ``seconds`` excludes imports
 
+    from .clamped import graded_nodes
+    from .errors import ToleranceError
+
+    if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not (math.isfinite(tol) and tol > 0):
+        raise ValueError(f"tol = {tol!r}: expected a finite number > 0")
+    if isinstance(max_elements, bool) or not isinstance(max_elements, (int, np.integer)) or max_elements < 2:
+        raise ValueError(f"max_elements = {max_elements!r}: expected an integer >= 2")
     t0 = time.perf_counter()
-    model = make_model(seta, order, n_elements)
+    order = int(order)
+    if n_elements is not None:
+        n = int(n_elements)
+        if n == 1:  # the only finer mesh: its difference is the error of the single element, to ~1/2^(2p)
+            fine = _linear(seta, make_model(seta, order, 1))
+            other = _linear(seta, make_model(seta, order, 2))
+            est = {k: _rel(abs(fine["values"][k] - other["values"][k]), fine["values"][k]) for k in ESTIMATED}
+            return _result(fine, est, None, "uniform", t0)
+        sizes = sorted({max(1, n // 4), n // 2, n})
+        levels = [_linear(seta, make_model(seta, order, m)) for m in sizes]
+        return _result(levels[-1], _estimate(levels, sizes, order), None, "uniform", t0)
+    n = START_ELEMENTS.get(order, 4)
+    sizes, levels = [], []
+    est = None
+    while True:
+        sizes.append(n)
+        levels.append(_linear(seta, make_model(seta, order, nodes=graded_nodes(seta, n))))
+        if len(levels) >= 3:  # three meshes: the observed convergence rate is part of the estimate
+            est = _estimate(levels[-3:], sizes[-3:], order)
+            if max(est.values()) <= tol:
+                return _result(levels[-1], est, float(tol), "graded", t0)
+        if 2 * n > max_elements:
+            if est is None:
+                raise ToleranceError(f"stiffness: max_elements = {max_elements} leaves no room for the three meshes "
+                                     f"the error estimate needs (the finest has {n} P{order} elements)")
+            worst = max(est, key=est.get)
+            raise ToleranceError(
+                f"stiffness: the estimated relative error of {worst} is {est[worst]:.2g} at {n} P{order} "
+                f"elements, above tol = {tol:g}, and max_elements = {max_elements} would be exceeded "
+                "(raise the cap, loosen tol, or change the order)")
+        n *= 2
+
+
+def _rel(e: float, value: float) -> float:
+    return float(e / abs(value)) if value != 0 else math.inf
+
+
+def _estimate(levels: list, sizes: list, order: int) -> dict:
+    """Relative error of the finest of two or three solves (coarse to fine, element counts ``sizes``).
+
+    Reduced-integration P``order`` elements converge as ``h^(2 order)``; with the last change ``d1`` and, on three
+    meshes, the one before, ``d2``, the observed ratio is ``q = d2 / d1``.  The estimate is Richardson's
+    ``d1 / (A - 1)`` with ``A = rho^(2 order - 1)`` (``rho`` the last refinement ratio; one order below the
+    theory, measured ratios approach 2^6 from below on P3) when ``q >= A``; ``d1 / (q - 1)`` when the meshes
+    converge slower than that but at least at half the order (pre-asymptotic); otherwise the last changes
+    themselves, ``max(d1, d2)`` — a mesh that does not resolve the seta, where no rate is claimed (P2 x 32
+    uniform at taper 0.01: K_c 127 % off, estimated 56 %; the adaptive default never stops there)."""
+    rho = sizes[-1] / sizes[-2]
+    A = rho ** (2 * order - 1)
+    half = rho ** order
+    fine, mid = levels[-1]["values"], levels[-2]["values"]
+    coarse = levels[-3]["values"] if len(levels) >= 3 else None
+    out = {}
+    for k in ESTIMATED:
+        d1 = abs(fine[k] - mid[k])
+        if coarse is None:
+            e = d1 / (A - 1.0)
+        else:
+            d2 = abs(mid[k] - coarse[k])
+            q = d2 / d1 if d1 > 0 else math.inf
+            if q >= A:
+                e = d1 / (A - 1.0)
+            elif q >= half:
+                e = d1 / (q - 1.0)
+            else:
+                e = max(d1, d2)
+        out[k] = _rel(e, fine[k])
+    return out
+
+
+def _linear(seta, model) -> dict:
+    """The linear solve: compliance, stiffnesses, guided-tip reactions (module docstring)."""
     L, F0, M0 = model.L, model.F0, model.M0
     L0 = seta.chord_length
     e_c, e_p = chord_frame(seta)
     _, ab = model.assemble(np.zeros(model.n))
     tip = model.vertex_dofs(seta.length)
-    cons = Constraints(model, root_dofs(model))
-    fac = cons.factorise(ab)
+    root = root_dofs(model)
+    fac = Constraints(model, root).factorise(ab)
     rhs = np.column_stack([tip_load_vector(model, seta, *x) for x in ((F0, 0, 0), (0, F0, 0), (0, 0, M0))])
     X = fac.solve(rhs)  # unit internal loads
     u = X[tip[:2]] * L  # (2, 3) m per internal unit load
@@ -129,21 +240,24 @@ def stiffness(seta, *, order: int = 3, n_elements: int | None = None) -> Stiffne
     Cs = 0.5 * (C + C.T)
     vals = compliance_to_stiffness(Cs, L0)
     # guided tip (pad parallel to the surface): tip rotation held, force P perpendicular to the chord
-    cons_g = Constraints(model, np.concatenate([root_dofs(model), tip[2:]]))
-    Ug = cons_g.factorise(ab).solve(tip_load_vector(model, seta, 0.0, F0, 0.0))
+    Ug = Constraints(model, np.concatenate([root, tip[2:]])).factorise(ab).solve(rhs[:, 1])
     dtheta = float(e_p @ (Ug[tip[:2]] * L)) / L0
     M_c = band_row_dot(model, ab, int(tip[2]), Ug) * M0  # CCW reaction of the pad on the tip
-    M_g = band_row_dot(model, ab, int(root_dofs(model)[2]), Ug) * M0  # CCW reaction at the root
+    M_g = band_row_dot(model, ab, int(root[2]), Ug) * M0  # CCW reaction at the root
     couplings = {
         "tension_force": Cs[0, 1] / (diag[0] * diag[1]),
         "tension_moment": Cs[0, 2] / (diag[0] * diag[2]),
         "force_moment": Cs[1, 2] / (diag[1] * diag[2]),
     }
-    return Stiffness(
-        **vals, compliance=Cs, couplings=couplings, K_c_direct=M_c / dtheta, K_g_direct=M_g / dtheta,
-        symmetry_error=float(rel.max()), seconds=time.perf_counter() - t0, chord_length=L0,
-        theta0=seta.chord_angle, order=model.order, n_elements=model.n_elements,
-    )
+    return dict(values=vals, compliance=Cs, couplings=couplings, K_c_direct=M_c / dtheta, K_g_direct=M_g / dtheta,
+                symmetry_error=float(rel.max()), chord_length=L0, theta0=seta.chord_angle, order=model.order,
+                n_elements=model.n_elements)
+
+
+def _result(sol: dict, errors: dict, tol, mesh: str, t0: float) -> Stiffness:
+    sol = dict(sol)
+    vals = sol.pop("values")
+    return Stiffness(**vals, **sol, errors=errors, tol=tol, mesh=mesh, seconds=time.perf_counter() - t0)
 
 
 CASES = ("force", "moment", "tension", "guided")

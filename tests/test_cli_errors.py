@@ -158,15 +158,19 @@ def test_help_says_each_default_once():
 
 
 def test_stiffness_and_solve_share_their_defaults_and_read_the_scene_fe_table(scene, tmp_path, capsys):
+    from fem.clamped import default_elements
+
     assert main(["stiffness", scene, "--json"]) == 0
     st = json.loads(capsys.readouterr().out)
+    # no mesh asked for: the stiffnesses are adaptive to their tolerance, the solve takes the order's default mesh
+    assert st["mesh"] == "graded" and st["tol"] == 1e-6 and max(st["relative_error_estimate"].values()) <= 1e-6
     assert main(["solve", scene, "--shear", "1e-8", "--steps", "1"]) == 0
-    assert f"(P{st['order']}, {st['n_elements']} elements" in capsys.readouterr().out
+    assert f"(P{st['order']}, {default_elements(st['order'])} elements" in capsys.readouterr().out
     with_fe = tmp_path / "fe.toml"
     with_fe.write_text(SCENE + "[fe]\norder = 2\nelements = 32\n")
     assert main(["stiffness", str(with_fe), "--json"]) == 0
     st = json.loads(capsys.readouterr().out)
-    assert (st["order"], st["n_elements"]) == (2, 32)  # as `seta run` uses it
+    assert (st["order"], st["n_elements"], st["mesh"]) == (2, 32, "uniform")  # as `seta run` uses it
 
 
 def test_seta_scene_writes_the_embedded_default(tmp_path, capsys):

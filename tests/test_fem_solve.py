@@ -62,7 +62,7 @@ def test_compression_past_buckling_reports_instability():
     seta = Seta(shape="straight", diameter=4.2e-6)
     EI, L = seta.EI(0)[0], seta.length
     P_cr = math.pi**2 * EI / (4 * L**2)
-    sol = solve(seta, tension=-1.5 * P_cr, steps=14, order=3, n_elements=16)
+    sol = solve(seta, tension=-1.5 * P_cr, steps=14, order=3, n_elements=16, allow_unstable=True)
     bif = [e for e in sol.events if e.kind == "bifurcation"]
     assert len(bif) == 1
     lo, hi = bif[0].between
@@ -74,6 +74,37 @@ def test_compression_past_buckling_reports_instability():
     mid = 0.5 * (lo + hi) * 1.5 * P_cr
     assert abs(mid / P_E - 1) < 2 * P_cr / seta.EA(0)[0]
     assert sol.log[-1].det_sign != sol.log[0].det_sign  # the returned (straight) state is unstable
+    assert sol.warnings and sol.warnings[0].startswith("the final state is unstable")
+    assert sol.as_dict()["warnings"] == list(sol.warnings)
+    # unless asked for, an unstable final state is an error, at the load factor of the sign change
+    from fem.errors import UnstableError
+
+    with pytest.raises(UnstableError, match="unstable.*allow_unstable") as info:
+        solve(seta, tension=-1.5 * P_cr, steps=14, order=3, n_elements=16)
+    assert lo <= info.value.load_factor <= hi
+
+
+def test_strain_beyond_the_small_strain_range_is_flagged():
+    """The issue's case: a tension of 1e3 N returned a chord strain of 45,000 with no note."""
+    seta = Seta(shape="straight", diameter=4.2e-6)
+    sol = solve(seta, tension=1e3, steps=1, order=2, n_elements=4)
+    assert sol.chord_strain > 1e3
+    assert any("small-strain range" in w for w in sol.warnings)
+    small = solve(seta, tension=1e-6, steps=1, order=2, n_elements=4)
+    assert small.warnings == ()
+
+
+def test_a_coil_the_mesh_cannot_resolve_is_flagged():
+    """Tip moment coiling the seta into 3 turns: 8 P2 elements turn by up to 8 rad each (tip 8 % of L off, flagged);
+    96 elements by up to 0.92 rad (2e-6 L, not flagged)."""
+    from scipy.integrate import quad
+
+    flex = quad(lambda s: 1.0 / SETA.EI(np.array([s]))[0], 0, SETA.length, epsrel=1e-12)[0]
+    M = 3 * 2 * math.pi / flex
+    coarse = solve(SETA, moment=M, steps=8, order=2, n_elements=8, method="arc")
+    assert any("does not resolve" in w and "turns" in w for w in coarse.warnings)
+    fine = solve(SETA, moment=M, steps=8, order=2, n_elements=96, method="arc")
+    assert not any("does not resolve" in w for w in fine.warnings)
 
 
 def test_tapered_arc_tip_moment_beyond_full_turn():

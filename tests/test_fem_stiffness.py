@@ -232,3 +232,67 @@ def test_default_settings_hold_1e7_on_a_very_slender_seta():
     k = stiffness(s)
     for name in ("K_f", "K_m", "K_c", "K_g", "K_t"):
         assert getattr(k, name) == pytest.approx(ref[name], rel=1e-7), name
+
+
+# ---- error estimates and the adaptive default (issue 11 item 1) ----------------------------------------------------
+from fem.stiffnesses import ESTIMATED  # noqa: E402
+
+
+def _actual_errors(k, ref):
+    return {n: abs(getattr(k, n) / ref[n] - 1.0) for n in ESTIMATED}
+
+
+@pytest.mark.parametrize("taper", [1.0, 0.1, 0.01, 0.001])
+def test_adaptive_default_holds_its_tolerance_over_the_taper_family(taper):
+    """Tapered, graded arc, tip/root diameter 1 -> 0.001 (EI at the tip 1e-12 of the root's): every quantity within
+    the default tol = 1e-6 of the Castigliano integrals (quad_vec to 1e-13), and the estimate is an upper bound.
+    A uniform P2 x 32 mesh was off by 2.1 % in K_c at taper 0.05 and by x93 at 0.001."""
+    seta = GRADED.with_taper(taper)
+    k = stiffness(seta)
+    actual = _actual_errors(k, _reference(seta))
+    assert k.mesh == "graded" and k.tol == 1e-6 and k.error <= 1e-6
+    assert max(actual.values()) <= 1e-6
+    # the estimate bounds the error quantity by quantity, to the reference's own round-off (~1e-10 here)
+    for n in ESTIMATED:
+        assert actual[n] <= k.errors[n] + 1e-9, (n, actual[n], k.errors[n])
+
+
+def test_fixed_mesh_estimate_flags_a_bad_mesh():
+    """The issue's case: P2 x 32 uniform at taper 0.05 gives K_c wrong by ~2 %; the estimate says so (same order,
+    and above the truth), where before the number came with no warning."""
+    seta = GRADED.with_taper(0.05)
+    k = stiffness(seta, order=2, n_elements=32)
+    actual = _actual_errors(k, _reference(seta))
+    assert k.mesh == "uniform" and k.tol is None
+    assert actual["K_c"] > 1e-2  # the defect being flagged
+    assert actual["K_c"] <= k.errors["K_c"] <= 10 * actual["K_c"]
+
+
+def test_estimate_converges_at_the_element_rate():
+    """P3 on graded meshes: error and estimate both fall by ~2^6 per halving of h (the estimate assumes 2^5)."""
+    seta = GRADED.with_taper(0.1)
+    ref = _reference(seta)
+    from fem.clamped import graded_nodes
+    from fem.stiffnesses import _estimate, _linear
+    from fem.clamped import make_model
+
+    sols = [_linear(seta, make_model(seta, 3, nodes=graded_nodes(seta, n))) for n in (8, 16, 32)]
+    errs = [max(abs(s["values"][q] / ref[q] - 1) for q in ESTIMATED) for s in sols]
+    assert np.all(np.log2(np.array(errs[:-1]) / errs[1:]) > 5.0), errs
+    est = _estimate(sols, [8, 16, 32], 3)
+    assert errs[2] <= max(est.values()) <= 4 * errs[2]
+
+
+def test_unreachable_tolerance_is_refused_with_the_quantity_named():
+    from fem.errors import ToleranceError
+
+    with pytest.raises(ToleranceError, match=r"estimated relative error of \w+ .* tol = 1e-13.*max_elements = 32"):
+        stiffness(GRADED.with_taper(0.01), tol=1e-13, max_elements=32)
+    with pytest.raises(ValueError, match="tol"):
+        stiffness(GRADED, tol=0.0)
+
+
+def test_stiffness_json_shows_the_estimate_beside_the_values():
+    d = stiffness(GRADED).as_dict()
+    assert set(d["relative_error_estimate"]) == set(ESTIMATED)
+    assert d["mesh"] == "graded" and d["tol"] == 1e-6 and max(d["relative_error_estimate"].values()) <= 1e-6
