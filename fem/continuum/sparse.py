@@ -20,8 +20,8 @@ Two factorisations of such a matrix, both with the fill-reducing ordering comput
   counts (vectorised pointer jumping).
 
 Measured on the default mesh (3954 unknowns, docs/benchmarks.md), a fresh ``splu`` with its own
-ordering takes about 3.5 times the time of :class:`LUFactor`'s refactorisation, which takes about
-2.5 times that of :class:`LDLFactor`'s.
+ordering takes 1.2–1.9 times the time of :class:`LUFactor`'s refactorisation, which takes 2.1–2.5
+times that of :class:`LDLFactor`'s (the ranges: a loaded and a quieter machine).
 """
 from __future__ import annotations
 
