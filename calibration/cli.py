@@ -39,7 +39,8 @@ class _Formatter(argparse.HelpFormatter):
 
     def _get_help_string(self, action):
         text = action.help or ""
-        if "default" in text.lower() or action.default in (None, False, argparse.SUPPRESS) or not action.option_strings:
+        unset = action.default is None or action.default is False or action.default is argparse.SUPPRESS
+        if "default" in text.lower() or unset or not action.option_strings:
             return text
         return f"{text} (default: %(default)s)"
 
@@ -95,6 +96,8 @@ def _os_message(exc: OSError) -> str:
     """``[Errno 13] Permission denied: 'x'`` -> ``cannot write 'x': permission denied``-style one line."""
     what = exc.strerror or str(exc)
     name = exc.filename if exc.filename is not None else None
+    if exc.errno == errno.EEXIST and name is not None and not os.path.isdir(name):
+        return f"{os.fsdecode(name)!r}: exists and is not a folder (a folder is needed there)"
     if exc.errno == errno.ENAMETOOLONG and name is not None:
         return f"path too long ({len(os.fsdecode(name))} characters): {os.fsdecode(name)[:80]}..."
     if name is None:
@@ -102,9 +105,20 @@ def _os_message(exc: OSError) -> str:
     return f"{os.fsdecode(name)!r}: {what[0].lower() + what[1:]}"
 
 
+def _raised_in(exc: BaseException, packages=("distributed", "tornado")) -> bool:
+    """True if the innermost frame of ``exc``'s traceback is in one of ``packages`` (e.g. Dask's comm layer raises a
+    plain ``OSError`` for a scheduler it cannot reach)."""
+    tb = exc.__traceback__
+    last = None
+    while tb is not None:
+        last, tb = tb, tb.tb_next
+    name = last.tb_frame.f_globals.get("__name__", "") if last is not None else ""
+    return name.split(".")[0] in packages
+
+
 def _is_scheduler_error(exc: BaseException) -> bool:
     mod = type(exc).__module__ or ""
-    return mod.startswith(("distributed", "tornado")) or isinstance(exc, TimeoutError)
+    return mod.startswith(("distributed", "tornado")) or isinstance(exc, TimeoutError) or _raised_in(exc)
 
 
 def classify(exc: BaseException) -> tuple[str, str]:

@@ -36,6 +36,7 @@ def summary(res) -> dict:
     sc = res.scene
     doc: dict = {"scene": sc.source, "outputs": list(sc.outputs), "computed": list(res.computed),
                  "fe_calls": dict(res.fe_calls), "cache_hits": dict(res.cache_hits),
+                 "cache_rejected": {k: list(v) for k, v in getattr(res, "cache_rejected", {}).items()},
                  "reused_fe_work": bool(res.cache_hits) and not res.fe_calls,
                  "seconds": {k: float(v) for k, v in res.seconds.items()}}
     if res.stiffness is not None:
@@ -191,6 +192,8 @@ def conclusions(doc: dict) -> dict:
             out["reduced_model_error"] = {k: reduced[k] for k in ("iou", "max_distance", "area_ratio", "seconds")}
     else:
         out["trust"] = None
+    if doc.get("trusted_model"):  # the calibrated model the run itself certified (the coupled seta)
+        out["trusted_model"] = doc["trusted_model"]
     return out
 
 

@@ -57,6 +57,8 @@ def test_file_system_errors_are_code_4_and_checked_before_the_work(scene, tmp_pa
     assert "too long" in _one_line_error(capsys, "solve")
     assert main(["run", "--out", str(a_file), "--quiet"]) == 4
     _one_line_error(capsys, "run")
+    assert main(["run", "--out", str(tmp_path / "o"), "--cache", str(a_file), "--quiet"]) == 4
+    assert "exists and is not a folder" in _one_line_error(capsys, "run")
     assert main(["stiffness", str(tmp_path / "missing.toml")]) in (2, 4)
     _one_line_error(capsys, "stiffness")
 
@@ -156,15 +158,19 @@ def test_help_says_each_default_once():
 
 
 def test_stiffness_and_solve_share_their_defaults_and_read_the_scene_fe_table(scene, tmp_path, capsys):
+    from fem.clamped import default_elements
+
     assert main(["stiffness", scene, "--json"]) == 0
     st = json.loads(capsys.readouterr().out)
+    # no mesh asked for: the stiffnesses are adaptive to their tolerance, the solve takes the order's default mesh
+    assert st["mesh"] == "graded" and st["tol"] == 1e-6 and max(st["relative_error_estimate"].values()) <= 1e-6
     assert main(["solve", scene, "--shear", "1e-8", "--steps", "1"]) == 0
-    assert f"(P{st['order']}, {st['n_elements']} elements" in capsys.readouterr().out
+    assert f"(P{st['order']}, {default_elements(st['order'])} elements" in capsys.readouterr().out
     with_fe = tmp_path / "fe.toml"
     with_fe.write_text(SCENE + "[fe]\norder = 2\nelements = 32\n")
     assert main(["stiffness", str(with_fe), "--json"]) == 0
     st = json.loads(capsys.readouterr().out)
-    assert (st["order"], st["n_elements"]) == (2, 32)  # as `seta run` uses it
+    assert (st["order"], st["n_elements"], st["mesh"]) == (2, 32, "uniform")  # as `seta run` uses it
 
 
 def test_seta_scene_writes_the_embedded_default(tmp_path, capsys):
@@ -232,3 +238,65 @@ def test_detachment_output_checked_first_and_rays_kept_when_a_file_fails(tmp_pat
     captured = capsys.readouterr()
     assert len(json.loads(captured.out)["f_t"]) == 4  # the computed rays are out before the file fails
     assert "no space left on device" in captured.err
+
+
+def test_a_long_step_says_it_is_still_running():
+    import time as _time
+
+    import common.progress as pr
+
+    stream = io.StringIO()
+    p = pr.StepProgress(after=0.0, slow=0.05, repeat=0.05, stream=stream)
+    p("model_error", 0, 1)
+    deadline = _time.monotonic() + 10.0  # poll (a loaded machine delays timers): no speed is asserted
+    while stream.getvalue().count("running for") < 2 and _time.monotonic() < deadline:
+        _time.sleep(0.01)
+    p("model_error", 1, 1)
+    n = stream.getvalue().count("running for")
+    _time.sleep(0.12)
+    lines = stream.getvalue().splitlines()
+    assert n >= 2 and stream.getvalue().count("running for") == n  # repeated while running, silent after
+    assert lines[-1].split("] ")[1].startswith("1/1 model_error (")
+
+
+def test_an_os_error_raised_inside_dask_is_a_scheduler_error():
+    code = compile("def f():\n    raise OSError('Timed out trying to connect to tcp://127.0.0.1:1 after 30 s')\n",
+                   "<dask>", "exec")
+    ns = {"__name__": "distributed.comm.core"}  # a function defined in Dask's namespace
+    exec(code, ns)
+    try:
+        ns["f"]()
+    except OSError as exc:
+        kind, line = classify(exc)
+    assert kind == "scheduler" and "tcp://127.0.0.1:1" in line
+
+
+def test_the_written_default_scene_works_in_every_scene_command(tmp_path, capsys):
+    """`seta scene` gives a scene that stiffness, solve, calibrate and detachment (the circle's equivalent strip)
+    all take; detachment also runs with no scene at all (the embedded default)."""
+    scene = tmp_path / "scene.toml"
+    assert main(["scene", "--out", str(scene)]) == 0
+    capsys.readouterr()
+    assert main(["stiffness", str(scene), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["order"] == 2  # the scene's [fe], as seta run
+    assert main(["solve", str(scene), "--shear", "1e-7", "--steps", "1"]) == 0
+    assert main(["calibrate", str(scene), "--no-fit"]) == 0
+    capsys.readouterr()
+    coarse = tmp_path / "coarse.toml"
+    coarse.write_text(scene.read_text() + "\n[continuum]\nmesh = [12, 2, 2]\n")
+    assert main(["detachment", str(coarse), "--rays", "3", "--workers", "1", "--json", "--quiet"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["status"] == ["detached"] * 3
+
+
+def test_progress_whose_first_report_counts_work_measures_from_the_start(monkeypatch):
+    """`seta sweep` reports after each point (never 0 done): the ETA still uses the time since the start."""
+    import common.progress as pr
+
+    now = [0.0]
+    monkeypatch.setattr(pr.time, "perf_counter", lambda: now[0])
+    stream = io.StringIO()
+    p = pr.Progress(after=0.0, every=0.0, stream=stream)
+    now[0] = 5.0
+    p("sweep", 1, 3)
+    assert stream.getvalue().strip().endswith("sweep: 1/3, ETA 10 s")
