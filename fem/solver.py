@@ -50,6 +50,9 @@ class Solution:
     at the tip for a guided or pinned tip.  ``log``: one :class:`fem.path.StepRecord` per step;
     ``events``: tangent-determinant sign changes (limit points, bifurcations); ``notes``: switches of method.
     ``warnings``: results outside the model's range of validity (:func:`validity_warnings`), one sentence each.
+    ``errors``: with ``solve(..., error_estimate=True)``, the estimated error of the final state from a solve on
+    twice the elements (``tip_displacement`` relative to L, ``tip_rotation`` and ``chord_rotation`` in rad); else
+    empty.
     """
 
     chord_strain: float
@@ -64,6 +67,7 @@ class Solution:
     loads: dict
     seta: object = field(repr=False)
     warnings: tuple = ()
+    errors: dict = field(default_factory=dict)
 
     def as_dict(self) -> dict:
         """JSON-ready summary (the ``seta solve --json`` object)."""
@@ -83,6 +87,7 @@ class Solution:
             "events": [{"kind": e.kind, "load_factor": e.load_factor, "between": list(e.between)} for e in self.events],
             "notes": list(self.notes),
             "warnings": list(self.warnings),
+            "error_estimate": dict(self.errors),
         }
 
     def write_vtk(self, directory, *, pad_width: float | None = None) -> str:
@@ -139,7 +144,7 @@ CHORD_VANISHES = 1e-6
 def solve(seta, tension: float = 0.0, shear: float = 0.0, moment: float = 0.0, *, steps: int = 10,
           tip: str = "free", tip_displacement=None, order: int = 2, n_elements: int | None = None,
           method: str = "auto", settings: Settings = Settings(), max_steps: int = 2000,
-          allow_unstable: bool = False) -> Solution:
+          allow_unstable: bool = False, error_estimate: bool = False) -> Solution:
     """Equilibrium of the root-clamped seta under dead tip loads, by load stepping from zero.
 
     Parameters
@@ -163,6 +168,10 @@ def solve(seta, tension: float = 0.0, shear: float = 0.0, moment: float = 0.0, *
     allow_unstable : bool
         Return a final state whose tangent determinant has the other sign than the unloaded one (an unstable
         equilibrium past a bifurcation or limit point), with a warning; by default that is an error.
+    error_estimate : bool
+        Also solve on twice the elements and report the estimated error of the final tip displacement (relative to
+        L), tip rotation and chord rotation (rad) in ``Solution.errors`` (:func:`_solution_errors`; about 3x the
+        cost).
 
     Raises
     ------
@@ -238,6 +247,12 @@ def solve(seta, tension: float = 0.0, shear: float = 0.0, moment: float = 0.0, *
             raise UnstableError(f"the final state is unstable: {where}; pass allow_unstable=True for the state on "
                                 "the unstable branch", first.load_factor if first else path.lam[-1])
         warnings.insert(0, f"the final state is unstable (an equilibrium a small disturbance leaves): {where}")
+    errors = {}
+    if error_estimate:
+        fine = solve(seta, tension, shear, moment, steps=steps, tip=tip, tip_displacement=tip_displacement,
+                     order=order, n_elements=2 * model.n_elements, method=method, settings=settings,
+                     max_steps=max_steps, allow_unstable=allow_unstable)
+        errors = _solution_errors(model, seta, kin, rotation, fine)
     return Solution(
         chord_strain=kin["chord_length"] / seta.chord_length - 1.0,
         chord_rotation=rotation,
@@ -251,7 +266,22 @@ def solve(seta, tension: float = 0.0, shear: float = 0.0, moment: float = 0.0, *
         loads={"tension": float(tension), "shear": float(shear), "moment": float(moment), "tip": tip},
         seta=seta,
         warnings=tuple(warnings),
+        errors=errors,
     )
+
+
+def _solution_errors(model: BeamModel, seta, kin: dict, chord_rotation: float, fine: "Solution") -> dict:
+    """Error of this (coarser) solution from its differences to the solve on twice the elements, Richardson's
+    ``|d| q / (q - 1)`` with ``q = 2^(2 order - 1)``: one order below the elements' ``h^(2 order)`` (a real seta under
+    T, P, M converged at 2^3.3 per halving on P2 x 8, where the plain difference fell 10 % short of the error)."""
+    q = 2.0 ** (2 * model.order - 1)
+    f = q / (q - 1.0)
+    return {
+        "tip_displacement": f * float(np.linalg.norm(kin["tip_displacement"] - fine.tip_displacement) / seta.length),
+        "tip_rotation": f * abs(kin["tip_rotation"] - fine.tip_rotation),
+        "chord_rotation": f * abs(chord_rotation - fine.chord_rotation),
+        "n_elements_compared": int(2 * model.n_elements),
+    }
 
 
 def _reactions(model: BeamModel, problem: Problem, U, root, tipd, tip, prescribed) -> dict:

@@ -198,3 +198,21 @@ def test_compressed_curved_seta_gives_the_same_branch_whatever_the_step_count():
         assert sol.chord_strain < 0  # compression shortens the chord
         rots.append(sol.chord_rotation)
     np.testing.assert_allclose(rots, rots[-1], rtol=1e-8)
+
+
+def test_error_estimate_of_a_solve_against_shooting():
+    """Real seta under T, P, M (the shooting reference of test_real_seta_large_deflection_matches_shooting): the
+    estimate from the solve on twice the elements is the error to within 6 % on P2-P4 with 2-16 elements
+    (measured 0.94-1.06); asserted to 20 % here."""
+    seta = SETA
+    T, P, M = 4e-6, 6e-6, 5e-11
+    e_c, e_p = _e(seta.chord_angle)
+    ref = shoot(seta, T * e_c + P * e_p, -M, guess=-0.5)
+    for order, n in ((2, 8), (3, 4)):
+        sol = solve(seta, tension=T, shear=P, moment=M, steps=4, order=order, n_elements=n, error_estimate=True)
+        err = np.linalg.norm(sol.tip_displacement - ref.tip_displacement) / seta.length
+        est = sol.errors["tip_displacement"]
+        assert sol.errors["n_elements_compared"] == 2 * n
+        assert 0.8 * err <= est <= 1.2 * err, (order, n, err, est)
+        assert sol.as_dict()["error_estimate"]["tip_displacement"] == est
+    assert solve(seta, tension=T, steps=1, order=2, n_elements=8).errors == {}
