@@ -61,6 +61,23 @@ def _scene_tables(path):
             doc.get("continuum", {}), source)
 
 
+def mesh_memory(mesh, workers: int = 1) -> float:
+    """Bytes the 2-D model needs on ``mesh`` (a MeshSpec) in each of ``workers`` processes.
+
+    Measured peak memory of a model and one solve: 103 MB at 444 elements (60 x 6 + 6), 165 MB at 1776, 413 MB at
+    7080, about 47 kB per element; the pad's elements are over-counted as ``4 n_pad n_across``."""
+    elements = mesh.n_along * mesh.n_across + 4 * mesh.n_pad * mesh.n_across
+    return workers * (100e6 + 5e4 * elements)
+
+
+def check_mesh_memory(mesh, workers: int) -> None:
+    """Refuse a [continuum] mesh whose estimated memory this machine does not have, before any work."""
+    from common.limits import check_memory
+
+    check_memory(mesh_memory(mesh, workers), f"[continuum] mesh = [{mesh.n_along}, {mesh.n_across}, {mesh.n_pad}] "
+                 f"on {workers} worker(s)", "use a coarser mesh or fewer workers")
+
+
 def _batches(directions, workers: int, n_batches: int = 4):
     """The rays in angle order, cut into about ``n_batches`` batches of at least 4 rays per worker.
 
@@ -95,6 +112,7 @@ def run_detachment(args) -> int:
         level = lambda batch: pad.adhesion_region(batch, rtol=args.rtol)  # noqa: E731 - warm starts stay in pad
     else:
         setup = continuum_from_table(table, seta, contact, source)
+        check_mesh_memory(setup.mesh, args.workers)
         level = lambda batch: adhesion_region(setup, batch, rtol=args.rtol, workers=args.workers)  # noqa: E731
     if args.csv:
         writable_file(args.csv)

@@ -300,3 +300,16 @@ def test_progress_whose_first_report_counts_work_measures_from_the_start(monkeyp
     now[0] = 5.0
     p("sweep", 1, 3)
     assert stream.getvalue().strip().endswith("sweep: 1/3, ETA 10 s")
+
+
+def test_a_2d_mesh_too_large_for_the_machine_is_refused_before_work(tmp_path, capsys, monkeypatch):
+    import common.limits
+    from calibration.detachment_cli import mesh_memory
+    from fem.continuum import MeshSpec
+
+    assert mesh_memory(MeshSpec(240, 24, 24)) >= 413e6  # measured peak (calibration/detachment_cli.py)
+    monkeypatch.setattr(common.limits, "available_memory", lambda: 2 ** 30)
+    scene = tmp_path / "s.toml"
+    scene.write_text(SCENE + "[continuum]\nmesh = [2000, 100, 100]\n")
+    assert main(["detachment", str(scene), "--quiet"]) == 5
+    assert "[continuum] mesh = [2000, 100, 100] on 2 worker(s)" in _one_line_error(capsys, "detachment")
