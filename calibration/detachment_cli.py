@@ -103,6 +103,7 @@ def run_detachment(args) -> int:
     if args.workers < 1:
         raise ValueError(f"--workers = {args.workers}: expected an integer >= 1")
     seta, contact, table, source = _scene_tables(args.scene)
+    pool = None  # worker processes of the 2-D level (made lazily: no process starts before the first batch)
     if args.model == "beam":
         if args.vtk:
             raise ValueError("--vtk: the ray's ParaView series is written for --model continuum only")
@@ -111,9 +112,14 @@ def run_detachment(args) -> int:
         pad = BeamPad(seta, contact)
         level = lambda batch: pad.adhesion_region(batch, rtol=args.rtol)  # noqa: E731 - warm starts stay in pad
     else:
+        from concurrent.futures import ProcessPoolExecutor
+
         setup = continuum_from_table(table, seta, contact, source)
         check_mesh_memory(setup.mesh, args.workers)
-        level = lambda batch: adhesion_region(setup, batch, rtol=args.rtol, workers=args.workers)  # noqa: E731
+        # one pool for all batches: each worker builds the 2-D model once, not once per batch
+        pool = ProcessPoolExecutor(max_workers=args.workers) if args.workers > 1 else None
+        level = lambda batch: adhesion_region(setup, batch, rtol=args.rtol, workers=args.workers,  # noqa: E731
+                                              pool=pool)
     if args.csv:
         writable_file(args.csv)
     if args.vtk:
@@ -127,10 +133,14 @@ def run_detachment(args) -> int:
     t0 = time.perf_counter()
     parts, done = [], 0
     progress("rays", 0, args.rays)
-    for batch in _batches(targets, args.workers):
-        parts.append(level(batch))
-        done += len(batch)
-        progress("rays", done, args.rays)
+    try:
+        for batch in _batches(targets, args.workers):
+            parts.append(level(batch))
+            done += len(batch)
+            progress("rays", done, args.rays)
+    finally:
+        if pool is not None:
+            pool.shutdown()
     region = FERegion.from_rays(r for part in parts for r in part.rays)
     seconds = time.perf_counter() - t0
     progress.note(f"seta detachment: done in {seconds:.1f} s; {region.statuses.count('detached')} "

@@ -77,3 +77,17 @@ def test_adaptive_region_starts_from_the_given_rays_and_refines_between_them():
         k = int(np.argmin(np.hypot(*(a.points - p).T)))
         np.testing.assert_allclose(a.points[k], p, rtol=1e-4)
     assert np.isfinite(a.area) and a.area > 0
+
+
+def test_region_on_a_given_pool_equals_the_serial_one():
+    from concurrent.futures import ThreadPoolExecutor
+
+    from fem.continuum.detachment import adhesion_region, ray_directions
+
+    setup = ContinuumSetup(ArcStrip(arc_angle=0.5), mesh=MeshSpec(8, 1, 1))
+    d = ray_directions(6, aspect=3.0)
+    serial = adhesion_region(setup, d, workers=1)
+    with ThreadPoolExecutor(max_workers=1) as pool:  # one thread: the model (one per process) is not thread-safe
+        pooled = [adhesion_region(setup, part, workers=2, pool=pool) for part in (d[:3], d[3:])]
+    np.testing.assert_allclose(np.concatenate([r.f_t for r in pooled]), serial.f_t, rtol=1e-4)
+    np.testing.assert_allclose(np.concatenate([r.f_n for r in pooled]), serial.f_n, rtol=1e-4, atol=1e-12)

@@ -245,7 +245,7 @@ def _chunk(setup: ContinuumSetup, directions, t_max, rtol, hints=None):
 
 
 def adhesion_region(setup: ContinuumSetup, directions, t_max: float = 50.0, rtol: float = 1e-4,
-                    workers: int = 2) -> FERegion:
+                    workers: int = 2, pool=None) -> FERegion:
     """FE adhesion region along the given rays, in parallel over ``workers`` processes.
 
     Parameters
@@ -260,6 +260,9 @@ def adhesion_region(setup: ContinuumSetup, directions, t_max: float = 50.0, rtol
         Relative bracket width of each boundary point.
     workers : int
         Processes (1 runs in this process).
+    pool : concurrent.futures.Executor, optional
+        Worker processes to use, e.g. one kept across several calls on parts of a region: each process
+        builds the model once and keeps it for the calls after. Default: a pool of ``workers`` for this call.
     """
     directions = np.asarray(directions, dtype=float)
     if directions.ndim != 2 or directions.shape[1] != 2:
@@ -267,12 +270,14 @@ def adhesion_region(setup: ContinuumSetup, directions, t_max: float = 50.0, rtol
     if int(workers) != workers or workers < 1:
         raise ValueError(f"workers = {workers!r}, allowed an integer >= 1")
     chunks = [c for c in np.array_split(directions, workers) if len(c)]
-    if workers == 1:
+    n = len(chunks)
+    if pool is not None:
+        results = list(pool.map(_chunk, [setup] * n, chunks, [t_max] * n, [rtol] * n))
+    elif workers == 1:
         results = [_chunk(setup, c, t_max, rtol) for c in chunks]
     else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            results = list(pool.map(_chunk, [setup] * len(chunks), chunks,
-                                    [t_max] * len(chunks), [rtol] * len(chunks)))
+        with ProcessPoolExecutor(max_workers=workers) as own:
+            results = list(own.map(_chunk, [setup] * n, chunks, [t_max] * n, [rtol] * n))
     return FERegion.from_rays(r for chunk in results for r in chunk)
 
 
