@@ -61,6 +61,23 @@ def _scene_tables(path):
             doc.get("continuum", {}), source)
 
 
+def mesh_memory(mesh, workers: int = 1) -> float:
+    """Bytes the 2-D model needs on ``mesh`` (a MeshSpec) in each of ``workers`` processes.
+
+    Measured peak memory of a model and one solve: 103 MB at 444 elements (60 x 6 + 6), 165 MB at 1776, 413 MB at
+    7080, about 47 kB per element; the pad's elements are over-counted as ``4 n_pad n_across``."""
+    elements = mesh.n_along * mesh.n_across + 4 * mesh.n_pad * mesh.n_across
+    return workers * (100e6 + 5e4 * elements)
+
+
+def check_mesh_memory(mesh, workers: int) -> None:
+    """Refuse a [continuum] mesh whose estimated memory this machine does not have, before any work."""
+    from common.limits import check_memory
+
+    check_memory(mesh_memory(mesh, workers), f"[continuum] mesh = [{mesh.n_along}, {mesh.n_across}, {mesh.n_pad}] "
+                 f"on {workers} worker(s)", "use a coarser mesh or fewer workers")
+
+
 def _batches(directions, workers: int, n_batches: int = 4):
     """The rays in angle order, cut into about ``n_batches`` batches of at least 4 rays per worker.
 
@@ -86,6 +103,7 @@ def run_detachment(args) -> int:
     if args.workers < 1:
         raise ValueError(f"--workers = {args.workers}: expected an integer >= 1")
     seta, contact, table, source = _scene_tables(args.scene)
+    pool = None  # worker processes of the 2-D level (made lazily: no process starts before the first batch)
     if args.model == "beam":
         if args.vtk:
             raise ValueError("--vtk: the ray's ParaView series is written for --model continuum only")
@@ -94,8 +112,14 @@ def run_detachment(args) -> int:
         pad = BeamPad(seta, contact)
         level = lambda batch: pad.adhesion_region(batch, rtol=args.rtol)  # noqa: E731 - warm starts stay in pad
     else:
+        from concurrent.futures import ProcessPoolExecutor
+
         setup = continuum_from_table(table, seta, contact, source)
-        level = lambda batch: adhesion_region(setup, batch, rtol=args.rtol, workers=args.workers)  # noqa: E731
+        check_mesh_memory(setup.mesh, args.workers)
+        # one pool for all batches: each worker builds the 2-D model once, not once per batch
+        pool = ProcessPoolExecutor(max_workers=args.workers) if args.workers > 1 else None
+        level = lambda batch: adhesion_region(setup, batch, rtol=args.rtol, workers=args.workers,  # noqa: E731
+                                              pool=pool)
     if args.csv:
         writable_file(args.csv)
     if args.vtk:
@@ -109,10 +133,14 @@ def run_detachment(args) -> int:
     t0 = time.perf_counter()
     parts, done = [], 0
     progress("rays", 0, args.rays)
-    for batch in _batches(targets, args.workers):
-        parts.append(level(batch))
-        done += len(batch)
-        progress("rays", done, args.rays)
+    try:
+        for batch in _batches(targets, args.workers):
+            parts.append(level(batch))
+            done += len(batch)
+            progress("rays", done, args.rays)
+    finally:
+        if pool is not None:
+            pool.shutdown()
     region = FERegion.from_rays(r for part in parts for r in part.rays)
     seconds = time.perf_counter() - t0
     progress.note(f"seta detachment: done in {seconds:.1f} s; {region.statuses.count('detached')} "
