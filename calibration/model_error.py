@@ -29,19 +29,23 @@ import numpy as np
 from reduced.metrics import compare_regions, ray_targets, reduced_polygon
 
 
-def reduced_models(seta, contact) -> dict:
-    """The reduced models calibrated from the same seta (``fem.stiffness``), keyed by hierarchy name."""
+def reduced_models(seta, contact, order: int = 3, n_elements: int | None = None) -> tuple[dict, dict]:
+    """The reduced models of the hierarchy, keyed by name, all from one :func:`calibration.calibrate.calibrate` of
+    the seta's FE stiffnesses at element ``order`` and ``n_elements`` (a scene's ``[fe]``; the defaults are
+    ``fem.stiffness``'s); also the dimensionless stiffnesses."""
     from fem import stiffness
     from reduced import GeckoSeta, RigidSeta, SpringSeta
 
-    d = stiffness(seta).dimensionless(contact)
-    th, lam = float(np.radians(d["theta0_deg"])), float(d["lam"])
+    from .calibrate import calibrate
+
+    stiff = stiffness(seta, order=order, n_elements=n_elements)
+    cal = calibrate(stiff, contact)
     return {
-        "rigid": RigidSeta(th, lam),
-        "single spring (k = k_f)": SpringSeta(th, lam, float(d["k_f"])),
-        "two-spring": GeckoSeta(th, lam, float(d["k_c"]), eta=float(d["eta"])),
-        "two-spring + extension": GeckoSeta(th, lam, float(d["k_c"]), eta=float(d["eta"]), k_t=float(d["k_t"])),
-    }, d
+        "rigid": RigidSeta(cal.theta0, cal.lam),
+        "single spring (k = k_f)": SpringSeta(cal.theta0, cal.lam, cal.k_f),
+        "two-spring": GeckoSeta(cal.theta0, cal.lam, cal.k_c, k_g=cal.k_g),  # inextensible
+        "two-spring + extension": cal.gecko(),
+    }, stiff.dimensionless(contact)
 
 
 @dataclass(frozen=True, eq=False)
@@ -55,7 +59,7 @@ class HierarchyRow:
 
 
 def hierarchy(seta, contact, meshes, n_rays: int = 48, f_n_min: float = -0.5, workers: int = 2,
-              with_beam: bool = True, n_reduced: int = 200):
+              with_beam: bool = True, n_reduced: int = 200, order: int = 3, n_elements: int | None = None):
     """Regions of every model for one seta, timed, with errors against the finest 2-D region.
 
     Parameters
@@ -71,6 +75,8 @@ def hierarchy(seta, contact, meshes, n_rays: int = 48, f_n_min: float = -0.5, wo
         Lower end of the comparison window.
     workers : int
         Processes for the 2-D regions.
+    order, n_elements : int
+        The beam discretisation that calibrates the reduced models (:func:`reduced_models`).
 
     Returns
     -------
@@ -82,7 +88,7 @@ def hierarchy(seta, contact, meshes, n_rays: int = 48, f_n_min: float = -0.5, wo
     from fem.continuum import ContinuumSetup, MicroSeta, micro_contact
     from fem.continuum.detachment import adhesion_region
 
-    models, dims = reduced_models(seta, contact)
+    models, dims = reduced_models(seta, contact, order, n_elements)
     found = []  # (name, polygon, seconds, notes) — the metrics need the last (reference) polygon first
     for name, model in models.items():
         t0 = time.perf_counter()

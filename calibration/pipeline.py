@@ -148,7 +148,7 @@ def fe_model_error(scene, cache: Cache, counter: dict | None = None) -> ModelErr
 
     me = scene.model_error
     inputs = dict(seta=scene.seta, contact=scene.contact, meshes=me.meshes, rays=me.rays, beam=me.beam,
-                  f_n_min=scene.f_n_min)
+                  f_n_min=scene.f_n_min, order=scene.fe.order, elements=scene.fe.elements)
     key = cache_key("model_error", **inputs)
 
     def decode(doc):
@@ -166,7 +166,8 @@ def fe_model_error(scene, cache: Cache, counter: dict | None = None) -> ModelErr
     if counter is not None:
         counter["model_error"] = counter.get("model_error", 0) + 1
     rows, info = hierarchy(scene.seta, scene.contact, [MeshSpec(*m) for m in me.meshes], n_rays=me.rays,
-                           f_n_min=scene.f_n_min, workers=me.workers, with_beam=me.beam)
+                           f_n_min=scene.f_n_min, workers=me.workers, with_beam=me.beam, order=scene.fe.order,
+                           n_elements=scene.fe.elements)
     cache.put("model_error", key, {"rows": [{"name": r.name, "polygon": r.polygon.tolist(), "seconds": r.seconds,
                                              "metrics": r.metrics} for r in rows], "info": info})
     return ModelError(tuple(rows), info)
