@@ -32,15 +32,16 @@ def test_straight_uniform_beam_two_springs_and_scales():
     assert cal.k_g == pytest.approx(K / (L * F), rel=tol)
     assert cal.eta == pytest.approx(1.0, rel=tol)  # docs/model.md: a straight uniform beam gives eta = 1
     assert cal.k_t == pytest.approx(K_t * L / F, rel=tol)  # k_t = K_t L0 / (sigma_ad w b)
-    assert cal.lam == pytest.approx(L / CONTACT.pad_width, rel=1e-12)
-    assert cal.k_single == pytest.approx(cal.k_c + cal.k_g, rel=1e-14)
-    assert cal.gecko().eta == pytest.approx(cal.eta) and cal.spring().k == pytest.approx(cal.k_single)
+    assert cal.lam == pytest.approx(L / CONTACT.pad_width, rel=1e-12)  # the chord of a straight beam: round-off
+    assert cal.k_single == pytest.approx(cal.k_c + cal.k_g, rel=1e-14)  # one addition
+    assert cal.gecko().eta == pytest.approx(cal.eta, rel=1e-14)  # eta -> k_g -> eta: one division each way
+    assert cal.spring().k == pytest.approx(cal.k_single, rel=1e-15)  # the same number passed on
 
 
 def test_eta_is_one_over_beta_m_minus_one_for_the_default_seta():
     # docs/model.md, Maxwell-Betti: K_m beta_f = K_f gives eta = 1 / (beta_m - 1) for any geometry
     cal = calibrate(stiffness(Seta(), order=2, n_elements=32), CONTACT)
-    assert cal.eta == pytest.approx(1.0 / (cal.beta_m - 1.0), rel=1e-8)
+    assert cal.eta == pytest.approx(1.0 / (cal.beta_m - 1.0), rel=1e-8)  # symmetric FE matrix: solver round-off
     assert set(cal.couplings) == {"tension_force", "tension_moment", "force_moment"}
 
 
@@ -49,7 +50,7 @@ def test_default_mesh_is_converged():
     c32 = calibrate(stiffness(Seta(), order=2, n_elements=32), CONTACT)
     c128 = calibrate(stiffness(Seta(), order=2, n_elements=128), CONTACT)
     for k in ("k_c", "k_g", "k_t"):
-        assert getattr(c32, k) == pytest.approx(getattr(c128, k), rel=1e-5)
+        assert getattr(c32, k) == pytest.approx(getattr(c128, k), rel=1e-5)  # the TOML comment's claim, P2 convergence
 
 
 def test_eq5_fit_recovers_a_known_cubic_exactly():
@@ -60,10 +61,10 @@ def test_eq5_fit_recovers_a_known_cubic_exactly():
     k = (0.0375, 1.0, 1.0)  # Fig. 3.4a's spring (docs/model.md)
     m = (k[0] + k[1] * x + k[2] * x * x) * th
     f = fit_eq5(th, m, theta0)
-    assert (f.k1, f.k2, f.k3) == pytest.approx(k, rel=1e-9, abs=1e-12)
+    assert (f.k1, f.k2, f.k3) == pytest.approx(k, rel=1e-9, abs=1e-12)  # an exact cubic: least squares to round-off
     assert f.rms_error < 1e-10 and f.max_error < 1e-10
     assert f.linear_rms_error > 0.05  # a linear spring cannot follow this curve
-    assert f.spring(10.0).k == pytest.approx(k)
+    assert f.spring(10.0).k == pytest.approx(k, rel=1e-9, abs=1e-12)  # the fitted triple passed on
 
 
 def test_eq5_fit_respects_bounds_and_bad_input():
@@ -85,7 +86,7 @@ def test_eq5_fit_to_fe_large_deflection_curve():
     f = fit_from_path(path, k, CONTACT)
     cal = calibrate(k, CONTACT)
     # linear limit of Eq. 5 is k1 = k_c + k_g; the rotations reach ~25 deg, so the cubic terms absorb the rest
-    assert f.k1 == pytest.approx(cal.k_single, rel=2e-3)
+    assert f.k1 == pytest.approx(cal.k_single, rel=2e-3)  # the cubic terms absorb the large-rotation part (~25 deg)
     assert f.rms_error < 0.01 and f.rms_error < 0.2 * f.linear_rms_error
     assert math.radians(15) < np.max(np.abs(f.dtheta)) < math.radians(40)
 

@@ -41,8 +41,8 @@ def test_round_trip_recovers_a_known_geometry(scene):
                       {"taper": (0.1, 1.0), "modulus": (0.5e9, 20e9)}, tolerance=1e-6, starts=2)
     res = design(scene, spec)
     assert res.feasible and res.active_bounds == {}
-    assert res.parameters["taper"] == pytest.approx(truth["taper"], rel=1e-6)
-    assert res.parameters["modulus"] == pytest.approx(truth["modulus"], rel=1e-6)
+    assert res.parameters["taper"] == pytest.approx(truth["taper"], rel=1e-6)  # the design's tolerance
+    assert res.parameters["modulus"] == pytest.approx(truth["modulus"], rel=1e-6)  # the design's tolerance
     assert max(abs(v) for v in res.rel_errors.values()) < 1e-6
     assert res.evaluations > 2
 
@@ -65,7 +65,7 @@ def test_infeasible_target_is_reported(scene):
     assert not res.feasible and res.active_bounds == {"taper": "low"}
     assert res.rel_errors["eta"] > 0.5 and "NOT feasible" in res.message
     # the closest point is the bound itself
-    assert res.achieved["eta"] == pytest.approx(known(scene, taper=0.6).eta, rel=1e-9)
+    assert res.achieved["eta"] == pytest.approx(known(scene, taper=0.6).eta, rel=1e-9)  # the same FE solve twice
 
 
 def test_robustness_objective_improves_on_the_starts(scene):

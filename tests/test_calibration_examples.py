@@ -8,7 +8,7 @@ def test_main_job_steps():
 
     cal, fit, gecko, thesis = ex.steps(elements=12, region_n=40)
     assert cal.eta == pytest.approx(1 / (cal.beta_m - 1), rel=1e-8)  # docs/model.md (Maxwell-Betti)
-    assert fit.k1 == pytest.approx(cal.k_single, rel=5e-3) and fit.rms_error < 0.01
+    assert fit.k1 == pytest.approx(cal.k_single, rel=5e-3) and fit.rms_error < 0.01  # cubic terms absorb large rotation
     assert gecko.area > 0 and thesis.area > 0
     res = ex.only_stiffness(elements=12)
     assert res.computed == ("stiffness",) and res.regions == {}
@@ -31,4 +31,4 @@ def test_design_example():
     free = ex.thesis_targets((0.5e9, 50e9), elements=12, starts=1)
     assert free.feasible and abs(free.rel_errors["eta"]) < 1e-3 and abs(free.rel_errors["k_c"]) < 1e-3
     # eta = 1/(beta_m - 1) = 0.1 needs beta_m = 11 (docs/model.md)
-    assert free.achieved["beta_m"] == pytest.approx(11.0, rel=2e-3)
+    assert free.achieved["beta_m"] == pytest.approx(11.0, rel=2e-3)  # eta met to 1e-3 -> beta_m to ~1e-3

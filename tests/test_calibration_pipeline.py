@@ -75,7 +75,7 @@ def test_thesis_region_only_runs_no_fe(tmp_path, fe_counter, region_counter):
     assert region_counter == ["GeckoSeta"] and res.stiffness is None
     # docs/model.md Fig. 3.6a parameters
     m = res.models["thesis"]
-    assert (m.k_c, m.eta, m.k_t, m.lam) == pytest.approx((0.0375, 0.1, 5.0, 10.0))
+    assert (m.k_c, m.eta, m.k_t, m.lam) == pytest.approx((0.0375, 0.1, 5.0, 10.0), rel=1e-12)  # typed in, not computed
 
 
 def test_second_run_reuses_the_fe_work(tmp_path, fe_counter):
@@ -163,12 +163,13 @@ def test_seta_run_default_scene(tmp_path, capsys):
     assert main(["stiffness", str(scene), "--json", "--elements", "32"]) == 0
     st = json.loads(capsys.readouterr().out)
     assert set(st) - {"seconds"} == set(cal) - {"seconds", "reduced", "fit"}
-    assert st["K_c"] == pytest.approx(cal["K_c"], rel=1e-12)
+    assert st["K_c"] == pytest.approx(cal["K_c"], rel=1e-12)  # the same FE solve by two commands: round-off
     # the region in the report is the one of the calibrated GeckoSeta
-    assert summary["regions"]["gecko"]["parameters"]["k_c"] == pytest.approx(cal["reduced"]["k_c"], rel=1e-15)
+    k_c = summary["regions"]["gecko"]["parameters"]["k_c"]
+    assert k_c == pytest.approx(cal["reduced"]["k_c"], rel=1e-15)  # the same number, written twice
     # the FE deformed shape and the reduced model agree roughly on the chord rotation at the shown load
     d = summary["deformed_shapes"]
-    assert d["chord_rotation_deg"] == pytest.approx(d["reduced_chord_rotation_deg"], rel=0.25)
+    assert d["chord_rotation_deg"] == pytest.approx(d["reduced_chord_rotation_deg"], rel=0.25)  # large deflection
 
 
 def test_cli_errors(tmp_path, capsys):

@@ -17,7 +17,7 @@ def test_default_scene_is_the_tokay_seta_of_model_md():
     # every output but the model-error study, which needs a rectangle section (the 2-D model is a plane strip)
     assert set(sc.outputs) == set(OUTPUTS) - {"model_error"}
     # lam = L0 / w = 10 as in every thesis figure (the TOML's comment says so)
-    assert math.isclose(sc.seta.chord_length / sc.contact.pad_width, 10.0, rel_tol=1e-3)
+    assert math.isclose(sc.seta.chord_length / sc.contact.pad_width, 10.0, rel_tol=1e-3)  # w = 10.5 µm rounds L0 / 10
     # sigma_ad w b ~ 40 uN per seta (Autumn et al. 2000)
     assert 30e-6 < sc.contact.force_scale < 60e-6
 

@@ -41,7 +41,7 @@ def test_grid_and_maps(scene, tmp_path):
     assert res.n_points == 6 and res.n_computed == 6 and res.n_failed == 0
     assert res.maps["eta"].shape == (2, 3)
     # a uniform circular arc has eta = 1 whatever its arc angle (docs/model.md: beta_m = 2 for any uniform arc)
-    np.testing.assert_allclose(res.maps["eta"][1], 1.0, rtol=1e-6)
+    np.testing.assert_allclose(res.maps["eta"][1], 1.0, rtol=1e-6)  # P2 x 12 elements on a uniform arc
     # tapering toward the tip moves the compliance to the tip: eta < 1 (docs/model.md: eta = 0.1 needs beta_m = 11)
     assert np.all(res.maps["eta"][0] < 0.5)
     # a straight seta is stiffest in tension; curvature makes K_t bending-dominated
@@ -152,7 +152,8 @@ def test_open_region_is_flagged():
     seta, contact = changed(Seta(), Contact(1e6, 10.5e-6, 4.2e-6), "taper", 0.2)
     r = evaluate_point(seta, contact, 2, 12, 40, -0.5)
     assert r["closed"] == 0.0 and r["detach_rotation_deg"] > 45.0
-    assert r["detach_rotation_deg"] == pytest.approx(math.degrees(1 / (6 * r["lam"] * r["k_c"])))
+    expected = math.degrees(1 / (6 * r["lam"] * r["k_c"]))
+    assert r["detach_rotation_deg"] == pytest.approx(expected, rel=1e-14)  # the same formula
     ok = evaluate_point(*changed(Seta(), Contact(1e6, 10.5e-6, 4.2e-6), "taper", 0.6), 2, 12, 40, -0.5)
     assert ok["closed"] == 1.0 and ok["detach_rotation_deg"] < 45.0
 

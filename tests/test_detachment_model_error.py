@@ -14,9 +14,8 @@ def _square(x0, y0, a):
 def test_identical_regions():
     sq = _square(-0.2, -0.3, 0.5)
     m = compare_regions(sq, sq, f_n_min=-0.5)
-    assert m["iou"] == pytest.approx(1.0, abs=1e-12)
-    # midpoint scan lines, dy = 1.5 / 2000: a horizontal edge costs at most dy x width
-    assert m["area"] == pytest.approx(0.25, abs=1e-3)
+    assert m["iou"] == pytest.approx(1.0, abs=1e-12)  # the same intervals on every scan line: round-off only
+    assert m["area"] == pytest.approx(0.25, abs=1e-3)  # midpoint scan lines, dy = 1.5/2000: an edge costs <= dy x width
     assert m["max_distance"] == 0.0
 
 
@@ -24,22 +23,22 @@ def test_shifted_square_iou_and_distance():
     """Unit square vs the same shifted by 0.25 in f_t: IoU = 0.75 / 1.25, Hausdorff 0.25."""
     a, b = _square(0.0, -0.5, 1.0), _square(0.25, -0.5, 1.0)
     m = compare_regions(a, b, f_n_min=-0.5)
-    assert m["iou"] == pytest.approx(0.75 / 1.25, rel=1e-9)
-    assert m["area_ratio"] == pytest.approx(1.0, rel=1e-9)
+    assert m["iou"] == pytest.approx(0.75 / 1.25, rel=1e-9)  # vertical edges: exact on each scan line but round-off
+    assert m["area_ratio"] == pytest.approx(1.0, rel=1e-9)  # the same square: both areas carry the same scan error
     assert m["max_distance"] == pytest.approx(0.25, rel=1e-2)  # boundary sampled at 20 points per edge
 
 
 def test_window_clips_below_f_n_min():
     a = _square(0.0, -1.0, 1.0)  # f_n in [-1, 0]
     m = compare_regions(a, a, f_n_min=-0.5)
-    assert m["area"] == pytest.approx(0.5, abs=1e-3)
+    assert m["area"] == pytest.approx(0.5, abs=1e-3)  # scan-line sampling, as in test_identical_regions
     with pytest.raises(ValueError, match="f_n_min"):
         compare_regions(a, a, f_n_min=1.0)
 
 
 def test_ray_targets_unit_sorted():
     d = ray_targets(_square(-0.5, -0.5, 1.0), 16)
-    np.testing.assert_allclose(np.hypot(d[:, 0], d[:, 1]), 1.0)
+    np.testing.assert_allclose(np.hypot(d[:, 0], d[:, 1]), 1.0, rtol=1e-14)  # normalised: round-off only
     assert np.all(np.diff(np.arctan2(d[:, 1], d[:, 0])) > 0)
 
 
@@ -50,7 +49,7 @@ def test_beam_pad_matches_two_spring_for_a_straight_beam_at_small_load():
     seta = Seta(shape="straight", section="rectangle", depth=4.2e-6, height=4.2e-6, arc_angle=0.0)
     contact = Contact()
     models, dims = reduced_models(seta, contact)
-    assert dims["eta"] == pytest.approx(1.0, rel=1e-6)
+    assert dims["eta"] == pytest.approx(1.0, rel=1e-6)  # exact for a straight uniform beam; P3 x 24 discretisation
     f_t, f_n = 2e-3, 1e-3
     gecko = models["two-spring"].equilibrium(f_t, f_n)
     lam = dims["lam"]
