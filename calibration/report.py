@@ -199,7 +199,7 @@ def conclusions(doc: dict) -> dict:
 
 def model_error_figure(me, path: str) -> str:
     """The hierarchy's regions overlaid (left) and each model's boundary error against its wall time (right)."""
-    from reduced.figures._draw import new_axes, region_axes, save
+    from reduced.figures.draw import new_axes, region_axes, save
 
     fig, ax = new_axes(f"Adhesion regions over the model hierarchy (reference: {me.rows[-1].name})")
     fig.set_size_inches(12.0, 5.0)
@@ -251,7 +251,7 @@ def _region_limits(regions) -> tuple:
 
 def regions_figure(res, path: str) -> str:
     """The calibrated regions beside the thesis-parameter one, in one PNG."""
-    from reduced.figures._draw import region_figure
+    from reduced.figures.draw import region_figure
 
     rows = [(r, *_STYLE.get(name, (f"C{k % 10}", name, "-"))) for k, (name, r) in enumerate(res.regions.items())]
     rows = [(r, c, f"{lab} (area {r.area:.3g})", ls) for r, c, lab, ls in rows]
@@ -261,7 +261,7 @@ def regions_figure(res, path: str) -> str:
 
 def fit_figure(fit, path: str) -> str:
     """FE guided-tip moment–rotation curve, the Eq. 5 fit and the best linear spring."""
-    from reduced.figures._draw import new_axes, save
+    from reduced.figures.draw import new_axes, save
 
     fig, ax = new_axes(f"Eq. 5 fit: k1 = {fit.k1:.4g}, k2 = {fit.k2:.4g}, k3 = {fit.k3:.4g} "
                        f"(rms error {fit.rms_error:.2%})")
@@ -278,7 +278,7 @@ def fit_figure(fit, path: str) -> str:
 
 def shapes_figure(solution, path: str) -> str:
     """Deformed centrelines of every load step (matplotlib; the .pvd holds the full fields)."""
-    from reduced.figures._draw import new_axes, save
+    from reduced.figures.draw import new_axes, save
 
     fig, ax = new_axes("Deformed shapes, pad held flat at the origin, shear pull to detachment (blue: unloaded)")
     n = len(solution.states)
@@ -305,7 +305,7 @@ def write_outputs(res, out_dir, run_id: str | None = None) -> dict:
     """Write every file the scene asked for into ``out_dir``; returns ``{label: path}``. ``run_id`` (the
     manifest's, :mod:`calibration.runfolder`) goes into ``summary.json``."""
     from reduced.export import region_csv, region_json
-    from reduced.figures._draw import energy_figure
+    from reduced.figures.draw import energy_figure
 
     sc = res.scene
     os.makedirs(out_dir, exist_ok=True)

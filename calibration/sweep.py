@@ -342,7 +342,7 @@ def sweep_figure(spec: SweepSpec, maps: dict, path: str, title: str = "") -> str
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
 
-    from reduced.figures._draw import save
+    from reduced.figures.draw import save
 
     shown = ("eta", "k_c", "k_t", "area", "robustness")
     fig, axes = plt.subplots(1, len(shown), figsize=(3.2 * len(shown), 3.0), dpi=110)

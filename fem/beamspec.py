@@ -22,10 +22,11 @@ class BeamSpec:
     ----------
     seta : Seta
         Geometry (and thickness, for output).
-    EI : float, (root, tip) or callable of s
-        Bending stiffness (N m^2).
-    EA, GA : float, (root, tip), callable of s or None
-        Axial and shear stiffness (N); ``None`` keeps the seta's value.
+    EI_ : float, (root, tip) or callable of s
+        Bending stiffness (N m^2); read it back through the method ``EI(s)`` (the trailing underscore keeps the
+        field from hiding the method of the :class:`~fem.seta.BeamSeta` protocol).
+    EA_, GA_ : float, (root, tip), callable of s or None
+        Axial and shear stiffness (N); ``None`` keeps the seta's value (methods ``EA(s)``, ``GA(s)``).
     """
 
     seta: Seta

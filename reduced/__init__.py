@@ -13,6 +13,7 @@ off the surface, ``dtheta > 0`` raises the seta, the pad stays stuck iff ``f_n +
 
 ``import reduced`` needs only numpy (no matplotlib, pyvista or scikit-fem).
 """
+from ._base import FlexibleSeta
 from .coupled import CoupledSeta
 from .energy import EnergyMap
 from common.version import __version__  # noqa: F401 - the package version
@@ -23,4 +24,5 @@ from .region import AdhesionRegion
 from .rigid import RigidSeta
 from .spring import SpringSeta
 
-__all__ = ["AdhesionRegion", "CoupledSeta", "EnergyMap", "Equilibrium", "GeckoSeta", "LoadPath", "RigidSeta", "SpringSeta"]
+__all__ = ["AdhesionRegion", "CoupledSeta", "EnergyMap", "Equilibrium", "FlexibleSeta", "GeckoSeta", "LoadPath",
+           "RigidSeta", "SpringSeta"]

@@ -67,7 +67,7 @@ def build_model(args):
 def run_region(args) -> int:
     from reduced import export
     from common.io import write_text
-    from reduced.figures._draw import region_figure
+    from reduced.figures.draw import region_figure
 
     from common.limits import check_memory
     from common.paths import writable_folder

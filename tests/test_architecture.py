@@ -63,6 +63,12 @@ def test_no_package_imports_upward(package):
     assert not wrong, f"{package} may import only {sorted(ALLOWED[package])}; found: {wrong}"
 
 
+def test_no_package_reaches_into_another_packages_private_modules():
+    wrong = sorted(f"{m} -> {t}" for m, targets in GRAPH.items() for t in targets
+                   if t.split(".")[0] != m.split(".")[0] and any(p.startswith("_") for p in t.split(".")[1:]))
+    assert not wrong, wrong
+
+
 def test_no_import_cycle_between_modules():
     # an import of one's own package (``from . import x`` reads the __init__) is not a cycle: skip ancestors
     edges = {m: {t for t in ts if not m.startswith(t + ".")} for m, ts in GRAPH.items()}
@@ -103,7 +109,7 @@ def test_the_reduced_models_state_the_contract_the_solvers_read():
     import math
 
     from reduced import GeckoSeta, RigidSeta, SpringSeta
-    from reduced._base import FlexibleSeta
+    from reduced import FlexibleSeta
     from reduced.spring_laws import SpringLaw
 
     flexible = (GeckoSeta(0.7, 10.0, 0.05, eta=0.1, k_t=5.0), SpringSeta(0.7, 10.0, 0.05),

@@ -9,9 +9,9 @@ import pytest
 
 from calibration.cli import EXIT_CODES, build_parser, classify, main
 
-SCENE = ('[seta]\nshape = "arc"\nlength = 110e-6\nchord_angle_deg = 45.0\narc_angle_deg = 60.0\n'
-         'section = "circle"\ndiameter = [4.2e-6, 1.68e-6]\nmodulus = 1.6e9\npoisson = 0.3\n'
-         '[contact]\nsigma_ad = 1e6\npad_width = 11e-6\npad_depth = 4.2e-6\n')
+from scenes import CONTACT, SETA, toml
+
+SCENE = toml("seta", SETA) + toml("contact", {**CONTACT, "pad_width": 11e-6})
 
 
 @pytest.fixture()

@@ -17,7 +17,7 @@ def compute(eta, k_t, fine=False):
 
 
 def plot(data, path, tag):
-    from ._draw import energy_figure
+    from .draw import energy_figure
 
     m = data["model"]
     title = (f"Fig. 3.7{tag}: stored energy, theta0 = 45 deg, lam = {m.lam:g}, eta = {m.eta:g}, "

@@ -13,7 +13,7 @@ def compute(k, fine=False):
 
 
 def plot(data, path, tag):
-    from ._draw import region_figure
+    from .draw import region_figure
 
     k1, k2, k3 = data["k"]
     rows = [(data["nonlinear"], "red", f"nonlinear k1 = {k1}, k2 = {k2}, k3 = {k3}", "-"),

@@ -21,7 +21,7 @@ DATA = compute()
 
 
 def plot(data, path):
-    from ._draw import region_figure
+    from .draw import region_figure
 
     rows = []
     for deg, color in ((45, "red"), (30, "blue")):

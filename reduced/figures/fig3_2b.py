@@ -27,7 +27,7 @@ DATA = compute()
 
 
 def plot(data, path):
-    from ._draw import new_axes, save
+    from .draw import new_axes, save
 
     fig, ax = new_axes(f"Fig. 3.2b: robustness vs canting angle, single spring, lam = {LAM}")
     for key, r in data["robustness"].items():

@@ -17,7 +17,7 @@ DATA = compute()
 
 
 def plot(data, path):
-    from ._draw import region_figure
+    from .draw import region_figure
 
     rows = [(data["gecko"], "red", "two springs: eta = 0.1, k_c = 0.0375, k_t = 5", "-"),
             (data["single"], "blue", "single spring: k = 0.0375", "-")]

@@ -17,7 +17,7 @@ DATA = compute()
 
 
 def plot(data, path):
-    from ._draw import region_figure
+    from .draw import region_figure
 
     rows = [(data[deg], color, f"theta0 = {deg} deg", "-") for deg, color in ANGLES]
     return region_figure(rows, "Fig. 3.6b: two springs, eta = 0.1, k_c = 0.0375, k_t = 5, lam = 10", path,

@@ -19,7 +19,7 @@ DATA = compute()
 
 
 def plot(data, path):
-    from ._draw import region_figure
+    from .draw import region_figure
 
     rows = [(data["k_g / 2"], "red", "k_g halved (eta = 0.2)", "-"),
             (data["2 k_c"], "blue", "k_c doubled (k_c = 0.075, eta = 0.1)", "-"),

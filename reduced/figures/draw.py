@@ -1,4 +1,5 @@
-"""Drawing helpers shared by the figure modules (matplotlib imported here, lazily by its users)."""
+"""Drawing helpers shared by the thesis figures and by calibration's report and sweep figures (region, energy map,
+axes, atomic PNG output); matplotlib is imported here, lazily by its users."""
 from __future__ import annotations
 
 import numpy as np
