@@ -124,12 +124,16 @@ def _is_scheduler_error(exc: BaseException) -> bool:
 def classify(exc: BaseException) -> tuple[str, str]:
     """``(kind, one-line message)`` of an exception (``kind`` a key of :data:`EXIT_CODES`)."""
     from common.errors import CacheError, ResourceLimitError, SchedulerError
-    from fem.errors import ConvergenceError
+    from fem.errors import ConvergenceError, ToleranceError, UnstableError
 
     if isinstance(exc, KeyboardInterrupt):
         return "interrupted", "interrupted"
+    if isinstance(exc, UnstableError):  # a ConvergenceError: the path went past a limit or bifurcation point
+        return "did not converge", str(exc).replace("pass allow_unstable=True", "pass --allow-unstable")
     if isinstance(exc, ConvergenceError):
         return "did not converge", f"did not converge: {exc}"
+    if isinstance(exc, ToleranceError):
+        return "resource limit", f"accuracy not reached: {exc}"
     if isinstance(exc, ResourceLimitError):
         return "resource limit", f"refused: {exc}"
     if isinstance(exc, MemoryError):

@@ -40,6 +40,10 @@ def add_parsers(sub) -> None:
     q.add_argument("--vtk", metavar="DIR", default=None,
                    help="write the ParaView series (physical frame, state file; docs/paraview.md) into DIR")
     q.add_argument("--png", metavar="FILE", default=None, help="write a PNG of the deformed shapes")
+    q.add_argument("--allow-unstable", action="store_true",
+                   help="return a final state on an unstable branch (with a warning) instead of stopping (exit 3)")
+    q.add_argument("--no-error-estimate", action="store_true",
+                   help="skip the error estimate (a second solve on twice the elements)")
     q.add_argument("--json", action="store_true", help="print one JSON object")
     q.set_defaults(func=run_solve)
 
@@ -49,21 +53,21 @@ def _fe_options(p) -> None:
                    help=f"element order in [1, 8] (default: the scene's [fe] order, else {DEFAULT_ORDER}: P2's "
                         "round-off grows with refinement on slender setae)")
     p.add_argument("--elements", type=int, default=None,
-                   help="number of elements (default: the scene's [fe] elements, else 24 for P3, 128 for P2)")
+                   help="number of elements (default: the scene's [fe] elements, else fem's: stiffness adaptive to "
+                        "1e-6 estimated relative error, solve 24 for P3)")
 
 
-def fe_settings(args) -> tuple[int, int]:
-    """``(order, elements)`` from the options, else the scene's ``[fe]`` table, else the defaults."""
+def fe_settings(args) -> tuple[int, int | None]:
+    """``(order, elements)`` from the options, else the scene's ``[fe]`` table, else ``(3, None)``: ``None`` is
+    fem's default (stiffness: adaptive to its tolerance; solve: :data:`fem.clamped.DEFAULT_ELEMENTS`)."""
     from common.toml import read_toml
-
-    from .clamped import default_elements
 
     fe = read_toml(args.scene).get("fe", {})
     order = args.order if args.order is not None else fe.get("order", DEFAULT_ORDER)
     if isinstance(order, bool) or not isinstance(order, int) or not 1 <= order <= 8:
         raise ValueError(f"--order = {order!r}: expected an integer in [1, 8]")
-    elements = args.elements if args.elements is not None else fe.get("elements", default_elements(order))
-    if isinstance(elements, bool) or not isinstance(elements, int) or elements < 1:
+    elements = args.elements if args.elements is not None else fe.get("elements")
+    if elements is not None and (isinstance(elements, bool) or not isinstance(elements, int) or elements < 1):
         raise ValueError(f"--elements = {elements!r}: expected an integer >= 1")
     return order, elements
 
@@ -76,13 +80,24 @@ def memory_estimate(order: int, elements: int, steps: int = 0) -> float:
     return 70e6 + order * elements * (7e3 + 120.0 * steps)
 
 
-def check_size(order: int, elements: int, steps: int = 0) -> None:
+def check_size(order: int, elements: int | None, steps: int = 0) -> None:
     """Refuse a mesh (and step count) whose estimated memory this machine does not have, before any work."""
     from common.limits import check_memory
 
+    from .clamped import default_elements
+
+    if elements is None:
+        elements = max(default_elements(order), 1024 if not steps else 0)  # the adaptive stiffness' cap
     check_memory(memory_estimate(order, elements, steps), f"--elements = {elements} at order {order}"
                  + (f" with {steps} steps" if steps else ""),
                  "use fewer elements (the defaults reach ~1e-8 relative on the stiffnesses; docs/fem.md)")
+
+
+def sol_elements(sol, order: int, elements: int | None) -> int:
+    """The element count a solve used (``elements``, or fem's default for the order)."""
+    from .clamped import default_elements
+
+    return default_elements(order) if elements is None else elements
 
 
 def _print_warnings(result) -> None:
@@ -147,7 +162,7 @@ def run_solve(args) -> int:
     if args.png:
         writable_file(args.png)
     sol = solve(seta, args.tension, args.shear, args.moment, steps=args.steps, tip=args.tip, order=order,
-                n_elements=elements)
+                n_elements=elements, error_estimate=not args.no_error_estimate, allow_unstable=args.allow_unstable)
     d = sol.as_dict()
     if args.vtk:
         d["vtk"] = sol.write_vtk(args.vtk, pad_width=None if contact is None else contact.pad_width)
@@ -161,7 +176,7 @@ def run_solve(args) -> int:
     ref, cur = beam_frame_points(sol.states[-1], seta, 0.0)
     root = (cur[0, :2] - ref[0, :2])
     print(f"seta solve: {args.scene}  T = {args.tension:g} N, P = {args.shear:g} N, M = {args.moment:g} N m, "
-          f"tip {args.tip}  (P{order}, {elements} elements; rotations > 0 raise the seta)")
+          f"tip {args.tip}  (P{order}, {sol_elements(sol, order, elements)} elements; rotations > 0 raise the seta)")
     print(f"  chord_strain     = {sol.chord_strain:+.6e}")
     print(f"  chord_rotation   = {sol.chord_rotation:+.6e} rad ({math.degrees(sol.chord_rotation):+.3f} deg)")
     print(f"  tip_rotation     = {sol.tip_rotation:+.6e} rad ({math.degrees(sol.tip_rotation):+.3f} deg)")
@@ -175,6 +190,10 @@ def run_solve(args) -> int:
               f"{e.between[1]:.6g})")
     for n in sol.notes:
         print(f"  note: {n}")
+    errs = getattr(sol, "errors", None) or {}
+    if errs:
+        print(f"  estimated error (against twice the elements): tip_displacement {errs['tip_displacement']:.1e} L, "
+              f"tip_rotation {errs['tip_rotation']:.1e} rad, chord_rotation {errs['chord_rotation']:.1e} rad")
     _print_warnings(sol)
     if args.vtk:
         print(f"  VTK series: {d['vtk']}")

@@ -313,3 +313,16 @@ def test_a_2d_mesh_too_large_for_the_machine_is_refused_before_work(tmp_path, ca
     scene.write_text(SCENE + "[continuum]\nmesh = [2000, 100, 100]\n")
     assert main(["detachment", str(scene), "--quiet"]) == 5
     assert "[continuum] mesh = [2000, 100, 100] on 2 worker(s)" in _one_line_error(capsys, "detachment")
+
+
+def test_an_unstable_final_state_is_code_3_unless_allowed(tmp_path, capsys):
+    """A straight column at twice its Euler load (P_cr = pi^2 EI / 4 L^2 = 5.0 uN here) under load control."""
+    scene = tmp_path / "straight.toml"
+    scene.write_text('[seta]\nshape = "straight"\nlength = 110e-6\nchord_angle_deg = 45\nsection = "circle"\n'
+                     'diameter = 4.2e-6\nmodulus = 1.6e9\npoisson = 0.3\n')
+    args = ["solve", str(scene), "--tension=-1e-5", "--steps", "20", "--no-error-estimate"]
+    assert main(args) == 3
+    line = _one_line_error(capsys, "solve")
+    assert "unstable" in line and "--allow-unstable" in line and "bifurcation" in line
+    assert main(args + ["--allow-unstable"]) == 0
+    assert "warning: the final state is unstable" in capsys.readouterr().out
