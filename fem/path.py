@@ -1,4 +1,5 @@
-"""Newton's method and load-path following (adaptive load control, Riks arc-length) for a BeamModel.
+"""Newton's method and load-path following (adaptive load control, Riks arc-length) for any :class:`PathProblem`
+(residual and factorised tangent with its determinant sign); :class:`Problem` is the beam's.
 
 Loads are dead: ``F_ext = lam * F_ref``; prescribed displacements are ``U[fixed] = lam * g[fixed]``.
 Every converged state is checked for the sign of the tangent determinant (of the constrained
@@ -11,6 +12,7 @@ from __future__ import annotations
 import copy
 import math
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 
@@ -138,12 +140,150 @@ class Settings:
             raise ValueError(f"grow = {self.grow!r}: must be >= 1")
 
 
+class Factorisation(Protocol):
+    """A factorised tangent: solves with it, and the sign of its determinant (+1 on the stable side)."""
+
+    det_sign: int
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        """``K^-1 b`` for b of shape (n,) or (n, k)."""
+
+
+class PathProblem(Protocol):
+    """What the path follower needs from a discretised problem (issue 8 item 4); :class:`Problem` is the beam's.
+
+    The residual is ``R(U, lam) = f_int(U) - lam F`` with the rows of the prescribed unknowns zeroed; prescribed
+    unknowns take ``lam g_fixed``.  :func:`newton`, :func:`arc_corrector`, :func:`tangent`, :func:`follow` and
+    :func:`follow_load` use nothing else.
+
+    Attributes
+    ----------
+    n : int
+        Unknowns.
+    free : (n,) bool
+        Unknowns that are not prescribed.
+    F : (n,) array
+        Reference load (``-dR/dlam`` on the free rows).
+    g_fixed : (n,) array
+        Prescribed values per unit load factor (0 on the free unknowns).
+    settings : Settings
+    """
+
+    n: int
+    free: np.ndarray
+    F: np.ndarray
+    g_fixed: np.ndarray
+    settings: Settings
+
+    def linearise(self, U: np.ndarray, lam: float):
+        """``(R, converged, relative residual, tangent, f_int)`` at ``(U, lam)``; the tangent in the problem's own
+        storage (it is only handed back to :meth:`factorise` and :meth:`load_rate`)."""
+
+    def factorise(self, tangent) -> Factorisation:
+        """Factorisation of the constrained tangent; raises ``np.linalg.LinAlgError`` if it is singular."""
+
+    def load_rate(self, tangent) -> np.ndarray:
+        """Right-hand side of ``K dU/dlam = rhs``: ``F`` minus the tangent times ``g_fixed`` on the free rows,
+        ``g_fixed`` on the prescribed ones."""
+
+    def floor(self, U: np.ndarray) -> float:
+        """Round-off level of ``|R|`` at ``U`` (absolute): below it, the size of the correction decides."""
+
+    def relax(self, U: np.ndarray, lam: float) -> np.ndarray:
+        """An improved iterate (a partial minimisation; the identity is allowed), applied while the relative
+        residual exceeds :data:`RELAX_ABOVE`."""
+
+
+def _small(problem: PathProblem, step: float, U) -> bool:
+    """Newton correction (max norm) below ``utol`` relative to the state (the state's error after applying it)."""
+    return step <= problem.settings.utol * float(np.abs(U).max()) + 1e-300
+
+
+def _linearised(problem: PathProblem, U, lam):
+    R, ok, res, K, fint = problem.linearise(U, lam)
+    if not np.all(np.isfinite(R)):
+        raise _Failed("non-finite residual")
+    return R, ok, res, K, fint
+
+
+def _factorised(problem: PathProblem, K, it, res):
+    """The factorised tangent for iteration ``it``; a failed step if iterations ran out or diverged."""
+    if it == problem.settings.max_iter or res > 1e6:
+        raise _Failed(f"residual {res:.3g} after {it} iterations")
+    try:
+        return problem.factorise(K)
+    except np.linalg.LinAlgError as exc:
+        raise _Failed(str(exc)) from exc
+
+
+def newton(problem: PathProblem, U, lam) -> Newton:
+    """Newton at a fixed load factor from U (prescribed values already set); one linearisation per iteration.
+
+    Raises ``_Failed`` when the iterations run out or diverge."""
+    s = problem.settings
+    prev, wandering = math.inf, 0
+    for it in range(s.max_iter + 1):
+        R, ok, res, K, fint = _linearised(problem, U, lam)
+        if ok:
+            return Newton(U, it, res, K, wandering, fint=fint)
+        fac = _factorised(problem, K, it, res)
+        Un = U - fac.solve(R)
+        if res > RELAX_ABOVE:
+            Un = problem.relax(Un, lam)
+        step = float(np.abs(Un - U).max())
+        wandering += step > CONTRACTION * prev
+        prev, U = step, Un
+        if _small(problem, step, U) and np.abs(R).max() <= problem.floor(U):
+            # the residual sits at its round-off floor (~ eps GA |U| / h, large for slender beams): the
+            # correction is what measures the error that is left
+            return Newton(U, it + 1, res, None, wandering)
+    raise _Failed("unreachable")
+
+
+def arc_corrector(problem: PathProblem, U, lam, dU_p, dlam_p, psi=0.0) -> Newton:
+    """Riks normal-plane corrector: iterate on (U, lam) keeping the correction normal to the predictor."""
+    s = problem.settings
+    prev, wandering = math.inf, 0
+    for it in range(s.max_iter + 1):
+        R, ok, res, K, fint = _linearised(problem, U, lam)
+        if ok and it > 0:
+            return Newton(U, it, res, K, wandering, lam, fint=fint)
+        fac = _factorised(problem, K, it, res)
+        sol = fac.solve(np.column_stack([-R, np.where(problem.free, problem.F, 0.0)]))
+        dR, dT = sol[:, 0], sol[:, 1]
+        den = dU_p @ dT + psi**2 * dlam_p
+        if den == 0.0:
+            raise _Failed("arc-length constraint degenerate")
+        dl = -(dU_p @ dR) / den
+        U = U + dR + dl * dT
+        lam = lam + dl
+        step = float(np.abs(dR + dl * dT).max())
+        wandering += step > CONTRACTION * prev
+        prev = step
+        if (it > 0 and _small(problem, step, U) and abs(dl) <= s.utol * abs(lam)
+                and np.abs(R).max() <= problem.floor(U)):
+            return Newton(U, it + 1, res, None, wandering, lam)
+    raise _Failed("unreachable")
+
+
+def tangent(problem: PathProblem, U, K=None, lam: float = 0.0):
+    """``(factorisation, dU/dlam, tangent)`` at ``U``; ``K``: the tangent at ``U`` if already linearised
+    (:func:`newton` returns it), else linearised here at ``(U, lam)``."""
+    if K is None:
+        K = problem.linearise(U, lam)[3]
+    fac = problem.factorise(K)
+    return fac, fac.solve(problem.load_rate(K)), K
+
+
 class Problem:
-    """A model with its constraints, reference load and prescribed displacements."""
+    """The beam as a :class:`PathProblem`: a model with its constraints, reference load and prescribed
+    displacements; the tangent is LAPACK band storage."""
 
     def __init__(self, model: BeamModel, fixed, F_ref: np.ndarray, g: np.ndarray | None = None,
                  settings: Settings = Settings()):
         self.model, self.cons = model, Constraints(model, fixed)
+        self.n = model.n
+        self.free = self.cons.free
         self.F = np.asarray(F_ref, dtype=float)
         self.g = np.zeros(model.n) if g is None else np.asarray(g, dtype=float)
         self.g_fixed = np.where(self.cons.free, 0.0, self.g)
@@ -162,6 +302,34 @@ class Problem:
         other.F = np.asarray(F_ref, dtype=float)
         return other
 
+    # ---- the PathProblem protocol -------------------------------------------------------------------------
+    def linearise(self, U, lam):
+        """Residual, whether it meets the tolerance, its relative size, the tangent (band) and the internal forces,
+        from one assembly."""
+        fint, ab = self.model.assemble(U)
+        R = fint - lam * self.F
+        R[~self.free] = 0.0
+        ok, res = self.converged(R, lam, fint)
+        return R, ok, res, ab, fint
+
+    def factorise(self, ab):
+        return self.cons.factorise(ab)
+
+    def load_rate(self, ab) -> np.ndarray:
+        rhs = self.F.copy()
+        if np.any(self.g_fixed):
+            rhs -= band_to_sparse(self.model, ab) @ self.g_fixed
+        rhs[~self.free] = self.g_fixed[~self.free]
+        return rhs
+
+    def floor(self, U) -> float:
+        """Round-off level of the residual at state U (absolute, internal units)."""
+        return 100.0 * self._stiff * max(1.0, float(np.abs(U).max()) / self._h_min)
+
+    def relax(self, U, lam):
+        return self.relax_displacements(U, lam)
+
+    # ---- beam specifics and the generic steps as methods -----------------------------------------------------
     def residual(self, U, lam):
         fint = self.model.internal_force(U)
         R = fint - lam * self.F
@@ -176,22 +344,17 @@ class Problem:
         sc = self.scale(lam, fint)
         return res <= self.settings.rtol * sc + self.settings.atol, res / sc
 
-    def floor(self, U) -> float:
-        """Round-off level of the residual at state U (absolute, internal units)."""
-        return 100.0 * self._stiff * max(1.0, float(np.abs(U).max()) / self._h_min)
-
     def tangent(self, U, ab=None):
-        """Factorised constrained tangent at U and dU/dlam (the tangent predictor).
+        """Factorised constrained tangent at U and dU/dlam (the tangent predictor); :func:`tangent`."""
+        return tangent(self, U, ab)
 
-        ``ab``: the tangent at ``U`` in band storage if already assembled (:meth:`newton` returns it)."""
-        if ab is None:
-            _, ab = self.model.assemble(U)
-        fac = self.cons.factorise(ab)
-        rhs = self.F.copy()
-        if np.any(self.g_fixed):
-            rhs -= band_to_sparse(self.model, ab) @ self.g_fixed
-        rhs[~self.cons.free] = self.g_fixed[~self.cons.free]
-        return fac, fac.solve(rhs), ab
+    def newton(self, U, lam) -> Newton:
+        """:func:`newton` on this problem."""
+        return newton(self, U, lam)
+
+    def arc_corrector(self, U, lam, dU_p, dlam_p, psi=0.0) -> Newton:
+        """:func:`arc_corrector` on this problem."""
+        return arc_corrector(self, U, lam, dU_p, dlam_p, psi)
 
     def relax_displacements(self, U, lam):
         """Minimise the energy over the displacements (u, v) with the rotations held, in one linear solve.
@@ -217,79 +380,6 @@ class Problem:
             phi = np.arange(2, self.model.n, 3)
             self._uv = Constraints(self.model, np.concatenate([self.cons.fixed, phi]))
         return self._uv
-
-    def newton(self, U, lam) -> Newton:
-        """Newton at a fixed load factor from U (prescribed values already set); one assembly per iteration.
-
-        Raises ``_Failed`` when the iterations run out or diverge."""
-        s = self.settings
-        prev, wandering = math.inf, 0
-        for it in range(s.max_iter + 1):
-            R, ok, res, ab, fint = self._linearise(U, lam)
-            if ok:
-                return Newton(U, it, res, ab, wandering, fint=fint)
-            fac = self._factorise(ab, it, res)
-            Un = U - fac.solve(R)
-            if res > RELAX_ABOVE:
-                Un = self.relax_displacements(Un, lam)
-            step = float(np.abs(Un - U).max())
-            wandering += step > CONTRACTION * prev
-            prev, U = step, Un
-            if self.small(step, U) and np.abs(R).max() <= self.floor(U):
-                # the residual sits at its round-off floor (~ eps GA |U| / h, large for slender beams): the
-                # correction is what measures the error that is left
-                return Newton(U, it + 1, res, None, wandering)
-        raise _Failed("unreachable")
-
-    def _linearise(self, U, lam):
-        """Residual at ``(U, lam)``, whether it meets the tolerance, its relative size, the tangent (band) and the
-        internal forces."""
-        fint, ab = self.model.assemble(U)
-        R = fint - lam * self.F
-        R[~self.cons.free] = 0.0
-        if not np.all(np.isfinite(R)):
-            raise _Failed("non-finite residual")
-        ok, res = self.converged(R, lam, fint)
-        return R, ok, res, ab, fint
-
-    def _factorise(self, ab, it, res):
-        """The factorised tangent for iteration ``it``; a failed step if iterations ran out or diverged."""
-        if it == self.settings.max_iter or res > 1e6:
-            raise _Failed(f"residual {res:.3g} after {it} iterations")
-        try:
-            return self.cons.factorise(ab)
-        except np.linalg.LinAlgError as exc:
-            raise _Failed(str(exc)) from exc
-
-    def small(self, step: float, U) -> bool:
-        """Newton correction (max norm) below ``utol`` relative to the state (the state's error after applying it)."""
-        return step <= self.settings.utol * float(np.abs(U).max()) + 1e-300
-
-    def arc_corrector(self, U, lam, dU_p, dlam_p, psi=0.0) -> Newton:
-        """Riks normal-plane corrector: iterate on (U, lam) keeping the correction normal to the predictor."""
-        s = self.settings
-        prev, wandering = math.inf, 0
-        for it in range(s.max_iter + 1):
-            R, ok, res, ab, fint = self._linearise(U, lam)
-            if ok and it > 0:
-                return Newton(U, it, res, ab, wandering, lam, fint=fint)
-            fac = self._factorise(ab, it, res)
-            rhs = np.column_stack([-R, np.where(self.cons.free, self.F, 0.0)])
-            sol = fac.solve(rhs)
-            dR, dT = sol[:, 0], sol[:, 1]
-            den = dU_p @ dT + psi**2 * dlam_p
-            if den == 0.0:
-                raise _Failed("arc-length constraint degenerate")
-            dl = -(dU_p @ dR) / den
-            U = U + dR + dl * dT
-            lam = lam + dl
-            step = float(np.abs(dR + dl * dT).max())
-            wandering += step > CONTRACTION * prev
-            prev = step
-            if (it > 0 and self.small(step, U) and abs(dl) <= self.settings.utol * abs(lam)
-                    and np.abs(R).max() <= self.floor(U)):
-                return Newton(U, it + 1, res, None, wandering, lam)
-        raise _Failed("unreachable")
 
 
 def record_step(result: PathResult, U, lam, dv, fac, it, res, inc, method):
@@ -323,13 +413,13 @@ def _classify(result: PathResult, k: int) -> Event:
     return Event("bifurcation", float(0.5 * (lam0 + lam1)), (float(lam0), float(lam1)), k)
 
 
-def follow(problem: Problem, lam_end: float | None = 1.0, steps: int = 1, method: str = "auto",
+def follow(problem: PathProblem, lam_end: float | None = 1.0, steps: int = 1, method: str = "auto",
            max_steps: int = 2000, stop=None, arc_length: float | None = None) -> PathResult:
     """Follow the equilibrium path from the unloaded state.
 
     Parameters
     ----------
-    problem : Problem
+    problem : PathProblem
     lam_end : float or None
         Load factor to reach (the last state is exactly there); ``None``: run until ``stop`` or ``max_steps``.
     steps : int
@@ -355,10 +445,9 @@ def follow(problem: Problem, lam_end: float | None = 1.0, steps: int = 1, method
         raise ValueError(f"method = {method!r}: must be 'auto', 'load' or 'arc'")
     if lam_end is None and method != "arc":
         raise ValueError("lam_end = None needs method = 'arc'")
-    m = problem.model
     result = PathResult()
-    U = np.zeros(m.n)
-    fac, v, _ = problem.tangent(U)
+    U = np.zeros(problem.n)
+    fac, v, _ = tangent(problem, U)
     record_step(result, U, 0.0, v, fac, 0, 0.0, 0.0, "load")
     if method in ("load", "auto"):
         # in "auto" mode a limit point is handed to the arc-length method early (a step 1e-3 of the nominal one)
@@ -388,7 +477,7 @@ def follow(problem: Problem, lam_end: float | None = 1.0, steps: int = 1, method
     return result
 
 
-def follow_load(problem: Problem, result: PathResult, lam_end: float, steps: int, min_step: float | None = None) -> bool:
+def follow_load(problem: PathProblem, result: PathResult, lam_end: float, steps: int, min_step: float | None = None) -> bool:
     """Continue ``result`` under load control from its last state to ``lam_end`` in ``steps`` steps (halved on
     failure down to ``min_step``); False if it could not get there (the states reached stay recorded)."""
     s = problem.settings
@@ -397,7 +486,7 @@ def follow_load(problem: Problem, result: PathResult, lam_end: float, steps: int
     if dmax == 0.0:
         return True
     dlam = dmax
-    free = problem.cons.free
+    free = problem.free
     while True:
         lam, U, v = result.lam[-1], result.U[-1], result.dU_dlam[-1]
         if abs(lam - lam_end) <= 1e-14 * max(1.0, abs(lam_end)):
@@ -407,8 +496,8 @@ def follow_load(problem: Problem, result: PathResult, lam_end: float, steps: int
         Up = U + dlam * v
         Up[~free] = (lam + dlam) * problem.g_fixed[~free]
         try:
-            Up = problem.relax_displacements(Up, lam + dlam)
-            nw = problem.newton(Up, lam + dlam)
+            Up = problem.relax(Up, lam + dlam)
+            nw = newton(problem, Up, lam + dlam)
             Un, it, res = nw.U, nw.iterations, nw.residual
             if np.abs(Un - Up).max() > JUMP * np.abs(Up - U).max():
                 # Newton landed far from the predicted state: possibly on another branch past a limit point
@@ -417,7 +506,7 @@ def follow_load(problem: Problem, result: PathResult, lam_end: float, steps: int
             if nw.wandering > s.step_iter:
                 raise _Failed(f"{nw.wandering} of {it} Newton iterations did not contract: the step is too large "
                               "to trust the branch")
-            fac, vn, _ = problem.tangent(Un, nw.ab)
+            fac, vn, _ = tangent(problem, Un, nw.ab)
             if fac.det_sign != result.log[-1].det_sign and abs(dlam) > s.bracket * abs(dmax):
                 # the stability changed across the step: bracket the change (a big step can jump branches)
                 raise _Failed("tangent determinant changed sign across the step")
@@ -437,7 +526,7 @@ def follow_load(problem: Problem, result: PathResult, lam_end: float, steps: int
 def _follow_arc(problem, result, lam_end, dl0, max_steps, stop, psi, dl_max):
     s = problem.settings
     dl = dl0
-    free = problem.cons.free
+    free = problem.free
     direction = 1.0
     prev_dU, prev_dlam = None, None
     if len(result.lam) >= 2:
@@ -452,11 +541,11 @@ def _follow_arc(problem, result, lam_end, dl0, max_steps, stop, psi, dl_max):
         dlam_p *= direction
         dU_p = dlam_p * v
         try:
-            nw = problem.arc_corrector(U + dU_p, lam + dlam_p, dU_p, dlam_p, psi)
+            nw = arc_corrector(problem, U + dU_p, lam + dlam_p, dU_p, dlam_p, psi)
             Un, lamn, it, res = nw.U, nw.lam, nw.iterations, nw.residual
             if np.abs(Un - U - dU_p).max() > JUMP * np.abs(dU_p).max():
                 raise _Failed("the corrector left the neighbourhood of the predictor")
-            fac, vn, _ = problem.tangent(Un, nw.ab)
+            fac, vn, _ = tangent(problem, Un, nw.ab)
         except (_Failed, np.linalg.LinAlgError):
             dl *= 0.5
             if dl < s.min_step * dl0:
@@ -469,11 +558,11 @@ def _follow_arc(problem, result, lam_end, dl0, max_steps, stop, psi, dl_max):
             a = (lam_end - lam) / (lamn - lam)
             Ui = U + a * (Un - U)
             try:
-                nf = problem.newton(Ui, lam_end)
+                nf = newton(problem, Ui, lam_end)
                 Uf, itf, resf = nf.U, nf.iterations, nf.residual
                 if np.abs(Uf - Ui).max() > JUMP * np.abs(Un - U).max():
                     raise _Failed("the final correction left the path")  # landed on another branch
-                facf, vf, _ = problem.tangent(Uf, nf.ab)
+                facf, vf, _ = tangent(problem, Uf, nf.ab)
             except (_Failed, np.linalg.LinAlgError):
                 dl *= 0.5
                 if dl < s.min_step * dl0:

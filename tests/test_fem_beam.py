@@ -171,3 +171,49 @@ def test_beamspec_overrides_only_stiffness():
     np.testing.assert_allclose(spec.GA(s), TAPERED.GA(s))
     np.testing.assert_allclose(spec.position(s), TAPERED.position(s))
     assert dataclasses.is_dataclass(spec)
+
+
+def test_path_follower_takes_any_path_problem():
+    """fem.path follows a problem that is not a beam (the PathProblem protocol): one unknown, f(u) = u - 3/2 u^2 +
+    u^3/2 = lam, limit points at u = 1 -/+ 1/sqrt(3), lam = +/- 1/(3 sqrt(3)); the arc-length method passes both."""
+    import math
+
+    from fem.path import Settings, follow
+
+    class _Scalar:
+        def __init__(self, k):
+            if k == 0.0:
+                raise np.linalg.LinAlgError("singular")
+            self.k, self.det_sign = k, 1 if k > 0 else -1
+
+        def solve(self, b):
+            return np.asarray(b, dtype=float) / self.k
+
+    class Cubic:
+        n, free, F, g_fixed, settings = 1, np.array([True]), np.array([1.0]), np.zeros(1), Settings()
+
+        def linearise(self, U, lam):
+            u = float(U[0])
+            f = u - 1.5 * u**2 + 0.5 * u**3
+            R = np.array([f - lam])
+            res = abs(R[0]) / max(abs(lam), abs(f), 1e-300)
+            return R, res <= 1e-12, res, 1.0 - 3.0 * u + 1.5 * u**2, np.array([f])
+
+        def factorise(self, k):
+            return _Scalar(k)
+
+        def load_rate(self, k):
+            return self.F.copy()
+
+        def floor(self, U):
+            return 1e-15
+
+        def relax(self, U, lam):
+            return U
+
+    path = follow(Cubic(), None, steps=40, method="arc", stop=lambda lam, U: U[0] > 2.0, max_steps=2000)
+    u = np.array([x[0] for x in path.U])
+    np.testing.assert_allclose(u - 1.5 * u**2 + 0.5 * u**3, path.lam, atol=1e-12)  # every state an equilibrium
+    limits = [e.load_factor for e in path.events if e.kind == "limit point"]
+    # the limit loads from a parabola through the three states around each sign change
+    np.testing.assert_allclose(limits, [1 / (3 * math.sqrt(3)), -1 / (3 * math.sqrt(3))], rtol=1e-2)
