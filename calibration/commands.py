@@ -96,6 +96,11 @@ def run_main(args) -> int:
     if "report_md" in files:
         print(f"  report: {files['report_html']}")
     print(f"  summary: {files['summary']}")
+    import json
+
+    with open(files["summary"], encoding="utf-8") as fh:
+        for w in json.load(fh).get("warnings", []):  # the validity flags of summary.json, one line each
+            print(f"seta run: warning: {w}", file=sys.stderr)
     return 0
 
 

@@ -151,3 +151,14 @@ def test_seta_detachment_files_parse(scene, tmp_path, capsys):
     assert main(args) == 0
     json.loads(capsys.readouterr().out, parse_constant=lambda c: pytest.fail(f"stdout: {c} is not JSON"))
     check_folder(out)
+
+
+def test_seta_run_prints_the_validity_warnings_of_its_summary(scene, capsys):
+    """The flags in summary.json's ``warnings`` (rotations beyond the Eq. 5 fit range, strains beyond the chord's
+    straightening, open regions, ...) are printed by the CLI too, one line each on stderr."""
+    tmp, path = scene
+    assert main(["run", path, "--out", str(tmp / "w"), "--cache", str(tmp / "cache"), "--quiet"]) == 0
+    err = capsys.readouterr().err
+    warnings = strict_json(tmp / "w" / "summary.json")["warnings"]
+    assert warnings and all(f"seta run: warning: {w}" in err for w in warnings)
+    assert any("Eq. 5 fit range" in w for w in warnings)
