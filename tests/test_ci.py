@@ -25,9 +25,12 @@ def _declared():
 
 
 def _pinned():
+    """The direct pins of the constraints file (those above its "# transitive" line)."""
     pins = {}
     with open(os.path.join(ROOT, ".ci", "constraints-min.txt")) as fh:
         for line in fh:
+            if line.startswith("# transitive"):
+                break
             line = line.split("#")[0].strip()
             if line:
                 name, version = line.split("==")
