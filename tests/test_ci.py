@@ -55,5 +55,5 @@ def test_every_declared_minimum_is_pinned_at_that_version():
 
 def test_ci_runs_a_newest_and_a_minimum_job():
     text = open(os.path.join(ROOT, ".ci", "run")).read()
-    assert "--upgrade --upgrade-strategy eager" in text and "-c .ci/constraints-min.txt" in text
-    assert "python -m pytest -q" in text
+    assert "PIP_UPGRADE=1 PIP_UPGRADE_STRATEGY=eager job newest" in text
+    assert "PIP_CONSTRAINT=.ci/constraints-min.txt job minimum" in text and "all) newest && minimum" in text
