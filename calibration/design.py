@@ -83,7 +83,7 @@ class DesignSpec:
 
 def design_spec(scene) -> DesignSpec:
     """Parse the scene's ``[design]`` table; errors name the key and the file."""
-    from common.toml import check_keys, get_number
+    from common.toml import check_keys, get_number, is_number
 
     t = scene.design
     where = f"{scene.source}: [design]"
@@ -98,8 +98,7 @@ def design_spec(scene) -> DesignSpec:
             if name == "targets":
                 store[k] = get_number(sub, k, f"{where}.targets")
             else:
-                if not (isinstance(v, list) and len(v) == 2 and all(
-                        isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)):
+                if not (isinstance(v, list) and len(v) == 2 and all(is_number(x) for x in v)):
                     raise validate.expected(f"{where}.bounds: key {k!r}", "[low, high]", v)
                 store[k] = (float(v[0]), float(v[1]))
     if scene.contact is None:

@@ -159,9 +159,7 @@ def parse_scene(data: dict, source: str = "<scene>") -> Scene:
     w = f"{source}: [models]"
     t = check_keys(data.get("models", {}), {"calibrated", "thesis"}, w)
     kw["calibrated"] = get_names(t, "calibrated", w, MODELS, Scene.calibrated)
-    want_thesis = t.get("thesis", True)
-    if not isinstance(want_thesis, bool):
-        raise validate.expected(f"{w}: key 'thesis'", "true or false", want_thesis)
+    want_thesis = validate.flag(f"{w}: key 'thesis'", t.get("thesis", True))
 
     w = f"{source}: [thesis]"
     t = check_keys(data.get("thesis", {}), {"theta0_deg", "lam", "k_c", "eta", "k_t"}, w)
@@ -218,9 +216,7 @@ def parse_scene(data: dict, source: str = "<scene>") -> Scene:
     meshes = t.get("meshes", [list(m) for m in d.meshes])
     if not (isinstance(meshes, list) and meshes and all(isinstance(m, list) for m in meshes)):
         raise validate.expected(f"{w}: key 'meshes'", "a list of [n_along, n_across, n_pad] lists", meshes)
-    beam = t.get("beam", d.beam)
-    if not isinstance(beam, bool):
-        raise validate.expected(f"{w}: key 'beam'", "true or false", beam)
+    beam = validate.flag(f"{w}: key 'beam'", t.get("beam", d.beam))
     try:
         kw["model_error"] = ModelErrorSettings(
             meshes=tuple(tuple(m) for m in meshes), beam=beam,

@@ -54,7 +54,7 @@ class SweepSpec:
 
 def sweep_spec(scene) -> SweepSpec:
     """Parse the scene's ``[sweep]`` table (see the module docstring); errors name the key and the file."""
-    from common.toml import check_keys, get_number
+    from common.toml import check_keys, get_number, is_number
 
     table = scene.sweep
     where = f"{scene.source}: [sweep]"
@@ -72,8 +72,7 @@ def sweep_spec(scene) -> SweepSpec:
             if set(sub) != {"values"}:
                 raise ValueError(f"{w}: expected either values or start, stop, n, got both")
             v = sub["values"]
-            if not (isinstance(v, list) and v and all(isinstance(x, (int, float)) and not isinstance(x, bool)
-                                                      for x in v)):
+            if not (isinstance(v, list) and v and all(is_number(x) for x in v)):
                 raise validate.expected(f"{w}: key 'values'", "a non-empty list of numbers", v)
             vals = tuple(float(x) for x in v)
         else:

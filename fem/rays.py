@@ -28,6 +28,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from common import validate
+
 
 @dataclass(frozen=True)
 class RayResult:
@@ -217,14 +219,11 @@ def adaptive_rays(detach, directions=None, *, n_initial: int = 24, load_tol: flo
     min_angle : float
         Angle (rad) below which a pair of rays is not bisected further (a status change is a jump).
     """
-    for name, v, lo in (("load_tol", load_tol, 0.0), ("tol", tol, 0.0), ("min_angle", min_angle, 0.0)):
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not v > lo:
-            raise ValueError(f"{name} = {v!r}: expected a finite number > {lo:g}")
-    if isinstance(max_rays, bool) or not isinstance(max_rays, (int, np.integer)) or max_rays < 3:
-        raise ValueError(f"max_rays = {max_rays!r}: expected an integer >= 3")
+    for name, v in (("load_tol", load_tol), ("tol", tol), ("min_angle", min_angle)):
+        validate.positive(name, v)
+    validate.count("max_rays", max_rays, 3)
     if directions is None:
-        if isinstance(n_initial, bool) or not isinstance(n_initial, (int, np.integer)) or n_initial < 3:
-            raise ValueError(f"n_initial = {n_initial!r}: expected an integer >= 3")
+        validate.count("n_initial", n_initial, 3)
         th = -math.pi + (np.arange(n_initial) + 0.5) * 2.0 * math.pi / n_initial
         directions = np.column_stack([np.cos(th), np.sin(th)])
     d = np.asarray(directions, dtype=float).reshape(-1, 2)
