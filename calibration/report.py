@@ -469,7 +469,11 @@ def report_markdown(doc: dict, *, embed: bool = False, out_dir: str = ".") -> st
               f"{v['root_load']['f_n']:.4g}) — the calibrated region's f_n = 0 edge — in {v['steps']} steps: FE chord "
               f"rotation {v['chord_rotation_deg']:.3g} deg (reduced two-spring model: "
               f"{_fmt(v.get('reduced_chord_rotation_deg'), '.3g')} deg). ParaView series: "
-              f"`{doc['files'].get('vtk_series', '-')}`.", "", img("shapes_figure", "deformed shapes")]
+              f"`{doc['files'].get('vtk_series', '-')}`"
+              + (" — open it with File > Load State on `" + doc["files"]["vtk_series"][:-4] + "_state.py` (the seta "
+                 "on its surface, pad at the origin, warped by `displacement_um`, coloured by its bending moment in "
+                 "uN um; docs/paraview.md)" if "vtk_series" in doc["files"] else "")
+              + ".", "", img("shapes_figure", "deformed shapes")]
     if "model_error" in doc:
         m = doc["model_error"]
         L += ["## How wrong the reduced model is: error against run time", "",
