@@ -9,16 +9,14 @@ import pytest
 
 from calibration.cli import EXIT_CODES, build_parser, classify, main
 
-from scenes import CONTACT, SETA, toml
+from scenes import CONTACT, SETA, toml, write
 
 SCENE = toml("seta", SETA) + toml("contact", {**CONTACT, "pad_width": 11e-6})
 
 
 @pytest.fixture()
 def scene(tmp_path):
-    path = tmp_path / "s.toml"
-    path.write_text(SCENE)
-    return str(path)
+    return write(tmp_path, SCENE, "s.toml")
 
 
 def _one_line_error(capsys, command):

@@ -16,9 +16,7 @@ SETA = Seta(modulus=1.5e9, shear_coefficient=0.9)
 
 @pytest.fixture()
 def scene(tmp_path):
-    p = tmp_path / "scene.toml"
-    p.write_text(SCENE)
-    return str(p)
+    return scenes.write(tmp_path, SCENE)
 
 
 def test_stiffness_json(scene, capsys):
