@@ -21,6 +21,7 @@ benchmark is ``bench/bench_beampad.py``).
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -50,7 +51,8 @@ class Ray:
     of ``L0``; ``det_sign`` (k,): sign of the constrained tangent's determinant (+1 stable);
     ``bracket``: ``(t_lo, t_hi)``, stuck at ``t_lo`` and detached at ``t_hi`` (``"detached"``), the loads between
     which the determinant changed sign (``"unstable"``), ``(t_max, inf)`` (``"open"``), NaN (``"failed"``);
-    ``iterations``: Newton iterations spent on the ray.
+    ``iterations``: Newton iterations spent on the ray; ``load_error``: with ``error_estimate=True``, the estimated
+    relative discretisation error of ``load`` (:meth:`BeamPad.load_error`), else NaN.
     """
 
     direction: np.ndarray
@@ -64,6 +66,7 @@ class Ray:
     bracket: tuple = (math.nan, math.nan)
     iterations: int = 0
     message: str = ""
+    load_error: float = math.nan
 
     @property
     def point(self) -> np.ndarray:
@@ -154,7 +157,8 @@ class BeamPad:
     def _engine(self) -> "_RayEngine":
         return _RayEngine(self)
 
-    def ray(self, direction, hint: float | None = None, t_max: float = 20.0, rtol: float = 1e-6) -> Ray:
+    def ray(self, direction, hint: float | None = None, t_max: float = 20.0, rtol: float = 1e-6,
+            error_estimate: bool = False) -> Ray:
         """Follow the ray ``(f_t, f_n) = t direction`` from zero to detachment (see the module docstring).
 
         Parameters
@@ -168,6 +172,8 @@ class BeamPad:
             Largest load ``|f|`` followed; a ray that has not detached there is ``"open"``.
         rtol : float
             Relative tolerance on the detachment load ``t``.
+        error_estimate : bool
+            Also follow the ray on twice the elements and set ``Ray.load_error`` (:meth:`load_error`).
         """
         d = np.asarray(direction, dtype=float)
         if d.shape != (2,) or not np.all(np.isfinite(d)) or not np.hypot(*d) > 0:
@@ -179,7 +185,24 @@ class BeamPad:
         d = d / np.hypot(*d)
         if hint is None:
             hint = self._engine.nearest_load(d)
-        return self._engine.ray(d, hint, float(t_max), rtol)
+        ray = self._engine.ray(d, hint, float(t_max), rtol)
+        if error_estimate and ray.status == "detached":
+            ray = dataclasses.replace(ray, load_error=self.load_error(ray, rtol))
+        return ray
+
+    def load_error(self, ray: Ray, rtol: float = 1e-6) -> float:
+        """Estimated relative discretisation error of a detached ray's load: the same ray followed on twice the
+        elements (warm-started at the load found), Richardson one order below the elements' ``h^(2 order)``,
+        ``|t_2n - t_n| q / (q - 1)`` with ``q = 2^(2 order - 1)``. The root tolerance ``rtol`` is the floor."""
+        fine = self._refined.ray(ray.direction, ray.load, rtol=rtol)
+        if fine.status != "detached":
+            return math.inf
+        q = 2.0 ** (2 * self.order - 1)
+        return max(abs(fine.load - ray.load) * q / (q - 1.0) / ray.load, rtol)
+
+    @cached_property
+    def _refined(self) -> "BeamPad":
+        return dataclasses.replace(self, n_elements=2 * self.n_elements)
 
     def rays(self, directions, t_max: float = 20.0, rtol: float = 1e-6) -> tuple:
         """:meth:`ray` along each direction (n, 2), in order, each warm-started from the nearest (in angle) ray

@@ -117,3 +117,17 @@ def test_bad_direction():
         BeamPad(SETA, CONTACT).ray([1.0, 0.0], rtol=0.5)
     with pytest.raises(ValueError, match="t_max"):
         BeamPad(SETA, CONTACT).ray([1.0, 0.0], t_max=-1.0)
+
+
+def test_load_error_estimate_is_small_and_honest():
+    """The default P3 x 12 is below the root tolerance (the estimate is floored at rtol = 1e-6; measured 3.7e-9
+    against P3 x 48); on coarse meshes the estimate follows the error (P2 x 2 / 4 / 8 and P3 x 2 / 4: 1.00-1.07
+    times the error against P3 x 48, measured)."""
+    d = _direction(-131.9)
+    assert BeamPad(SETA, CONTACT).ray(d, error_estimate=True).load_error == 1e-6
+    fine = BeamPad(SETA, CONTACT, n_elements=48).ray(d)
+    for order, n in ((2, 4), (3, 2)):
+        coarse = BeamPad(SETA, CONTACT, order=order, n_elements=n).ray(d, error_estimate=True)
+        actual = abs(coarse.load / fine.load - 1.0)
+        assert actual > 1e-4  # a coarse mesh, its error well above the root tolerance
+        assert actual <= coarse.load_error <= 1.5 * actual
