@@ -7,7 +7,9 @@ folders in one ``renameat2(RENAME_EXCHANGE)`` (Linux; elsewhere two renames). A 
 leaves ``OUT`` as the previous complete run or the new complete run, never a mix: everything unfinished lives
 in the sibling, which the next run removes (its process is gone), together with any temporary file of the
 atomic writer (:data:`common.io.TEMP_GLOB`) left in ``OUT``. ``summary.json`` carries the same run id as the
-manifest, so a reader can check that a folder is one run: :func:`verify`.
+manifest, so a reader can check that a folder is one run: :func:`verify`. The one exception is an ``OUT`` that
+holds the working directory (``--out .``): it is not swapped but filled in place, the manifest last, so that a
+killed run there is detectable (no manifest) rather than prevented.
 """
 from __future__ import annotations
 
@@ -137,9 +139,31 @@ def _exchange(a: str, b: str) -> bool:
     return fn(at_fdcwd, os.fsencode(a), at_fdcwd, os.fsencode(b), rename_exchange) == 0
 
 
+def _holds_cwd(out_dir: str) -> bool:
+    cwd = os.path.realpath(os.getcwd())
+    out = os.path.realpath(out_dir)
+    return cwd == out or cwd.startswith(out + os.sep)
+
+
+def _move_in(stage: str, out_dir: str, previous: set) -> None:
+    """The fallback for a folder that holds the working directory (swapping it would leave the shell in a removed
+    folder): the previous run's outputs and the manifest removed first, then each new entry renamed in, the
+    manifest last. A kill in between leaves no manifest, so :func:`verify` reports the folder as no one run."""
+    for entry in sorted(previous, key=lambda e: e != MANIFEST):
+        p = os.path.join(out_dir, entry)
+        if os.path.isdir(p) and not os.path.islink(p):
+            shutil.rmtree(p, ignore_errors=True)
+        elif os.path.lexists(p):
+            os.remove(p)
+    for entry in sorted(os.listdir(stage), key=lambda e: e == MANIFEST):
+        os.replace(os.path.join(stage, entry), os.path.join(out_dir, entry))
+    shutil.rmtree(stage, ignore_errors=True)
+
+
 def commit(stage: str, out_dir: str, run_id: str) -> None:
     """Write the manifest into ``stage``, carry over the non-output entries of ``out_dir`` and swap ``stage``
-    in as ``out_dir``; the previous folder is removed."""
+    in as ``out_dir``; the previous folder is removed. A folder that holds the working directory is not swapped
+    (:func:`_move_in`)."""
     from common.io import json_text, write_text
 
     write_text(os.path.join(stage, MANIFEST), json_text(manifest(stage, run_id)))
@@ -147,6 +171,9 @@ def commit(stage: str, out_dir: str, run_id: str) -> None:
         os.rename(stage, out_dir)
         return
     previous = _previous_outputs(out_dir)
+    if _holds_cwd(out_dir):
+        _move_in(stage, out_dir, previous)
+        return
     for entry in os.listdir(out_dir):
         if entry not in previous and not os.path.exists(os.path.join(stage, entry)):
             _link_tree(os.path.join(out_dir, entry), os.path.join(stage, entry))

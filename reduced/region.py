@@ -37,8 +37,9 @@ from .spring_laws import CubicSpring
 _LINEAR_METHOD = ("closed form: m_c = +-(1 - f_n)/(6 lam) gives dtheta explicitly, f_t from the {kind} "
                   "moment balance; every point certified on the branch from zero load")
 _EXTENSIBLE_METHOD = ("candidates in closed form: both roots of the extensible moment balance (Eq. 10) at "
-                      "m_c = +-(1 - f_n)/(6 lam), at the flat and the upright-over seta, and the chord-collapse "
-                      "load; stuck intervals between them evaluated on the branch from zero load")
+                      "m_c = +-(1 - f_n)/(6 lam), at the flat and the upright-over seta, the chord-collapse "
+                      "load and the loads where the state is a double root (fold locus, a quartic); stuck "
+                      "intervals between them evaluated on the branch from zero load")
 _CUBIC_METHOD = ("cubic roots of g(dtheta) = +-(1 - f_n)/(6 lam) and the fold locus, each verified on the "
                  "branch from zero load; stuck intervals between them evaluated on that branch")
 

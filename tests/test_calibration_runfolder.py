@@ -140,3 +140,18 @@ def test_the_writer_names_its_temporaries_by_the_exported_pattern(tmp_path):
     assert tmp_path.glob(TEMP_GLOB) is not None and not is_temporary("a.vtu") and not is_temporary(".cache")
     write_text(str(tmp_path / "b.json"), "{}")
     assert temporaries(tmp_path) == []
+
+
+def test_a_folder_that_holds_the_working_directory_is_filled_in_place(runs, tmp_path, monkeypatch):
+    """``seta run --out .``: swapping the folder would leave the shell in a removed directory; the files are moved
+    in instead, the previous run's outputs removed, the manifest last."""
+    tmp, a, b, b_files = runs
+    out = tmp_path / "here"
+    run(load_scene(a), out)
+    (out / "user.txt").write_text("mine")
+    monkeypatch.chdir(out)
+    inode = os.stat(out).st_ino
+    run(load_scene(b), ".")
+    assert os.stat(out).st_ino == inode and os.path.samefile(os.getcwd(), out)
+    assert runfolder.verify(str(out)) == [] and files_of(out) == b_files
+    assert (out / "user.txt").read_text() == "mine" and temporaries(out) == []
