@@ -51,6 +51,9 @@ FAMILY = (
 #: "open" (only rays close to the surface's direction can get there: every other ray leaves the window first)
 T_MAX = 5.0
 
+#: resource cap of the reference's adaptive rays (its sampling uncertainty is reported beside it)
+MAX_REFERENCE_RAYS = 256
+
 
 def family_member(arc_deg, taper, slenderness, theta0_deg):
     """The seta and its pad: 110 um long, root diameter L / slenderness, keratin; pad w = L0 / 10, b = d_root,
@@ -89,22 +92,40 @@ def _on_rays(model, directions):
     return np.minimum(r, exit_)[:, None] * directions
 
 
-def measure(name, arc, taper, slenderness, theta0, repeat=9) -> dict:
+def _reference(name, seta, contact, ref_dir):
+    """The 1-D beam + pad region by adaptive rays, stored under ``ref_dir`` (reused by a rerun: it does not depend
+    on the reduced model)."""
+    import os
+    import pickle
+
+    from fem.beampad import BeamPad
+    from fem.rays import adaptive_rays
+
+    path = os.path.join(ref_dir, f"reference_{name.replace(' ', '_').replace('/', '')}.pickle") if ref_dir else None
+    if path and os.path.exists(path):
+        with open(path, "rb") as fh:
+            return pickle.load(fh)
+    t0 = time.perf_counter()
+    pad = BeamPad(seta, contact)
+    ref = adaptive_rays(lambda d: pad.adhesion_region(d, t_max=T_MAX), max_rays=MAX_REFERENCE_RAYS)
+    out = (ref, time.perf_counter() - t0)
+    if path:
+        with open(path, "wb") as fh:
+            pickle.dump(out, fh)
+    return out
+
+
+def measure(name, arc, taper, slenderness, theta0, repeat=9, ref_dir=None) -> dict:
     from calibration.calibrate import calibrate
     from calibration.coupled import CoupledSettings, calibrate_coupled
     from fem import stiffness
-    from fem.beampad import BeamPad
-    from fem.rays import adaptive_rays
     from reduced.metrics import compare_regions, reduced_polygon
 
     seta, contact = family_member(arc, taper, slenderness, theta0)
     t0 = time.perf_counter()
     model = calibrate_coupled(seta, contact, CoupledSettings())
     t_cal = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    pad = BeamPad(seta, contact)
-    ref = adaptive_rays(lambda d: pad.adhesion_region(d, t_max=T_MAX))
-    t_ref = time.perf_counter() - t0
+    ref, t_ref = _reference(name, seta, contact, ref_dir)
     ok = np.all(np.isfinite(ref.points), axis=1)
     gecko = calibrate(stiffness(seta), contact).gecko()
     row = {"name": name, "arc_deg": arc, "taper": taper, "L_over_d": slenderness, "theta0_deg": theta0,
@@ -166,7 +187,7 @@ def main(argv=None) -> int:
             done = {r["name"]: r for r in json.load(fh)}
     for k, member in enumerate(members):
         t0 = time.perf_counter()
-        rows.append(done.get(member[0]) or measure(*member))
+        rows.append(done.get(member[0]) or measure(*member, ref_dir=args.out))
         write_text(partial, json.dumps(rows, indent=1))
         print(f"[{k + 1}/{len(members)}] {member[0]}: {time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
     stamp = {"date": time.strftime("%Y-%m-%d"), "command": "python bench/bench_coupled.py " + " ".join(argv or sys.argv[1:])}

@@ -46,14 +46,6 @@ class RayStates:
     end: str
 
 
-def chord_loads(seta, f_t, f_n, force_scale):
-    """Tip loads on the beam (tension along the chord, shear raising it; N) from dimensionless root loads: the
-    surface's force on the tip is minus the root load."""
-    th = seta.theta0
-    return ((f_t * math.cos(th) + f_n * math.sin(th)) * force_scale,
-            (-f_t * math.sin(th) + f_n * math.cos(th)) * force_scale)
-
-
 def linear_guided(compliance: np.ndarray, theta0: float, chord_length: float, force_scale: float):
     """The linear guided beam in the dimensionless load plane: ``u = C f`` and ``m_c = a . f``.
 
@@ -88,10 +80,11 @@ def guided_ray(seta, contact, phi: float, r_max: float, *, steps: int, order: in
     """
     from fem import ConvergenceError
     from fem.guided import guided_path
+    from fem.seta import root_load_to_chord
 
     Fu, L0 = contact.force_scale, seta.chord_length
     lam = L0 / contact.pad_width
-    T, P = chord_loads(seta, r_max * math.cos(phi), r_max * math.sin(phi), Fu)
+    T, P = root_load_to_chord(seta, r_max * math.cos(phi) * Fu, r_max * math.sin(phi) * Fu)
     end = "window"
     try:
         path = guided_path(seta, T, P, steps=steps, order=order, n_elements=n_elements)
@@ -200,6 +193,7 @@ class CoupledSettings:
     rays : initial load directions (uniform); more are added where held-out rays disagree
     max_rays : most tabulated directions
     min_gap : narrowest angle between tabulated rays that is still bisected (rad)
+    load_tol : neighbouring rays whose detachment loads differ by more than this (relative) are bisected too
     tol : largest allowed error of the criterion ``f_n + 6 lam |m_c|`` on a held-out ray, up to its detachment
     tol_u : largest allowed error of the root displacement there, units of ``L0`` (on rays that end in release;
         where a ray ends in a collapse or fold the displacement runs away and its error is reported, not chased)
@@ -214,6 +208,7 @@ class CoupledSettings:
     rays: int = 24
     max_rays: int = 160
     min_gap: float = math.radians(1.0)
+    load_tol: float = 0.1
     tol: float = 0.01
     tol_u: float = 0.005
     tol_boundary: float = 0.01
@@ -239,10 +234,9 @@ class CoupledSettings:
         validate.positive("tol", self.tol)
         validate.positive("tol_u", self.tol_u)
         validate.positive("tol_boundary", self.tol_boundary)
-        if not validate.real("margin", self.margin) >= 1.0:
-            raise ValueError(f"margin = {self.margin!r}, expected a number >= 1")
-        if not -100.0 <= validate.real("f_n_min", self.f_n_min) < 1.0:
-            raise ValueError(f"f_n_min = {self.f_n_min!r}, expected a number in [-100, 1)")
+        validate.positive("load_tol", self.load_tol)
+        validate.number("margin", self.margin, 1.0)
+        validate.number("f_n_min", self.f_n_min, -100.0, 1.0, hi_open=True)
         validate.positive("r_cap", self.r_cap)
         if self.r_scale is not None:
             validate.positive("r_scale", self.r_scale)
@@ -383,6 +377,14 @@ def calibrate_coupled(seta, contact, settings: CoupledSettings = CoupledSettings
         # a gap narrower than min_gap that still misses is a change of the response with direction that rays do
         # not resolve (the compressed seta buckling one way or the other): reported, not chased
         refine = [m for m in bad if mids[m] > settings.min_gap]
+        # and where the two rays around a gap stop at loads that differ by more than load_tol, or stop for different
+        # reasons: structure between them (a tongue) that their midpoint alone may not show
+        stops = [(first_crossing(rays[p], lam), rays[p].end) for p in keys]
+        for i, m in enumerate(mids):  # mids are in the order of the pairs (keys[i], keys[i + 1])
+            (rp, ep), (rq, eq) = stops[i], stops[(i + 1) % len(keys)]
+            jump = ep != eq or (math.isfinite(rp) and math.isfinite(rq) and abs(rp - rq) > settings.load_tol * min(rp, rq))
+            if jump and mids[m] > settings.min_gap and m not in refine:
+                refine.append(m)
         if progress:
             at = max(errors, key=lambda m: errors[m]["criterion"])
             progress(f"coupled seta: {len(rays)} rays tabulated, {len(mids)} held out ({n_fe} FE rays, "

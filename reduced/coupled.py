@@ -85,25 +85,25 @@ class ResponseTable:
         phi = np.asarray(self.phi, float)
         n_phi = phi.size
         if n_phi < 8:
-            raise ValueError(f"table of {n_phi} directions, expected at least 8")
+            raise _validate.expected("phi", "at least 8 directions", n_phi)
         if not (np.all(np.diff(phi) > 0) and phi[-1] - phi[0] < 2 * math.pi and
                 np.diff(np.append(phi, phi[0] + 2 * math.pi)).max() < 1.0):
-            raise ValueError("phi, expected ascending directions within one turn, none more than 1 rad apart")
+            raise _validate.expected("phi", "ascending directions within one turn, none more than 1 rad apart", phi.tolist())
         n_r = np.shape(self.gw)[-1] if np.ndim(self.gw) == 2 else 0
         if n_r < 4:
-            raise ValueError(f"gw has shape {np.shape(self.gw)}, expected ({n_phi}, n_r >= 4)")
+            raise _validate.expected("gw", f"shape ({n_phi}, n_r >= 4)", np.shape(self.gw))
         for name in _FIELDS:
             a = np.asarray(getattr(self, name), float)
             if a.shape != (n_phi, n_r) or not np.all(np.isfinite(a)):
-                raise ValueError(f"{name} has shape {a.shape}, expected finite ({n_phi}, {n_r})")
+                raise _validate.expected(name, f"finite values of shape ({n_phi}, {n_r})", a.shape)
             object.__setattr__(self, name, a)
         r_end = np.asarray(self.r_end, float)
         if r_end.shape != (n_phi,) or not np.all(np.isfinite(r_end) & (r_end > 0)):
-            raise ValueError(f"r_end, expected {n_phi} finite magnitudes > 0")
+            raise _validate.expected("r_end", f"{n_phi} finite magnitudes > 0", r_end.tolist())
         if len(self.ends) != n_phi or any(e not in RAY_ENDS for e in self.ends):
-            raise ValueError(f"ends, expected {n_phi} entries from {RAY_ENDS}")
+            raise _validate.expected("ends", f"{n_phi} entries from {RAY_ENDS}", self.ends)
         if not (math.isfinite(self.r_scale) and self.r_scale > 0):
-            raise ValueError(f"r_scale = {self.r_scale!r}, expected a finite number > 0")
+            raise _validate.expected("r_scale", "a finite number > 0", self.r_scale)
         object.__setattr__(self, "phi", phi)
         object.__setattr__(self, "r_end", r_end)
         object.__setattr__(self, "ends", tuple(self.ends))
@@ -272,17 +272,17 @@ class CoupledSeta:
         object.__setattr__(self, "lam", _validate.positive("lam", self.lam))
         C = np.asarray(self.compliance, dtype=float)
         if C.shape != (2, 2) or not np.all(np.isfinite(C)):
-            raise ValueError(f"compliance has shape {C.shape}, expected a finite (2, 2) array")
+            raise _validate.expected("compliance", "a finite (2, 2) array", C.shape)
         if abs(C[0, 1] - C[1, 0]) > 1e-9 * np.abs(C).max():
-            raise ValueError(f"compliance = {C.tolist()}, expected a symmetric matrix (Maxwell-Betti)")
+            raise _validate.expected("compliance", "a symmetric matrix (Maxwell-Betti)", C.tolist())
         C = 0.5 * (C + C.T)
         if np.linalg.eigvalsh(C).min() <= 0:
-            raise ValueError(f"compliance = {C.tolist()}, expected a positive definite matrix")
+            raise _validate.expected("compliance", "a positive definite matrix", C.tolist())
         a = np.asarray(self.moment_gain, dtype=float)
         if a.shape != (2,) or not np.all(np.isfinite(a)):
-            raise ValueError(f"moment_gain = {self.moment_gain!r}, expected 2 finite numbers")
+            raise _validate.expected("moment_gain", "2 finite numbers", self.moment_gain)
         if self.table is not None and not isinstance(self.table, ResponseTable):
-            raise ValueError(f"table = {type(self.table).__name__}, expected a ResponseTable or None")
+            raise _validate.expected("table", "a ResponseTable or None", type(self.table).__name__)
         object.__setattr__(self, "compliance", C)
         object.__setattr__(self, "moment_gain", a)
         object.__setattr__(self, "_splines", None if self.table is None else _Interpolant(self.table))

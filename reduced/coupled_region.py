@@ -75,12 +75,11 @@ def _scan_rows(poly: np.ndarray, f_n: np.ndarray):
 
 def region_from_rays(model, n: int, f_n_min: float, rays: int) -> AdhesionRegion:
     """The :class:`reduced.AdhesionRegion` of ``model`` from the first detachment along ``rays`` directions."""
-    if not -100.0 <= f_n_min < 1:
-        raise ValueError(f"f_n_min = {f_n_min!r}, but it must be in [-100, 1)")
+    _validate.number("f_n_min", f_n_min, -100.0, 1.0, hi_open=True)
     window = model.source.get("f_n_min") if model.table is not None else None
     if window is not None and f_n_min < window - 1e-12:
-        raise ValueError(f"f_n_min = {f_n_min!r}, but this CoupledSeta was tabulated down to f_n = {window:g} only "
-                         "(calibrate it with a lower f_n_min)")
+        raise _validate.expected("f_n_min", f"a number >= {window:g}, the lowest normal load this CoupledSeta was "
+                                 "tabulated for (calibrate it with a lower f_n_min)", f_n_min)
     poly, status = ray_polygon(model, rays)
     # a ray that ends in a fold (the seta snaps) or lies flat ends the stuck states reached from zero: a boundary,
     # as the two-spring regions' collapse side; one that ran out of table or failed leaves the region uncertified

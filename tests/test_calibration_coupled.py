@@ -7,9 +7,10 @@ import numpy as np
 import pytest
 
 from calibration.calibrate import calibrate
-from calibration.coupled import CoupledSettings, calibrate_coupled, chord_loads, linear_guided
+from calibration.coupled import CoupledSettings, calibrate_coupled, linear_guided
 from fem import Contact, Seta, contact_from_table, seta_from_table, solve, stiffness
 from fem.reference import unit_load_compliance
+from fem.seta import root_load_to_chord
 from reduced import CoupledSeta
 from reduced.metrics import compare_regions
 from scenes import CONTACT, SETA
@@ -29,7 +30,7 @@ def test_linear_part_is_the_guided_beam_to_newton_tolerance():
     L0, Fu = seta.chord_length, contact.force_scale
     for phi in (0.3, 1.2, 2.5, -2.0):
         f = 1e-7 * np.array([math.cos(phi), math.sin(phi)])
-        T, P = chord_loads(seta, f[0], f[1], Fu)
+        T, P = root_load_to_chord(seta, f[0] * Fu, f[1] * Fu)
         sol = solve(seta, tension=T, shear=P, tip="guided", steps=1, order=3)
         m_fe = sol.reactions["tip"]["moment"] / (L0 * Fu)
         u_fe = np.array([sol.tip_displacement[0], -sol.tip_displacement[1]]) / L0

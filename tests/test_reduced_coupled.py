@@ -138,7 +138,7 @@ def test_bad_parameters_name_what_is_wrong():
         CoupledSeta(THETA0, LAM, C, [1.0])
     with pytest.raises(ValueError, match="theta0"):
         CoupledSeta(2.0, LAM, C, A)
-    with pytest.raises(ValueError, match="gw has shape"):
+    with pytest.raises(ValueError, match=r"gw: expected shape \(10, n_r >= 4\), got \(10, 3\)"):
         ResponseTable(np.linspace(0, 6, 10), np.ones(10), *(np.zeros((10, 3)),) * 5, ("detached",) * 10, 0.1)
 
 
