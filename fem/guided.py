@@ -8,11 +8,19 @@ unlike the bending moment of the field at the tip) and the tip displacement.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
 from .clamped import make_model, root_dofs, tip_load_vector
 from .path import Problem, Settings, follow
+
+
+@lru_cache(maxsize=8)
+def _model(seta, order: int, n_elements: int | None):
+    """The beam model of a seta, built once for the many paths a calibration follows (bases and index maps are the
+    cost of a model; a path only reads it)."""
+    return make_model(seta, order, n_elements)
 
 
 @dataclass(frozen=True)
@@ -42,7 +50,7 @@ def guided_path(seta, tension: float, shear: float, *, steps: int = 20, order: i
     fem.ConvergenceError
         The path could not be followed to the full load (carries the load factor reached).
     """
-    model = make_model(seta, order, n_elements)
+    model = _model(seta, order, n_elements)
     tipd = model.vertex_dofs(seta.length)
     problem = Problem(model, np.concatenate([root_dofs(model), tipd[2:]]),
                       tip_load_vector(model, seta, tension, shear, 0.0), settings=settings)
