@@ -13,6 +13,7 @@ included) this measures, in the same run:
 * region time (2,000 ``f_n`` rows) of the coupled seta against the two-spring region in the same run (median).
 
     python bench/bench_coupled.py [--only default] [--out DIR]
+    python bench/bench_coupled.py --speed      # calibration and region times of the default seta only
 
 writes ``coupled_family.json`` and ``coupled_family.md`` under ``DIR`` (default ``./seta-out/bench``).
 """
@@ -170,12 +171,40 @@ def markdown(rows) -> str:
     return "\n".join(lines) + "\n"
 
 
+def speed(repeat: int = 15) -> dict:
+    """Calibration and region times of the default seta, and the two-spring region's, in one run (medians)."""
+    from calibration.calibrate import calibrate
+    from calibration.coupled import calibrate_coupled
+    from fem import stiffness
+
+    seta, contact = family_member(60, 0.4, 26, 45)
+    t0 = time.perf_counter()
+    model = calibrate_coupled(seta, contact)
+    t_cal = time.perf_counter() - t0
+    gecko = calibrate(stiffness(seta), contact).gecko()
+    gecko_inext = type(gecko)(gecko.theta0, gecko.lam, gecko.k_c, eta=gecko.eta)
+    out = {"calibration_s": t_cal, "fe_rays": model.source["fe_rays"], "table_rays": model.source["rays"]}
+    for label, fn in (("coupled region, 2000 rows (720 + 128 rays)", lambda: model.adhesion_region(n=2000)),
+                      ("coupled region, 200 rows", lambda: model.adhesion_region(n=200)),
+                      ("coupled equilibrium, 121 x 81 energy map", lambda: model.energy_map(
+                          np.linspace(-0.5, 2.0, 121), np.linspace(-0.5, 1.05, 81))),
+                      ("two springs + extension region, 2000 rows", lambda: gecko.adhesion_region(n=2000)),
+                      ("two springs inextensible region, 2000 rows", lambda: gecko_inext.adhesion_region(n=2000))):
+        out[label + " (ms)"] = 1e3 * _median_time(fn, repeat)
+    return out
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--speed", action="store_true", help="only the default seta's calibration and region times")
     ap.add_argument("--only", nargs="*", default=None, help="names (substrings) of family members to run")
     ap.add_argument("--out", default="seta-out/bench", help="folder for coupled_family.json and .md")
     args = ap.parse_args(argv)
     import os
+
+    if args.speed:
+        print(json.dumps(speed(), indent=1))
+        return 0
 
     os.makedirs(args.out, exist_ok=True)
     rows = []

@@ -436,7 +436,7 @@ class CoupledSeta:
     @staticmethod
     def _refine(crit, lo, hi, active):
         """The crossing of ``crit`` with 1 inside ``[lo, hi]`` (below at ``lo``, at or above at ``hi``) on the active
-        rays: Illinois false position until the step is below 1e-13 of the load or _REFINE steps; returns the upper
+        rays: Illinois false position until the step is below 1e-11 of the load or _REFINE steps; returns the upper
         end (a stuck load lies below it)."""
         out = np.where(active, hi, np.inf)
         sel = np.flatnonzero(active)
@@ -459,7 +459,7 @@ class CoupledSeta:
             f_hi = np.where(~up & (side == -1), 0.5 * f_hi, f_hi)
             side = np.where(up, 1, -1)
             out[sel] = hi
-            going = (moved > 1e-13 * hi) & (np.abs(fx) > 1e-14)
+            going = (moved > 1e-11 * hi) & (np.abs(fx) > 1e-13)
             sel, lo, hi, f_lo, f_hi, side = sel[going], lo[going], hi[going], f_lo[going], f_hi[going], side[going]
         return out
 
@@ -477,7 +477,7 @@ class CoupledSeta:
         ----------
         n : rows in ``f_n`` of the returned :class:`reduced.AdhesionRegion` (from ``f_n_min`` to 1)
         f_n_min : lower end of the window, in [-100, 1)
-        rays : load directions sampled uniformly in angle (default 720, every half degree), plus 96 that home in
+        rays : load directions sampled uniformly in angle (default 720, every half degree), plus 128 that home in
             on the top of the region
 
         The boundary is the first detachment along each ray (false position to 1e-12 on the interpolated

@@ -32,7 +32,7 @@ def ray_polygon(model, rays: int) -> tuple[np.ndarray, np.ndarray]:
     return np.column_stack([r_det * np.cos(phi), r_det * np.sin(phi)]), status
 
 
-def _home_in_on_top(model, phi, r_det, status, rounds: int = 4, per_round: int = 24):
+def _home_in_on_top(model, phi, r_det, status, rounds: int = 2, per_round: int = 64):
     """Add rays around the boundary point of largest ``f_n`` (``rounds`` zooms of ``per_round`` rays each): the
     tongue's tip is narrower than any uniform ray spacing."""
     extra_phi, extra_r, extra_s = [phi], [r_det], [status]
@@ -98,9 +98,13 @@ def region_from_rays(model, n: int, f_n_min: float, rays: int) -> AdhesionRegion
     open_lo = ok & (edge_bad[edge[first_c]] if x.size else False)
     open_hi = ok & (edge_bad[edge[last]] if x.size else False)
     intervals = ()
-    if np.any(ok & (count > 2)):  # a row cut into several stuck intervals: list them all
-        intervals = tuple(tuple(zip(x[a:b:2].tolist(), x[a + 1:b:2].tolist())) if k else ()
-                          for a, b, k in zip(first, end, ok))
+    many = ok & (count > 2)
+    if many.any():  # a row cut into several stuck intervals: list them all (one interval elsewhere)
+        rows_iv = [((a, b),) if k else () for a, b, k in zip(lo.tolist(), hi.tolist(), ok.tolist())]
+        for i in np.flatnonzero(many):
+            a, b = first[i], end[i]
+            rows_iv[i] = tuple(zip(x[a:b:2].tolist(), x[a + 1:b:2].tolist()))
+        intervals = tuple(rows_iv)
     dth_lo, dth_hi = _rotation(model, lo, f_n), _rotation(model, hi, f_n)
     counts = {s: int(np.sum(status == s)) for s in sorted(set(status.tolist())) if s != "detached"}
     words = {"inadmissible": "the seta lies flat before its pad lets go", "fold": "the seta snaps first",
