@@ -15,7 +15,8 @@ included) this measures, in the same run:
     python bench/bench_coupled.py [--only default] [--out DIR]
     python bench/bench_coupled.py --speed      # calibration and region times of the default seta only
 
-writes ``coupled_family.json`` and ``coupled_family.md`` under ``DIR`` (default ``./seta-out/bench``).
+writes ``coupled_family.json`` and ``coupled_family.md`` under ``DIR`` (default ``./seta-out/bench``); the finished
+members and the references are kept in ``DIR/.bench_coupled`` so that a rerun resumes.
 """
 from __future__ import annotations
 
@@ -209,14 +210,16 @@ def main(argv=None) -> int:
     os.makedirs(args.out, exist_ok=True)
     rows = []
     members = [m for m in FAMILY if not args.only or any(s in m[0] for s in args.only)]
-    partial = os.path.join(args.out, "coupled_family.partial.json")  # each finished member, so a stop loses one
+    work = os.path.join(args.out, ".bench_coupled")  # each finished member and reference, so a stop loses one
+    os.makedirs(work, exist_ok=True)
+    partial = os.path.join(work, "coupled_family.partial.json")
     done = {}
     if os.path.exists(partial):
         with open(partial) as fh:
             done = {r["name"]: r for r in json.load(fh)}
     for k, member in enumerate(members):
         t0 = time.perf_counter()
-        rows.append(done.get(member[0]) or measure(*member, ref_dir=args.out))
+        rows.append(done.get(member[0]) or measure(*member, ref_dir=work))
         write_text(partial, json.dumps(rows, indent=1))
         print(f"[{k + 1}/{len(members)}] {member[0]}: {time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
     stamp = {"date": time.strftime("%Y-%m-%d"), "command": "python bench/bench_coupled.py " + " ".join(argv or sys.argv[1:])}
