@@ -23,13 +23,13 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import statistics
 import sys
 import time
 
 import numpy as np
 
 from common.io import write_text
+from timing import median_time
 
 #: (name, arc angle deg, tip/root taper, L / d_root, theta0 deg)
 FAMILY = (
@@ -68,16 +68,6 @@ def family_member(arc_deg, taper, slenderness, theta0_deg):
     seta = Seta(shape=shape, length=L, chord_angle=math.radians(theta0_deg), arc_angle=math.radians(arc_deg),
                 diameter=(d, taper * d), modulus=1.6e9, poisson=0.3)
     return seta, Contact(sigma_ad=1.0e6, pad_width=seta.chord_length / 10.0, pad_depth=d)
-
-
-def _median_time(fn, repeat=9):
-    fn()
-    ts = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t0)
-    return statistics.median(ts)
 
 
 def _on_rays(model, directions):
@@ -149,8 +139,8 @@ def measure(name, arc, taper, slenderness, theta0, repeat=9, ref_dir=None) -> di
         reduced_polygon(gecko.adhesion_region(n=400)), pts, f_n_min=-0.5).items()}
     row["coupled own rays"] = {k: float(v) for k, v in compare_regions(
         reduced_polygon(model.adhesion_region(n=400)), pts, f_n_min=-0.5).items()}
-    row["region_ms"] = {"coupled": 1e3 * _median_time(lambda: model.adhesion_region(n=2000), repeat),
-                        "two springs": 1e3 * _median_time(lambda: gecko.adhesion_region(n=2000), repeat)}
+    row["region_ms"] = {"coupled": 1e3 * median_time(lambda: model.adhesion_region(n=2000), repeat),
+                        "two springs": 1e3 * median_time(lambda: gecko.adhesion_region(n=2000), repeat)}
     return row
 
 
@@ -191,7 +181,7 @@ def speed(repeat: int = 15) -> dict:
                           np.linspace(-0.5, 2.0, 121), np.linspace(-0.5, 1.05, 81))),
                       ("two springs + extension region, 2000 rows", lambda: gecko.adhesion_region(n=2000)),
                       ("two springs inextensible region, 2000 rows", lambda: gecko_inext.adhesion_region(n=2000))):
-        out[label + " (ms)"] = 1e3 * _median_time(fn, repeat)
+        out[label + " (ms)"] = 1e3 * median_time(fn, repeat)
     return out
 
 

@@ -1,0 +1,15 @@
+"""Timing shared by the benchmarks: the median of repeated runs after a warm-up (the machine is noisy; compare
+ratios against a baseline measured in the same run)."""
+import statistics
+import time
+
+
+def median_time(fn, repeat: int = 9) -> float:
+    """Median wall time (s) of ``repeat`` calls of ``fn()`` after one warm-up call (imports, caches)."""
+    fn()
+    ts = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        ts.append(time.perf_counter() - t0)
+    return statistics.median(ts)
