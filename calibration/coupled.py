@@ -6,9 +6,10 @@ Two FE products go in:
   at zero: ``M = -(C_aT T + C_aP P) / C_aa``, the Schur complement for the displacements), which fixes the
   model's linear limit exactly;
 * **guided-tip load rays**: the beam with its root clamped and its tip guided, loaded proportionally from zero
-  in ``n_rays`` directions of the ``(f_t, f_n)`` plane, each followed by :func:`fem.solve` until the pad has let
-  go (criterion ``f_n + 6 lam |m_c|`` past ``margin`` times its first crossing), the window ``f_n_min <= f_n <= 1``
-  is left, or the beam meets a limit point. Their states give the remainders ``g_m``, ``g_w`` on a polar grid.
+  along directions of the ``(f_t, f_n)`` plane, each followed by :func:`fem.guided.guided_path` until the pad has
+  let go (``margin`` times past the first crossing of the criterion ``f_n + 6 lam |m_c| = 1``, and past its
+  neighbours'), the window ``f_n_min <= f_n <= 1.05`` is left, the seta lies flat or the beam meets a limit point.
+  Their states give the remainders of :class:`reduced.coupled.ResponseTable`, ray by ray.
 
 A second set of rays halfway between the tabulated ones is *not* tabulated: the table is evaluated there and the
 differences are the model's a-posteriori interpolation error; where it exceeds the tolerance the held-out ray joins
@@ -345,7 +346,8 @@ def calibrate_coupled(seta, contact, settings: CoupledSettings = CoupledSettings
     -------
     reduced.CoupledSeta
         With ``table.error`` the held-out errors (largest criterion error, displacement error in ``L0``, relative
-        detachment-load error) and ``source`` the FE settings, ray counts and FE seconds.
+        boundary error; the unresolved gaps apart, with theirs) and the beam's discretisation error, and ``source``
+        the FE settings, ray counts and seconds.
     """
     import time
 
@@ -396,18 +398,18 @@ def calibrate_coupled(seta, contact, settings: CoupledSettings = CoupledSettings
             break
         for m in refine:
             rays[m] = checked.pop(m)
-    unresolved = sorted(m for m in bad if m not in refine) if not refine else sorted(bad)
+    # the gaps still missing: narrower than min_gap (or, if the ray cap ended the refinement, all of them)
+    unresolved = sorted(bad)
     good = [e for m, e in errors.items() if m not in unresolved]
     worst = {k: max((e[k] for e in good), default=0.0) for k in ("criterion", "u", "boundary")}
     worst["u_where_released"] = max((e["u"] for e in good if e["stops"] == "detached"), default=0.0)
-    table = model.table
-    object.__setattr__(table, "error", {
-        **worst, "held_out_rays": len(mids), "tol": settings.tol, "tol_u": settings.tol_u,
-        "converged": not refine,
-        "unresolved_deg": [round(math.degrees(m), 3) for m in unresolved],
-        "unresolved_criterion": max((errors[m]["criterion"] for m in unresolved), default=0.0),
-        "unresolved_boundary": max((errors[m]["boundary"] for m in unresolved), default=0.0)})
-    table.error.update(_discretisation_error(rays, seta, contact, settings, lam, C, a))
+    error = {**worst, "held_out_rays": len(mids), "tol": settings.tol, "tol_u": settings.tol_u,
+             "converged": not refine,
+             "unresolved_deg": [round(math.degrees(m), 3) for m in unresolved],
+             "unresolved_criterion": max((errors[m]["criterion"] for m in unresolved), default=0.0),
+             "unresolved_boundary": max((errors[m]["boundary"] for m in unresolved), default=0.0),
+             **_discretisation_error(rays, seta, contact, settings, lam, C, a)}
+    table = replace(model.table, error=error)
     n_fe += 2
     source = {"f_n_min": settings.f_n_min, "rays": len(rays), "fe_rays": n_fe, "steps": settings.steps,
               "order": settings.order, "n_elements": settings.n_elements, "seconds": time.perf_counter() - t0}
