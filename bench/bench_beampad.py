@@ -18,7 +18,6 @@ with the raw numbers to ``docs/bench/beampad.{md,json}``.
 from __future__ import annotations
 
 import argparse
-import json
 import statistics
 import sys
 import time

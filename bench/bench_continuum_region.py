@@ -215,7 +215,6 @@ def _symmetric_from_upper(A_perm, perm):
 
 
 def scaling_tables(repeats: int) -> tuple[list[str], dict]:
-    import numpy as np
 
     from fem.continuum import ContinuumModel, MeshSpec
     from fem.continuum.detachment import adhesion_region, detach_along

@@ -19,8 +19,6 @@ import argparse
 import ctypes
 import glob
 import itertools
-import json
-import math
 import os
 import statistics
 import sys

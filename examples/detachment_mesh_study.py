@@ -8,7 +8,6 @@ regenerates the docs' copy); :func:`detachment_load` is what the tests call.
 """
 from __future__ import annotations
 
-from pathlib import Path
 
 import numpy as np
 

@@ -9,7 +9,6 @@ measured ETA;
 """
 from __future__ import annotations
 
-from pathlib import Path
 
 
 def cases():

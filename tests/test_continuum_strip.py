@@ -2,7 +2,6 @@
 import math
 
 import numpy as np
-import pytest
 
 from fem import Seta
 from fem.continuum import ContinuumModel, ContinuumSetup, Interface, MeshSpec, MicroSeta, PadContact

@@ -5,7 +5,6 @@ ordering and factorisation at every Newton iteration, no tangent predictor, the 
 search), on a coarse mesh. Each bracket holds the first crossing of the criterion, so an answer
 that is the same to the root tolerance has an overlapping bracket.
 """
-import numpy as np
 import pytest
 
 from fem import Contact, Seta

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from fem import Contact, Seta
-from fem.beampad import STATUSES, BeamPad
+from fem.beampad import BeamPad
 
 SETA = Seta(section="rectangle", depth=4.2e-6, height=4.2e-6)  # the detachment comparison's default seta
 CONTACT = Contact()
