@@ -8,18 +8,9 @@
 import argparse
 import dataclasses
 import os
-import statistics
 import tempfile
-import time
 
-
-def median_time(fn, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+from timing import median_time
 
 
 def main() -> None:
@@ -34,12 +25,12 @@ def main() -> None:
     scene = default_scene()
     compute(scene)  # warm-up: imports, first-call costs
     with tempfile.TemporaryDirectory() as tmp:
-        cold = median_time(lambda: compute(scene, cache=Cache(None)), args.repeat)
+        cold = median_time(lambda: compute(scene, cache=Cache(None)), args.repeat, warmup=False)
         compute(scene, cache=Cache(tmp))
-        warm = median_time(lambda: compute(scene, cache=Cache(tmp)), args.repeat)
+        warm = median_time(lambda: compute(scene, cache=Cache(tmp)), args.repeat, warmup=False)
         fe_only = dataclasses.replace(scene, outputs=("stiffness", "fit"))
-        fe_cold = median_time(lambda: compute(fe_only, cache=Cache(None)), args.repeat)
-        fe_warm = median_time(lambda: compute(fe_only, cache=Cache(tmp)), args.repeat)
+        fe_cold = median_time(lambda: compute(fe_only, cache=Cache(None)), args.repeat, warmup=False)
+        fe_warm = median_time(lambda: compute(fe_only, cache=Cache(tmp)), args.repeat, warmup=False)
     from calibration.scene import default_scene_text, parse_scene_text
 
     # 36 points on a fine mesh (P2 x 128) with 400 normal-load samples per region: ~50 ms of work per point
@@ -52,8 +43,8 @@ def main() -> None:
         with tempfile.TemporaryDirectory() as tmp:
             run_sweep(sweep_scene, tmp, workers=workers)
 
-    serial = median_time(lambda: sweep(1), args.repeat)
-    pooled = median_time(lambda: sweep(cores), args.repeat)
+    serial = median_time(lambda: sweep(1), args.repeat, warmup=False)
+    pooled = median_time(lambda: sweep(cores), args.repeat, warmup=False)
     print(f"| case (median of {args.repeat}) | time (s) | ratio to baseline |")
     print("|---|---|---|")
     print(f"| default scene, all outputs, no cache (baseline) | {cold:.3f} | 1 |")

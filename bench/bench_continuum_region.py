@@ -33,6 +33,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from timing import median_time
+
 ROOT = Path(__file__).resolve().parents[1]
 
 _BASELINE_SCRIPT = r"""
@@ -83,15 +85,6 @@ def _run_baseline(folder: str, directions_file: str) -> dict:
     out = subprocess.run([sys.executable, "-c", _BASELINE_SCRIPT, directions_file], cwd=folder, env=env,
                          check=True, capture_output=True, text=True).stdout
     return json.loads(out.strip().splitlines()[-1])
-
-
-def _median_time(fn, repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
 
 
 def _fit_exponent(x, y) -> float:
@@ -188,7 +181,7 @@ def linear_algebra_table(repeats: int) -> list[str]:
     times = {name: [] for name, _ in cases}
     for _ in range(max(repeats, 5)):  # interleaved
         for name, fn in cases:
-            times[name].append(_median_time(fn, 3))
+            times[name].append(median_time(fn, 3, warmup=False))
     base = statistics.median(times[cases[0][0]])
     rows = [f"Matrix: the reduced tangent at f = 0.05 d on mesh (60, 6, 6), {m.nz} unknowns, {m.pattern.nnz} stored "
             "entries (upper triangle).", "", "| operation | median (ms) | ratio to a fresh splu |", "|---|---:|---:|"]
@@ -233,11 +226,11 @@ def scaling_tables(repeats: int) -> tuple[list[str], dict]:
             m._factor.factorise(m._reduced_tangent(cache))
             m._factor.solve(-rz)
 
-        t_it = _median_time(iteration, repeats)
+        t_it = median_time(iteration, repeats, warmup=False)
         out["iteration"].append((m.nz, t_it))
         t_ray = None
         if m.nz <= 3.5e4:
-            t_ray = _median_time(lambda: detach_along(m, d), 1)
+            t_ray = median_time(lambda: detach_along(m, d), 1, warmup=False)
             out["ray"].append((m.nz, t_ray))
         rows.append(f"| ({spec.n_along}, {spec.n_across}, {spec.n_pad}) | {m.nz} | {1e3 * t_it:.1f} | "
                     + (f"{t_ray:.2f} |" if t_ray is not None else "- |"))

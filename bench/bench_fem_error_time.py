@@ -17,8 +17,6 @@ Run: ``/tmp/venv/bin/python bench/bench_fem_error_time.py`` (OpenSeesPy is a ben
 from __future__ import annotations
 
 import argparse
-import ctypes
-import glob
 import json
 import math
 import os
@@ -27,6 +25,7 @@ import sys
 import time
 
 import numpy as np
+from peers import load_opensees
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 OUT = os.path.join(os.path.dirname(HERE), "docs", "bench")
@@ -90,22 +89,6 @@ def elastica_rows(repeats, ref):
     return rows
 
 
-def _load_opensees():
-    import importlib.util
-
-    spec = importlib.util.find_spec("openseespylinux")
-    if spec is None:
-        return None
-    libdir = os.path.join(os.path.dirname(spec.origin), "lib")
-    # the wheel's module has no RPATH to its bundled BLAS/LAPACK: preload them
-    for name in ("libquadmath.so.0", "libgfortran.so.4", "libgomp.so.1", "libblas.so.3", "liblapack.so.3"):
-        for path in glob.glob(os.path.join(libdir, name)):
-            ctypes.CDLL(path, mode=ctypes.RTLD_GLOBAL)
-    import openseespy.opensees as ops
-
-    return ops
-
-
 def opensees_elastica(ops, n, steps=2):
     """Tip displacement (2,) of the same cantilever with n corotational elastic beam-columns."""
     ops.wipe()
@@ -144,7 +127,7 @@ def opensees_solve(ops, n):
 
 
 def opensees_rows(repeats, ref):
-    ops = _load_opensees()
+    ops = load_opensees()
     if ops is None:
         return []
     rows = []

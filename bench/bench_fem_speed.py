@@ -16,16 +16,14 @@ Run: ``python bench/bench_fem_speed.py [--repeats 21] [--scan]``. Writes ``docs/
 from __future__ import annotations
 
 import argparse
-import ctypes
-import glob
 import itertools
-import os
 import statistics
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
+from peers import load_opensees
 
 OUT = Path(__file__).resolve().parents[1] / "docs" / "bench"
 ALPHA = 5.0
@@ -127,21 +125,6 @@ def elastica_reference():
     from fem.reference import shoot
 
     return shoot(_elastica_spec(), [0.0, -ALPHA], guess=-1.2).tip_displacement
-
-
-def load_opensees():
-    import importlib.util
-
-    spec = importlib.util.find_spec("openseespylinux")
-    if spec is None:
-        return None
-    libdir = os.path.join(os.path.dirname(spec.origin), "lib")
-    for name in ("libquadmath.so.0", "libgfortran.so.4", "libgomp.so.1", "libblas.so.3", "liblapack.so.3"):
-        for path in glob.glob(os.path.join(libdir, name)):
-            ctypes.CDLL(path, mode=ctypes.RTLD_GLOBAL)
-    import openseespy.opensees as ops
-
-    return ops
 
 
 def opensees_elastica(ops, n, steps, algorithm, system, test, tol):

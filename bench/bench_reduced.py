@@ -12,7 +12,6 @@ import argparse
 import json
 import math
 import platform
-import statistics
 import sys
 import time
 
@@ -21,20 +20,11 @@ from scipy.optimize import brentq
 
 from reduced import GeckoSeta
 from common.io import write_text
+from timing import median_time
 
 MODEL = GeckoSeta(math.pi / 4, 10, 0.0375, eta=0.1, k_t=5)   # Fig. 3.7b parameters
 N_FN = 2000
 GRID = 512
-
-
-def _median_time(fn, repeat):
-    fn()  # warm-up (imports, caches)
-    ts = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t0)
-    return statistics.median(ts)
 
 
 def brentq_region(model, f_n):
@@ -78,14 +68,14 @@ def run(repeat: int) -> dict:
     fn_axis = np.linspace(-0.5, 1.0, GRID)
     region = MODEL.adhesion_region(n=N_FN)
     res = {
-        "region_2000_s": _median_time(lambda: MODEL.adhesion_region(n=N_FN), repeat),
-        "region_2000_brentq_s": _median_time(lambda: brentq_region(MODEL, f_n), max(3, repeat // 5)),
-        "robustness_s": _median_time(_robustness_only, repeat),
-        "energy_map_512_s": _median_time(lambda: MODEL.energy_map(ft_axis, fn_axis), max(3, repeat // 3)),
+        "region_2000_s": median_time(lambda: MODEL.adhesion_region(n=N_FN), repeat),
+        "region_2000_brentq_s": median_time(lambda: brentq_region(MODEL, f_n), max(3, repeat // 5)),
+        "robustness_s": median_time(_robustness_only, repeat),
+        "energy_map_512_s": median_time(lambda: MODEL.energy_map(ft_axis, fn_axis), max(3, repeat // 3)),
     }
     # the brentq map baseline is slow: time a 64 x 64 corner of the same grid and scale by the point count
     sub_t, sub_n = ft_axis[::8], fn_axis[::8]
-    t = _median_time(lambda: brentq_map(MODEL, sub_t, sub_n), 3)
+    t = median_time(lambda: brentq_map(MODEL, sub_t, sub_n), 3)
     res["energy_map_512_brentq_s_scaled"] = t * (GRID * GRID) / (sub_t.size * sub_n.size)
     # agreement of the fast boundary with the brentq one
     ref = brentq_region(MODEL, region.f_n)

@@ -4,9 +4,11 @@ import statistics
 import time
 
 
-def median_time(fn, repeat: int = 9) -> float:
-    """Median wall time (s) of ``repeat`` calls of ``fn()`` after one warm-up call (imports, caches)."""
-    fn()
+def median_time(fn, repeat: int = 9, warmup: bool = True) -> float:
+    """Median wall time (s) of ``repeat`` calls of ``fn()``, after one untimed warm-up call (imports, caches) unless
+    ``warmup`` is False."""
+    if warmup:
+        fn()
     ts = []
     for _ in range(repeat):
         t0 = time.perf_counter()
