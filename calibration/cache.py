@@ -201,14 +201,18 @@ def from_json(cls, doc: dict):
     return cls(**kw)
 
 
-def cached(cache: Cache, kind: str, cls, compute, **inputs):
-    """``compute()`` through the cache: the stored ``cls`` instance if the inputs' key is present."""
+def cached(cache: Cache, kind: str, cls, compute, *, decode=None, encode=None, **inputs):
+    """``compute()`` through the cache: the stored ``cls`` instance if the inputs' key is present.
+
+    ``decode(doc)`` and ``encode(result)`` replace the dataclass JSON of ``cls`` for results that have their own
+    (``decode`` raises ``ValueError``, ``KeyError`` or ``TypeError`` on a damaged entry, which is then recomputed)."""
     key = cache_key(kind, **inputs)
-    result = decoded(cache, kind, cache.get(kind, key), lambda doc: _checked(from_json(cls, doc)))
+    decode = decode or (lambda doc: _checked(from_json(cls, doc)))
+    result = decoded(cache, kind, cache.get(kind, key), decode)
     if result is not None:
         return result
     result = compute()
-    cache.put(kind, key, to_json(result))
+    cache.put(kind, key, (encode or to_json)(result))
     return result
 
 

@@ -101,10 +101,7 @@ def fe_shapes(scene, T: float, P: float, cache: Cache, counter: dict | None = No
     the cache (the states are stored, so a cached run writes the same .vtu files)."""
     from fem.solver import State
 
-    from .cache import _plain, _unplain, cache_key, decoded
-
-    inputs = dict(T=float(T), P=float(P), steps=10, **_fe_inputs(scene))
-    key = cache_key("shapes", **inputs)
+    from .cache import _plain, _unplain
 
     def decode(doc):
         states = tuple(State(**_unplain(st)) for st in doc["states"])
@@ -112,20 +109,21 @@ def fe_shapes(scene, T: float, P: float, cache: Cache, counter: dict | None = No
             raise ValueError("states: expected one state per load step, got none")
         return Shapes(states, float(doc["chord_rotation"]), float(doc["chord_strain"]), scene.seta)
 
-    got = decoded(cache, "shapes", cache.get("shapes", key), decode)
-    if got is not None:
-        return got
-    from fem import solve
+    def encode(out):
+        return {"states": [{f: _plain(getattr(st, f)) for f in st.__dataclass_fields__} for st in out.states],
+                "chord_rotation": out.chord_rotation, "chord_strain": out.chord_strain}
 
-    if counter is not None:
-        counter["solve"] = counter.get("solve", 0) + 1
-    sol = solve(scene.seta, tension=T, shear=P, tip="guided", steps=10, order=scene.fe.order,
-                n_elements=scene.fe.elements)
-    out = Shapes(tuple(sol.states), float(sol.chord_rotation), float(sol.chord_strain), scene.seta)
-    cache.put("shapes", key, {"states": [{f: _plain(getattr(st, f)) for f in st.__dataclass_fields__}
-                                         for st in out.states],
-                              "chord_rotation": out.chord_rotation, "chord_strain": out.chord_strain})
-    return out
+    def compute():
+        from fem import solve
+
+        if counter is not None:
+            counter["solve"] = counter.get("solve", 0) + 1
+        sol = solve(scene.seta, tension=T, shear=P, tip="guided", steps=10, order=scene.fe.order,
+                    n_elements=scene.fe.elements)
+        return Shapes(tuple(sol.states), float(sol.chord_rotation), float(sol.chord_strain), scene.seta)
+
+    return cached(cache, "shapes", Shapes, compute, decode=decode, encode=encode, T=float(T), P=float(P), steps=10,
+                  **_fe_inputs(scene))
 
 
 @dataclass(frozen=True)
@@ -143,13 +141,9 @@ def fe_model_error(scene, cache: Cache, counter: dict | None = None) -> ModelErr
     """The model-error study of the scene's seta (rectangle section), through the cache."""
     from fem.continuum import MeshSpec
 
-    from .cache import cache_key
     from .model_error import HierarchyRow, hierarchy
 
     me = scene.model_error
-    inputs = dict(seta=scene.seta, contact=scene.contact, meshes=me.meshes, rays=me.rays, beam=me.beam,
-                  f_n_min=scene.f_n_min, order=scene.fe.order, elements=scene.fe.elements)
-    key = cache_key("model_error", **inputs)
 
     def decode(doc):
         rows = tuple(HierarchyRow(str(r["name"]), np.asarray(r["polygon"], float).reshape(-1, 2), float(r["seconds"]),
@@ -158,19 +152,21 @@ def fe_model_error(scene, cache: Cache, counter: dict | None = None) -> ModelErr
             raise ValueError("rows: expected one row per model level, got none")
         return ModelError(rows, dict(doc["info"]), cached=True)
 
-    from .cache import decoded
+    def encode(result):
+        return {"rows": [{"name": r.name, "polygon": r.polygon.tolist(), "seconds": r.seconds, "metrics": r.metrics}
+                         for r in result.rows], "info": result.info}
 
-    got = decoded(cache, "model_error", cache.get("model_error", key), decode)
-    if got is not None:
-        return got
-    if counter is not None:
-        counter["model_error"] = counter.get("model_error", 0) + 1
-    rows, info = hierarchy(scene.seta, scene.contact, [MeshSpec(*m) for m in me.meshes], n_rays=me.rays,
-                           f_n_min=scene.f_n_min, workers=me.workers, with_beam=me.beam, order=scene.fe.order,
-                           n_elements=scene.fe.elements)
-    cache.put("model_error", key, {"rows": [{"name": r.name, "polygon": r.polygon.tolist(), "seconds": r.seconds,
-                                             "metrics": r.metrics} for r in rows], "info": info})
-    return ModelError(tuple(rows), info)
+    def compute():
+        if counter is not None:
+            counter["model_error"] = counter.get("model_error", 0) + 1
+        rows, info = hierarchy(scene.seta, scene.contact, [MeshSpec(*m) for m in me.meshes], n_rays=me.rays,
+                               f_n_min=scene.f_n_min, workers=me.workers, with_beam=me.beam, order=scene.fe.order,
+                               n_elements=scene.fe.elements)
+        return ModelError(tuple(rows), info)
+
+    return cached(cache, "model_error", ModelError, compute, decode=decode, encode=encode, seta=scene.seta,
+                  contact=scene.contact, meshes=me.meshes, rays=me.rays, beam=me.beam, f_n_min=scene.f_n_min,
+                  order=scene.fe.order, elements=scene.fe.elements)
 
 
 def fe_coupled(scene, cache: Cache, counter: dict | None = None):
@@ -178,21 +174,17 @@ def fe_coupled(scene, cache: Cache, counter: dict | None = None):
     cache (its table is FE work: guided-beam rays)."""
     from reduced import CoupledSeta
 
-    from .cache import cache_key
     from .coupled import CoupledSettings, calibrate_coupled
 
     settings = CoupledSettings(f_n_min=min(scene.f_n_min, -0.5))
-    key = cache_key("coupled", seta=scene.seta, contact=scene.contact, settings=settings)
-    from .cache import decoded
 
-    got = decoded(cache, "coupled", cache.get("coupled", key), CoupledSeta.from_dict)
-    if got is not None:
-        return got
-    if counter is not None:
-        counter["coupled"] = counter.get("coupled", 0) + 1
-    model = calibrate_coupled(scene.seta, scene.contact, settings)
-    cache.put("coupled", key, model.as_dict())
-    return model
+    def compute():
+        if counter is not None:
+            counter["coupled"] = counter.get("coupled", 0) + 1
+        return calibrate_coupled(scene.seta, scene.contact, settings)
+
+    return cached(cache, "coupled", CoupledSeta, compute, decode=CoupledSeta.from_dict,
+                  encode=lambda model: model.as_dict(), seta=scene.seta, contact=scene.contact, settings=settings)
 
 
 def _vtk_load(region) -> tuple[float, float]:
