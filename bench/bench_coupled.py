@@ -73,10 +73,7 @@ def family_member(arc_deg, taper, slenderness, theta0_deg):
 def _on_rays(model, directions):
     """Boundary points of a reduced model on given rays (its last computed load where it does not let go)."""
     phi = np.arctan2(directions[:, 1], directions[:, 0])
-    r, _ = model.detachment_along(phi)
-    if getattr(model, "_splines", None) is not None:
-        reach, _ = model._splines.reach(phi)
-        r = np.where(np.isfinite(r), r, reach)
+    r, _ = model.boundary_along(phi)
     # a ray that never lets go (the linear model's open sides) ends where it leaves -0.5 <= f_n <= 1, |f_t| <= 5
     s, c = np.sin(phi), np.abs(np.cos(phi))
     with np.errstate(divide="ignore"):

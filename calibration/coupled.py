@@ -324,8 +324,7 @@ def _check(model, ray: RayStates, lam: float) -> dict:
     ok = resp["covered"]
     d_crit = 6.0 * lam * np.abs(resp["m_c"] - ray.m_c[upto])[ok]
     d_u = np.hypot(resp["u_t"] - ray.u_t[upto], resp["u_n"] - ray.u_n[upto])[ok]
-    r_model, _ = model.detachment_along(np.array([ray.phi]))
-    r_model = float(r_model[0]) if math.isfinite(r_model[0]) else float(model._splines.reach(np.array([ray.phi]))[0][0])
+    r_model = float(model.boundary_along(np.array([ray.phi]))[0][0])
     return {"criterion": float(d_crit.max()) if d_crit.size else 0.0,
             "u": float(d_u.max()) if d_u.size else 0.0, "boundary": abs(r_model - r_stop) / r_stop,
             "stops": "detached" if math.isfinite(r_det) else ray.end}

@@ -317,7 +317,8 @@ class CoupledSeta:
         """Pad moment, root displacement, complementary energy and coverage at loads ``(f_t, f_n)``.
 
         Returns a dict of arrays of the broadcast shape: ``m_c``, ``u_t``, ``u_n``, ``w`` (``W*``), ``covered``
-        (the load lies within the computed part of its ray) and ``reach`` (that ray's computed magnitude).
+        (the load lies within the computed part of its ray), ``reach`` (that ray's computed magnitude) and ``ray``
+        (the index of the tabulated ray that sets it; None without a table).
         """
         ft, fn = _validate.loads(f_t, f_n)
         return self._response(ft, fn)
@@ -330,16 +331,16 @@ class CoupledSeta:
         w = 0.5 * (ft * u_t + fn * u_n)
         if self._splines is None:
             return {"m_c": m_c, "u_t": u_t, "u_n": u_n, "w": w, "covered": np.ones(ft.shape, bool),
-                    "reach": np.full(ft.shape, math.inf)}
+                    "reach": np.full(ft.shape, math.inf), "ray": None}
         sp = self._splines
         r = np.hypot(ft, fn)
         phi = sp.wrap(np.arctan2(fn, ft))
         dm, dw, dw_r, d_t = sp.fields(r, phi)
         # u = grad W* in polar components: radial dW_r, tangential (1/r) dW_phi
         c, si = np.cos(phi), np.sin(phi)
-        reach, _ = sp.reach(phi)
+        reach, ray = sp.reach(phi)
         return {"m_c": m_c + dm, "u_t": u_t + dw_r * c - d_t * si, "u_n": u_n + dw_r * si + d_t * c,
-                "w": w + dw, "covered": r <= reach * (1 + 1e-12), "reach": reach}
+                "w": w + dw, "covered": r <= reach * (1 + 1e-12), "reach": reach, "ray": ray}
 
     def coverage(self, f_t, f_n) -> np.ndarray:
         """Why a load is not covered: '' where it is, else the end of the ray it lies beyond
@@ -367,7 +368,7 @@ class CoupledSeta:
         chord = np.hypot(*x)
         theta = np.arctan2(x[1], x[0])
         admissible = resp["covered"] & (theta > 0) & (theta < math.pi) & (chord > 0)
-        r_det = self._first_detachment(np.arctan2(fn, ft))
+        r_det, _ = self.detachment_along(np.arctan2(fn, ft))
         r = np.hypot(ft, fn)
         stuck = admissible & (r < r_det) & (fn < 1.0)
         eps, dtheta = chord - 1.0, theta - self.theta0
@@ -377,11 +378,9 @@ class CoupledSeta:
         keep = np.where(admissible, 1.0, np.nan)
         snapped = np.zeros(ft.shape, bool)
         snap_load = np.full(ft.shape, np.nan)
-        if self._splines is not None:
-            reach, first = self._splines.reach(np.arctan2(fn, ft))
-            folds = np.array([e == "fold" for e in self._splines.ends])[first] & ~resp["covered"]
-            snapped = folds
-            snap_load = np.where(folds, reach / np.where(r > 0, r, 1.0), np.nan)
+        if self._splines is not None:  # beyond the end of a ray that ended in a fold: the seta snapped on the way
+            snapped = np.array([e == "fold" for e in self._splines.ends])[resp["ray"]] & ~resp["covered"]
+            snap_load = np.where(snapped, resp["reach"] / np.where(r > 0, r, 1.0), np.nan)
         nan = np.full(ft.shape, np.nan)
         return Equilibrium(ft, fn, dtheta * keep, eps * keep, m_c * keep, m_g * keep, energy * keep,
                            resp["u_t"] * keep, resp["u_n"] * keep, stuck, admissible, admissible, snapped,
@@ -393,10 +392,16 @@ class CoupledSeta:
         return fn + 6.0 * self.lam * np.abs(self._response(ft, fn)["m_c"])
 
     # --- rays and the region -------------------------------------------------------------------------
-    def _first_detachment(self, phi) -> np.ndarray:
-        """Load magnitude at which proportional loading in direction ``phi`` first meets the criterion;
-        ``inf`` where it does not within the computed part of the ray."""
-        return self.detachment_along(phi)[0]
+    def boundary_along(self, phi):
+        """Where the stuck states end along rays ``f = r (cos phi, sin phi)``: the first detachment, or the ray's
+        last computed load where the pad does not let go within it (``inf`` for the linear model there).
+
+        Returns ``(r, status)`` as :meth:`detachment_along` (the status says which)."""
+        r, status = self.detachment_along(phi)
+        if self._splines is not None:
+            reach, _ = self._splines.reach(np.asarray(phi, dtype=float).ravel())
+            r = np.where(np.isfinite(r), r, reach.reshape(np.shape(r)))
+        return r, status
 
     def detachment_along(self, phi, r_max: float = 20.0):
         """First detachment along rays ``f = r (cos phi, sin phi)``.

@@ -24,11 +24,8 @@ def ray_polygon(model, rays: int) -> tuple[np.ndarray, np.ndarray]:
     A ray on which the pad does not let go within the computed part contributes the last computed load (the
     polygon is then uncertified there: its status says why)."""
     phi = np.linspace(-math.pi, math.pi, rays, endpoint=False)
-    r_det, status = model.detachment_along(phi)
+    r_det, status = model.boundary_along(phi)
     phi, r_det, status = _home_in_on_top(model, phi, r_det, status)
-    if model.table is not None:
-        reach, _ = model._splines.reach(phi)
-        r_det = np.where(np.isfinite(r_det), r_det, reach)
     return np.column_stack([r_det * np.cos(phi), r_det * np.sin(phi)]), status
 
 
@@ -44,7 +41,7 @@ def _home_in_on_top(model, phi, r_det, status, rounds: int = 2, per_round: int =
     lo, hi = phi[k] - step, phi[k] + step
     for _ in range(rounds):
         p = np.linspace(lo, hi, per_round + 2)[1:-1]
-        r, st = model.detachment_along(p)
+        r, st = model.boundary_along(p)
         extra_phi.append(p), extra_r.append(r), extra_s.append(st)
         f = np.where(st == "detached", r * np.sin(p), -np.inf)
         j = int(np.argmax(f))

@@ -367,7 +367,7 @@ def _intervals_region(model, f_n, cand, cand_dth, method) -> AdhesionRegion:
     dlo, dhi = np.full(n, np.nan), np.full(n, np.nan)
     open_lo, open_hi = np.zeros(n, bool), np.zeros(n, bool)
     far = 1e3 * (1.0 + np.abs(f_n))
-    rows, mids, levels = [], [], []
+    rows, mids = [], []
     for i in range(n):
         ok = np.isfinite(cand[i]) & (np.abs(cand[i]) < far[i])
         order = np.argsort(cand[i][ok])

@@ -136,9 +136,8 @@ def test_region_against_the_beam_pad_level_on_the_same_rays(job):
     assert model.table.error["converged"]
     ref = adaptive_rays(lambda d: BeamPad(DEFAULT_SETA, DEFAULT_CONTACT).adhesion_region(d))
     phi = np.arctan2(ref.directions[:, 1], ref.directions[:, 0])
-    r, _ = model.detachment_along(phi)
-    reach, _ = model._splines.reach(phi)
-    pts = np.where(np.isfinite(r), r, reach)[:, None] * ref.directions
+    r, _ = model.boundary_along(phi)
+    pts = r[:, None] * ref.directions
     ok = np.all(np.isfinite(ref.points), axis=1)
     m = compare_regions(pts[ok], ref.points[ok], f_n_min=-0.5)
     assert m["iou"] >= 0.95 and m["max_distance"] <= 0.03, m
