@@ -168,9 +168,7 @@ def fe_model_error(scene, cache: Cache, counter: dict | None = None, coupled=Non
     import hashlib
     import json
 
-    from fem.continuum import MeshSpec
-
-    from .model_error import HierarchyRow, hierarchy
+    from .model_error import HierarchyRow
 
     me = scene.model_error
     extra = {"coupled seta": coupled} if coupled is not None else {}
@@ -192,6 +190,10 @@ def fe_model_error(scene, cache: Cache, counter: dict | None = None, coupled=Non
                 "info": result.info}
 
     def compute():
+        from fem.continuum import MeshSpec
+
+        from .model_error import hierarchy
+
         if counter is not None:
             counter["model_error"] = counter.get("model_error", 0) + 1
         rows, info = hierarchy(scene.seta, scene.contact, [MeshSpec(*m) for m in me.meshes], n_rays=me.rays,

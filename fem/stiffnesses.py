@@ -19,11 +19,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .beam import Constraints
-from .clamped import band_row_dot, make_model, root_dofs, tip_kinematics, tip_load_vector
 from .errors import ConvergenceError
-from .path import PathResult, Problem, Settings, follow_load, record_step
 from .seta import chord_frame
+
+# The solver modules (beam, clamped, path) are imported inside the functions that solve, so that the result types
+# (Stiffness, StiffnessPath), which a cached run decodes, come without the assembly code.
 
 
 @dataclass(frozen=True)
@@ -143,7 +143,7 @@ def stiffness(seta, *, order: int = 3, n_elements: int | None = None, tol: float
     """
     import skfem  # noqa: F401 - imported before the clock starts: ``seconds`` excludes imports
 
-    from .clamped import graded_nodes
+    from .clamped import graded_nodes, make_model
     from .errors import ToleranceError
 
     if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not (math.isfinite(tol) and tol > 0):
@@ -223,6 +223,9 @@ def _estimate(levels: list, sizes: list, order: int) -> dict:
 
 def _linear(seta, model) -> dict:
     """The linear solve: compliance, stiffnesses, guided-tip reactions (module docstring)."""
+    from .beam import Constraints
+    from .clamped import band_row_dot, root_dofs, tip_load_vector
+
     L, F0, M0 = model.L, model.F0, model.M0
     L0 = seta.chord_length
     e_c, e_p = chord_frame(seta)
@@ -297,7 +300,7 @@ class StiffnessPath:
 
 
 def stiffness_path(seta, case: str, levels, *, order: int = 2, n_elements: int | None = None,
-                   steps: int = 1, settings: Settings = Settings()) -> StiffnessPath:
+                   steps: int = 1, settings=None) -> StiffnessPath:
     """Large-deflection secant and tangent stiffnesses at the given load levels (load control from zero).
 
     Parameters
@@ -309,7 +312,13 @@ def stiffness_path(seta, case: str, levels, *, order: int = 2, n_elements: int |
         Load levels (N or N m), nonzero; negative and positive levels are reached on separate paths from zero.
     steps : int
         Initial load steps between consecutive levels (adaptive).
+    settings : fem.path.Settings or None
+        Path-following settings (``None``: the defaults, ``Settings()``).
     """
+    from .clamped import make_model, root_dofs, tip_load_vector
+    from .path import PathResult, Problem, Settings, follow_load, record_step
+
+    settings = Settings() if settings is None else settings
     if case not in CASES:
         raise ValueError(f"case = {case!r}: must be one of {CASES}")
     lv = np.asarray(levels, dtype=float).ravel()
@@ -350,6 +359,8 @@ def stiffness_path(seta, case: str, levels, *, order: int = 2, n_elements: int |
 
 
 def _path_row(model, seta, problem, case, lam, U, dv, F_unit, tip, root) -> dict:
+    from .clamped import band_row_dot, tip_kinematics
+
     L, F0, M0, L0 = model.L, model.F0, model.M0, seta.chord_length
     kin = tip_kinematics(model, seta, U)
     scale = M0 if case == "moment" else F0
