@@ -1,6 +1,13 @@
 """The pad correction's parameters from the seta, the contact and the interface (docs/reduced.md, "The pad correction").
 
-Nothing here is fitted: the pad (:class:`reduced.pad.WinklerPad`) takes the 2-D level's own parameters — the pad's
+Two pad corrections, neither fitted:
+
+* :func:`matched_padded_seta` (the default of the comparison with the 2-D level, docs/detachment.md §6.2): the
+  junction of the strip and its pad as the 2-D model solves it in the linear limit
+  (:func:`fem.continuum.influence.linear_pad`: three solves of the zero-load tangent, cached by
+  :func:`linear_pad_response`) — the traction's influence functions of the junction loads, so that the criterion is
+  the 2-D level's own measure of a linear traction, and the junction's compliance in series with the coupled seta;
+* :func:`padded_seta`: the closed-form explanation beside it. The pad (:class:`reduced.pad.WinklerPad`) takes the 2-D level's own parameters — the pad's
 width ``w``, thickness ``t_p`` (default ``w/10``) and modulus (the strip's at the tip), the interface's ``k_n``
 (:class:`fem.continuum.Interface`), the footprint where the 2-D mesher joins the strip to the pad, and the strip's end
 (its thickness ``h``, depth ``b_s`` and modulus at the tip) — and the tip spring is in series with the seta's own tip
@@ -121,3 +128,48 @@ def padded_seta(coupled, geometry: PadGeometry, measure: str = "averaged", joint
     if not tip_spring:
         return PaddedSeta(coupled, law)
     return PaddedSeta(coupled, law, tip_stiffness(geometry, pad), geometry.tip_compliance)
+
+
+def linear_pad_response(seta, contact, mesh=(60, 6, 6), interface=None, pad_thickness: float | None = None,
+                        cache=None):
+    """The 2-D model's linear response at the junction (:class:`fem.continuum.influence.LinearPad`) of ``seta``
+    (``fem.Seta``) on ``contact`` (``fem.Contact``), on the 2-D mesh ``mesh`` (``(n_along, n_across, n_pad)`` or a
+    :class:`fem.continuum.MeshSpec`), through ``cache`` (a :class:`calibration.cache.Cache`; None: not cached).
+    A second or so of FE work (two cores, mesh (60, 6, 6))."""
+    from fem.continuum import ContinuumSetup, Interface, MeshSpec, MicroSeta, micro_contact
+    from fem.continuum.influence import LinearPad, linear_pad
+
+    from .cache import Cache, cached
+
+    spec = mesh if isinstance(mesh, MeshSpec) else MeshSpec(*mesh)
+    interface = Interface() if interface is None else interface
+    setup = ContinuumSetup(MicroSeta(seta), micro_contact(contact, pad_thickness), interface=interface, mesh=spec)
+    return cached(Cache(None) if cache is None else cache, "linear_pad", LinearPad, lambda: linear_pad(setup),
+                  decode=LinearPad.from_dict, encode=lambda r: r.as_dict(), seta=seta, contact=contact,
+                  interface=interface, mesh=spec, pad_thickness=pad_thickness, layout=1)
+
+
+def matched_padded_seta(coupled, geometry: PadGeometry, linear, measure: str = "averaged",
+                        scale_remainder: bool = True):
+    """The :class:`reduced.padded.PaddedSeta` whose junction is the 2-D level's own linear response.
+
+    Parameters
+    ----------
+    coupled : reduced.CoupledSeta
+    geometry : PadGeometry (:func:`pad_geometry`; its ``tip_compliance`` is the seta's own ``S_aa``)
+    linear : fem.continuum.influence.LinearPad (:func:`linear_pad_response`)
+    measure : "averaged" (the 2-D level's default), "peak", or "eq2" (Eq. 2 about the tip of the pad moment)
+    scale_remainder : see :class:`reduced.padded.PaddedSeta`
+
+    In the linear limit its pad moment, root compliance and criterion are the 2-D model's (to round-off); the
+    large-rotation remainder is the coupled seta's.
+    """
+    from common import validate
+    from reduced.pad import InfluenceCriterion
+    from reduced.padded import Junction, PaddedSeta
+
+    validate.one_of("measure", measure, MEASURES)
+    law = None if measure == "eq2" else InfluenceCriterion(linear.means if measure == "averaged" else linear.peaks)
+    junction = Junction(linear.moment_gain, linear.compliance, linear.rotational_compliance)
+    return PaddedSeta(coupled, law, tip_compliance=geometry.tip_compliance, scale_remainder=scale_remainder,
+                      junction=junction)

@@ -532,3 +532,52 @@ class PadCriterion:
         m = m_c - self.lever * f_t
         A = self._forms
         return np.max(f_n[..., None] * A[:, 0] + m[..., None] * A[:, 1], axis=-1)
+
+
+@dataclass(frozen=True)
+class InfluenceCriterion:
+    """The detachment criterion of a pad whose traction is linear in the three junction loads (the 2-D level's own
+    influence functions, :func:`fem.continuum.influence.linear_pad`, through :mod:`calibration.pad`).
+
+    Parameters
+    ----------
+    means : (3, k) the measure's values per unit ``f_t``, ``f_n`` and ``m_c`` (dimensionless: the window means of
+        ``sigma_n / sigma_ad`` of the averaged measure, or the sampled trace of the peak measure), ``k >= 1``
+
+    Calling it with ``(f_t, f_n, m_c)`` (broadcast) gives the largest of the ``k`` linear forms
+    ``f_t A_t + f_n A_n + m_c A_m``: the pad lets go where it reaches 1. Only the vertices of the convex hull of
+    the ``k`` points can be the largest, so only those are kept (exact: a linear form's maximum over a finite set
+    is attained at a vertex of its hull).
+    """
+
+    means: np.ndarray
+    _forms: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        A = np.asarray(self.means, dtype=float)
+        if A.ndim != 2 or A.shape[0] != 3 or A.shape[1] < 1 or not np.all(np.isfinite(A)):
+            raise _validate.expected("means", "finite values of shape (3, k >= 1)", np.shape(self.means))
+        object.__setattr__(self, "means", A)
+        object.__setattr__(self, "_forms", _hull_vertices(A.T))
+
+    @property
+    def forms(self) -> np.ndarray:
+        """The linear forms kept (the hull's vertices), shape (m, 3)."""
+        return self._forms
+
+    def __call__(self, f_t, f_n, m_c) -> np.ndarray:
+        f_t, f_n, m_c = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (f_t, f_n, m_c)))
+        A = self._forms
+        return np.max(f_t[..., None] * A[:, 0] + f_n[..., None] * A[:, 1] + m_c[..., None] * A[:, 2], axis=-1)
+
+
+def _hull_vertices(pts: np.ndarray) -> np.ndarray:
+    """The rows of ``pts`` (k, d) at the vertices of their convex hull (all of them where the hull is degenerate)."""
+    if pts.shape[0] <= pts.shape[1] + 1:
+        return pts.copy()
+    from scipy.spatial import ConvexHull, QhullError
+
+    try:
+        return pts[np.sort(ConvexHull(pts).vertices)]
+    except QhullError:  # flat (e.g. a rigid pad): every point kept, still exact
+        return pts.copy()

@@ -13,8 +13,17 @@ rotational spring in series with the seta's tip:
   tip spring). The large-deflection remainder of the table is scaled by the same ``rho``: exact where the seta's
   tangent tip compliance is its linear one, and a small error (``(1 - rho)`` times the relative change of the tangent
   compliance) where it is not (docs/reduced.md, "The pad correction");
-* **the criterion**: ``criterion(f_t, f_n, m_c)`` of the pad with the corrected pad moment, or, without one, Eq. 2
-  about the tip (``f_n + 6 lam |m_c|``: the 2-D level's ``measure="eq2"``).
+* **or the junction as the 2-D level solves it** (:class:`Junction`: the 2-D model's own linear response on its pad,
+  :func:`fem.continuum.influence.linear_pad` through :mod:`calibration.pad`): its linear pad moment ``a_2 . f``,
+  root compliance ``C_2`` and rotational compliance ``c_r`` (the seta's bending and the junction's in series). The
+  pad moment is ``m_c = rho m_g(f) + (a_2 - rho a) . f`` with ``rho = S_aa / c_r`` and ``m_g`` the coupled seta's
+  (guided) moment, the root displacement ``u_g(f) + (C_2 - C) f``: the linear limit is the 2-D level's to round-off
+  (the whole 3 x 3 compliance of the junction, its rotation under the forces included), and the large-rotation
+  remainder is the coupled seta's, scaled by ``rho`` as above (the seta's tip turned by the junction's rotation
+  sheds ``theta / S_aa`` of its moment);
+* **the criterion**: ``criterion(f_t, f_n, m_c)`` of the pad with the corrected pad moment
+  (:class:`reduced.pad.PadCriterion`, or :class:`reduced.pad.InfluenceCriterion` of the 2-D level's influence
+  functions), or, without one, Eq. 2 about the tip (``f_n + 6 lam |m_c|``: the 2-D level's ``measure="eq2"``).
 
 The region is the first detachment along rays of the combined criterion, scanned into rows by
 :func:`reduced.coupled_region.region_from_rays` as for the coupled seta. ``import reduced`` stays numpy + scipy.
@@ -36,6 +45,43 @@ _NODES = 24
 _REFINE = 60
 
 
+@dataclass(frozen=True)
+class Junction:
+    """The linear response of the seta on its pad as a finer level solves it (the 2-D model: docs/reduced.md,
+    "The pad correction").
+
+    Parameters
+    ----------
+    moment_gain : (2,) linear pad moment about the tip per unit load, ``m_c = a_2 . f`` (units of ``L0``)
+    compliance : (2, 2) symmetric positive definite linear root compliance ``u = C_2 f`` (root held, tip on the pad)
+    rotational_compliance : the root's rotation per unit dimensionless moment with no force, > 0 (rad): the seta's
+        bending and the junction's in series
+    """
+
+    moment_gain: np.ndarray
+    compliance: np.ndarray
+    rotational_compliance: float
+
+    def __post_init__(self):
+        a = np.asarray(self.moment_gain, dtype=float)
+        if a.shape != (2,) or not np.all(np.isfinite(a)):
+            raise _validate.expected("moment_gain", "2 finite numbers", self.moment_gain)
+        C = np.asarray(self.compliance, dtype=float)
+        if C.shape != (2, 2) or not np.all(np.isfinite(C)) or abs(C[0, 1] - C[1, 0]) > 1e-9 * np.abs(C).max():
+            raise _validate.expected("compliance", "a finite symmetric (2, 2) array", C.tolist())
+        C = 0.5 * (C + C.T)
+        if np.linalg.eigvalsh(C).min() <= 0:
+            raise _validate.expected("compliance", "a positive definite matrix", C.tolist())
+        object.__setattr__(self, "moment_gain", a)
+        object.__setattr__(self, "compliance", C)
+        object.__setattr__(self, "rotational_compliance",
+                           _validate.positive("rotational_compliance", self.rotational_compliance))
+
+    def as_dict(self) -> dict:
+        return {"moment_gain": self.moment_gain.tolist(), "compliance": self.compliance.tolist(),
+                "rotational_compliance": self.rotational_compliance}
+
+
 @dataclass(frozen=True, eq=False)
 class PaddedSeta:
     """A coupled seta whose pad sits on a compliant layer (module docstring).
@@ -51,6 +97,8 @@ class PaddedSeta:
         >= 0; needed when ``tip_stiffness`` is finite
     scale_remainder : the table's large-deflection remainder of the pad moment is scaled by ``rho`` as the linear
         part is (default); False leaves it as the guided beam's (a bound on what this choice costs)
+    junction : :class:`Junction` or None: the linear response on the pad as the 2-D level solves it, in place of the
+        tip spring (``tip_stiffness`` must then be ``inf``; ``tip_compliance`` is the seta's own ``S_aa``)
     """
 
     seta: CoupledSeta
@@ -58,8 +106,11 @@ class PaddedSeta:
     tip_stiffness: float = math.inf
     tip_compliance: float = 0.0
     scale_remainder: bool = True
+    junction: Junction | None = None
     rho: float = field(init=False)
     extra_compliance: np.ndarray = field(init=False, repr=False)
+    _scale: float = field(init=False, repr=False)  # m_c = _scale m_g(f) + _shift . f
+    _shift: np.ndarray = field(init=False, repr=False)
     _polygons: dict = field(init=False, repr=False)  # rays -> the region's ray polygon (coupled_region keeps it here)
 
     def __post_init__(self):
@@ -74,10 +125,30 @@ class PaddedSeta:
             raise _validate.expected("tip_compliance", "a number > 0 with a finite tip_stiffness (the seta's own "
                                      "tip compliance S_aa L0 sigma_ad w b)", self.tip_compliance)
         _validate.flag("scale_remainder", self.scale_remainder)
-        rho = 1.0 if math.isinf(k) else s / (s + 1.0 / k)
         a = self.seta.moment_gain
+        j = self.junction
+        if j is not None:
+            if not isinstance(j, Junction):
+                raise _validate.expected("junction", "a Junction or None", type(j).__name__)
+            if math.isfinite(k):
+                raise _validate.expected("tip_stiffness", "inf with a junction (the junction carries the pad's "
+                                         "compliance)", self.tip_stiffness)
+            if s == 0.0:
+                raise _validate.expected("tip_compliance", "a number > 0 with a junction (the seta's own tip "
+                                         "compliance S_aa L0 sigma_ad w b)", self.tip_compliance)
+            rho = s / j.rotational_compliance
+            scale = rho if self.scale_remainder else 1.0
+            shift = j.moment_gain - scale * a
+            extra = j.compliance - self.seta.compliance
+        else:
+            rho = 1.0 if math.isinf(k) else s / (s + 1.0 / k)
+            scale = rho if self.scale_remainder else 1.0
+            shift = (rho - scale) * a
+            extra = (1.0 - rho) * s * np.outer(a, a)
         object.__setattr__(self, "rho", rho)
-        object.__setattr__(self, "extra_compliance", (1.0 - rho) * s * np.outer(a, a))
+        object.__setattr__(self, "_scale", scale)
+        object.__setattr__(self, "_shift", shift)
+        object.__setattr__(self, "extra_compliance", extra)
         object.__setattr__(self, "_polygons", {})
 
     # --- what the region scanner and the metrics read -------------------------------------------------
@@ -101,6 +172,8 @@ class PaddedSeta:
         """JSON-ready summary: the seta's, the tip spring's factor and the criterion."""
         return {**self.seta.parameters(), "pad": {"rho": self.rho, "tip_stiffness": self.tip_stiffness,
                                                   "tip_compliance": self.tip_compliance,
+                                                  "junction": None if self.junction is None
+                                                  else self.junction.as_dict(),
                                                   "criterion": "Eq. 2 about the tip" if self.criterion_law is None
                                                   else repr(self.criterion_law)}}
 
@@ -112,14 +185,11 @@ class PaddedSeta:
         return self._response(ft, fn)
 
     def _response(self, ft, fn) -> dict:
-        out = dict(self.seta._response(ft, fn))
+        out = dict(self.seta.response(ft, fn))
         dC = self.extra_compliance
         du_t, du_n = dC[0, 0] * ft + dC[0, 1] * fn, dC[1, 0] * ft + dC[1, 1] * fn
-        if self.scale_remainder:
-            m_c = self.rho * out["m_c"]
-        else:
-            a = self.seta.moment_gain
-            m_c = out["m_c"] - (1.0 - self.rho) * (a[0] * ft + a[1] * fn)
+        b = self._shift
+        m_c = self._scale * out["m_c"] + b[0] * ft + b[1] * fn
         out.update(m_c=m_c, u_t=out["u_t"] + du_t, u_n=out["u_n"] + du_n,
                    w=out["w"] + 0.5 * (ft * du_t + fn * du_n))
         return out
