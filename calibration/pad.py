@@ -149,8 +149,68 @@ def linear_pad_response(seta, contact, mesh=(60, 6, 6), interface=None, pad_thic
                   interface=interface, mesh=spec, pad_thickness=pad_thickness, layout=1)
 
 
+@dataclass(frozen=True)
+class SoftTip:
+    """A modulus profile (a callable of ``s``, m -> Pa): ``base`` (a number, ``(root, tip)`` or a callable, as
+    :class:`fem.Seta` takes it) softened over the last ``delta`` of the arc length ``length``,
+    ``E(s) / (1 + kappa x^2)`` with ``x = (s - (length - delta)) / delta`` in ``[0, 1]``: the junction's rotational
+    compliance carried by the seta's own beam next to its tip (:func:`junction_seta`). A frozen dataclass, so that
+    a seta with it is keyed by the cache and pickled to workers."""
+
+    base: object
+    length: float
+    delta: float
+    kappa: float
+
+    def __call__(self, s):
+        s = np.asarray(s, dtype=float)
+        b = self.base
+        if callable(b):
+            E = np.broadcast_to(np.asarray(b(s), dtype=float), s.shape)
+        elif isinstance(b, tuple):
+            E = b[0] + (b[1] - b[0]) * (s / self.length)
+        else:
+            E = np.full(s.shape, float(b))
+        x = np.clip((s - (self.length - self.delta)) / self.delta, 0.0, 1.0)
+        return E / (1.0 + self.kappa * x * x)
+
+
+#: the soft tip's length over the seta's (:func:`junction_seta`; docs/reduced.md, "The pad correction")
+SOFT_TIP = 0.05
+
+
+def junction_seta(seta, contact, linear, delta: float = SOFT_TIP, n_elements: int = 8):
+    """``seta`` (``fem.Seta``) with a soft tip (:class:`SoftTip` over ``delta`` of its length) whose rotational
+    compliance under a tip moment (``fem.stiffness`` on ``n_elements`` P3 elements, the coupled seta's calibration
+    mesh) is the 2-D level's ``linear.rotational_compliance``: the junction's compliance in series with the seta at
+    its tip, so that the guided beam's large-rotation response, tabulated on this seta
+    (:func:`calibration.coupled.calibrate_coupled`), carries the junction's rotation (the tip's moment shed to it
+    changes with the load as the seta's tangent stiffness does). ``kappa`` is solved exactly: the compliance is
+    linear in it."""
+    import dataclasses
+
+    from common import validate
+    from fem import stiffness
+
+    d = validate.number("delta", delta, 0.0, 0.5, lo_open=True)
+    L0, Fu = float(seta.chord_length), float(contact.force_scale)
+    target = float(linear.rotational_compliance) / (L0 * Fu)
+
+    def soft(kappa):
+        return dataclasses.replace(seta, modulus=SoftTip(seta.modulus, float(seta.length), d * float(seta.length),
+                                                         float(kappa)))
+
+    c0 = float(stiffness(seta, order=3, n_elements=n_elements).compliance[2, 2])
+    c1 = float(stiffness(soft(1.0), order=3, n_elements=n_elements).compliance[2, 2])
+    kappa = (target - c0) / (c1 - c0)
+    if not kappa > -1.0:
+        raise validate.expected("linear.rotational_compliance", f"a junction that a soft tip can carry (kappa > -1; "
+                                f"the beam's own is {c0 * L0 * Fu:.6g})", linear.rotational_compliance)
+    return soft(kappa)
+
+
 def matched_padded_seta(coupled, geometry: PadGeometry, linear, measure: str = "averaged",
-                        scale_remainder: bool = True):
+                        scale_remainder: bool = True, soft_tip: bool = False):
     """The :class:`reduced.padded.PaddedSeta` whose junction is the 2-D level's own linear response.
 
     Parameters
@@ -160,6 +220,8 @@ def matched_padded_seta(coupled, geometry: PadGeometry, linear, measure: str = "
     linear : fem.continuum.influence.LinearPad (:func:`linear_pad_response`)
     measure : "averaged" (the 2-D level's default), "peak", or "eq2" (Eq. 2 about the tip of the pad moment)
     scale_remainder : see :class:`reduced.padded.PaddedSeta`
+    soft_tip : ``coupled`` is calibrated on :func:`junction_seta` (its tip already carries the junction's
+        rotational compliance): ``rho = 1``, the remainder is that seta's as tabulated
 
     In the linear limit its pad moment, root compliance and criterion are the 2-D model's (to round-off); the
     large-rotation remainder is the coupled seta's.
@@ -171,5 +233,5 @@ def matched_padded_seta(coupled, geometry: PadGeometry, linear, measure: str = "
     validate.one_of("measure", measure, MEASURES)
     law = None if measure == "eq2" else InfluenceCriterion(linear.means if measure == "averaged" else linear.peaks)
     junction = Junction(linear.moment_gain, linear.compliance, linear.rotational_compliance)
-    return PaddedSeta(coupled, law, tip_compliance=geometry.tip_compliance, scale_remainder=scale_remainder,
-                      junction=junction)
+    s_aa = linear.rotational_compliance if soft_tip else geometry.tip_compliance
+    return PaddedSeta(coupled, law, tip_compliance=s_aa, scale_remainder=scale_remainder, junction=junction)

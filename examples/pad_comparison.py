@@ -7,8 +7,11 @@ For four setae — the fem/ default strip (``fem.Seta`` rectangle 4.2 x 4.2 µm,
 * the 2-D continuum at its default criterion (traction averaged over ``ell = w/20``) and at ``measure="eq2"``
   (Eq. 2 of its traction's resultants about the strip's tip), adaptive rays (:func:`fem.rays.adaptive_rays`,
   tolerance 1 %), mesh ``--mesh`` (default (60, 6, 6));
-* the coupled reduced seta with the Winkler pad (:mod:`reduced.pad`), criterion ``"averaged"`` (against the 2-D
-  default) and ``"eq2"`` (against the 2-D ``eq2``), and the coupled seta without pad, on the 2-D rays and on its own;
+* the coupled reduced seta on the 2-D level's own linear junction (:func:`calibration.pad.matched_padded_seta`: the
+  influence functions and compliance of :func:`fem.continuum.influence.linear_pad` on the same mesh), criterion
+  ``"averaged"`` (against the 2-D default) and ``"eq2"`` (against the 2-D ``eq2``) — the pad correction;
+* the closed forms beside it: the coupled seta with the Winkler pad (:mod:`reduced.pad`) and with Hetényi's, and the
+  coupled seta without pad, on the 2-D rays and on its own;
 * the 1-D beam + rigid pad (adaptive rays) and the two springs + extension,
 
 compared by :func:`reduced.metrics.compare_regions` (IoU, largest boundary distance, area ratio).
@@ -159,7 +162,9 @@ def compare(seta_name: str, cache: Path, mesh=(60, 6, 6), joint_height: float = 
             compute_fine: bool = False) -> dict:
     """Every level's region against the 2-D averaged and ``eq2`` regions of one seta: ``{"rows": [...], ...}``."""
     from calibration.model_error import reduced_models
-    from calibration.pad import pad_geometry, padded_seta, tip_stiffness, winkler_pad
+    from calibration.cache import Cache
+    from calibration.pad import (linear_pad_response, matched_padded_seta, pad_geometry, padded_seta, tip_stiffness,
+                                 winkler_pad)
     from reduced.metrics import compare_regions, reduced_polygon
     from reduced.pad import HetenyiPad
 
@@ -170,7 +175,16 @@ def compare(seta_name: str, cache: Path, mesh=(60, 6, 6), joint_height: float = 
     geo = pad_geometry(seta, contact)
     pad = winkler_pad(geo, joint_height)
     het = HetenyiPad(geo.width, geo.thickness, geo.modulus, geo.k_n, geo.footprint)
+    t0 = time.perf_counter()
+    lin_pad = linear_pad_response(seta, contact, mesh, cache=Cache(None if cache is None else Path(cache) / "fe"))
+    lin_seconds = time.perf_counter() - t0
+    matched = {m: matched_padded_seta(cs, geo, lin_pad, m) for m in ("averaged", "eq2")}
+    t0 = time.perf_counter()
+    matched_region = matched["averaged"].adhesion_region(n=2000)
+    region_seconds = time.perf_counter() - t0
     reduced = {
+        "coupled + 2-D linear junction, averaged": (matched["averaged"], "averaged"),
+        "coupled + 2-D linear junction, Eq. 2 about the tip": (matched["eq2"], "eq2"),
         "coupled + Winkler pad, averaged, tip spring": (padded_seta(cs, geo, "averaged", joint_height), "averaged"),
         "coupled + Winkler pad, averaged, no tip spring": (padded_seta(cs, geo, "averaged", joint_height,
                                                                         tip_spring=False), "averaged"),
@@ -209,14 +223,27 @@ def compare(seta_name: str, cache: Path, mesh=(60, 6, 6), joint_height: float = 
     for m in ("averaged", "eq2"):
         p = padded_seta(cs, geo, m, joint_height)
         linear_only = PaddedSeta(cs, p.criterion_law, p.tip_stiffness, p.tip_compliance, scale_remainder=False)
+        unscaled = matched_padded_seta(cs, geo, lin_pad, m, scale_remainder=False)
         remainder[m] = {"between": compare_regions(_on_rays(linear_only, ref[m]), _on_rays(p, ref[m]))["iou"],
-                        "unscaled_vs_2d": compare_regions(_on_rays(linear_only, ref[m]), ref_poly[m])["iou"]}
+                        "unscaled_vs_2d": compare_regions(_on_rays(linear_only, ref[m]), ref_poly[m])["iou"],
+                        "matched_between": compare_regions(_on_rays(unscaled, ref[m]),
+                                                           _on_rays(matched[m], ref[m]))["iou"],
+                        "matched_unscaled_vs_2d": compare_regions(_on_rays(unscaled, ref[m]), ref_poly[m])["iou"],
+                        "matched_linear_seta_vs_2d": compare_regions(
+                            _on_rays(matched_padded_seta(cs.linear, geo, lin_pad, m), ref[m]), ref_poly[m])["iou"]}
     out = {"seta": seta_name, "mesh": list(mesh), "joint_height": joint_height,
            "reference": {m: {k: r[k] for k in ("rays", "area", "area_change", "iou_change", "converged", "seconds")}
                          | {"failed": sum(s != "detached" for s in r["statuses"])} for m, r in ref.items()},
            "beam": {k: beam[k] for k in ("rays", "area", "area_change", "iou_change")},
            "coupled": {k: cs.source[k] for k in ("rays", "fe_rays")}, "rows": rows, "joint_height_study": sens,
            "remainder_scaling_iou": remainder, "tip_stiffness": tip_stiffness(geo, pad),
+           "linear_junction": {"rho": matched["averaged"].rho, "moment_gain": lin_pad.moment_gain.tolist(),
+                               "coupled_moment_gain": cs.moment_gain.tolist(),
+                               "rotational_compliance": lin_pad.rotational_compliance,
+                               "forms": int(matched["averaged"].criterion_law.forms.shape[0]),
+                               "windows": int(lin_pad.starts.size), "solve_seconds": lin_pad.seconds,
+                               "seconds": lin_seconds, "region_2000_seconds": region_seconds,
+                               "region_rays": 720 + 128},
            "tip_compliance": geo.tip_compliance, "footprint_um": list(geo.footprint), "pad": {
                "width_um": geo.width, "thickness_um": geo.thickness, "modulus_MPa": geo.modulus, "k_n": geo.k_n,
                "bending_length_um": 1.0 / pad.beta, "joint_MPa_per_um": pad.joint}}
@@ -226,8 +253,8 @@ def compare(seta_name: str, cache: Path, mesh=(60, 6, 6), joint_height: float = 
         out["mesh_error"] = {m: {"fine_mesh": list(fine_mesh), "fine_rays": f["rays"],
                                  **compare_regions(ref_poly[m], polygon(f))} for m, f in fine.items() if f is not None}
     ratios = {}
-    for m, key in (("averaged", "coupled + Winkler pad, averaged, tip spring"),
-                   ("eq2", "coupled + tip spring, Eq. 2 about the tip")):
+    for m, key in (("averaged", "coupled + 2-D linear junction, averaged"),
+                   ("eq2", "coupled + 2-D linear junction, Eq. 2 about the tip")):
         d = np.array(ref[m]["directions"], float)
         pts = np.array([[np.nan if v is None else v for v in p] for p in ref[m]["points"]], float)
         ok = np.isfinite(pts[:, 0]) & (pts[:, 1] >= -0.5)
@@ -238,10 +265,10 @@ def compare(seta_name: str, cache: Path, mesh=(60, 6, 6), joint_height: float = 
                      "percentiles_5_50_95": np.percentile(q[np.isfinite(q)], [5, 50, 95]).tolist()}
     out["ray_ratio"] = ratios
     out["polygons"] = {"2-D averaged": ref_poly["averaged"].tolist(), "2-D eq2": ref_poly["eq2"].tolist(),
-                       "padded averaged": reduced_polygon(
+                       "padded averaged": reduced_polygon(matched_region).tolist(),
+                       "padded eq2": reduced_polygon(matched["eq2"].adhesion_region(n=400)).tolist(),
+                       "Winkler pad averaged": reduced_polygon(
                            reduced["coupled + Winkler pad, averaged, tip spring"][0].adhesion_region(n=400)).tolist(),
-                       "padded eq2": reduced_polygon(
-                           reduced["coupled + tip spring, Eq. 2 about the tip"][0].adhesion_region(n=400)).tolist(),
                        "coupled, no pad": reduced_polygon(
                            reduced["coupled, Eq. 2 about the tip (no pad)"][0].adhesion_region(n=400)).tolist(),
                        "1-D beam + rigid pad": polygon(beam).tolist()}
@@ -285,17 +312,32 @@ def table(results: list) -> list:
             lines.append(f"| {r['seta']} | {x['joint_height']:g} | {x['rho']:.3f} | {x['averaged']:.3f} | "
                          f"{x['eq2']:.3f} |")
     lines += ["", "The large-deflection remainder of the pad moment scaled by rho (the default) or left as the guided "
-              "beam's: IoU between the two, and of the unscaled one against the 2-D region (averaged / eq2):", "",
-              "| seta | IoU scaled vs unscaled (averaged / eq2) | unscaled vs 2-D (averaged / eq2) |", "|---|---:|---:|"]
+              "beam's: IoU between the two, and of the unscaled one against the 2-D region (averaged / eq2); for the "
+              "2-D linear junction also the linear coupled seta on it (no remainder at all):", "",
+              "| seta | Winkler: scaled vs unscaled | Winkler: unscaled vs 2-D | 2-D junction: scaled vs unscaled | "
+              "2-D junction: unscaled vs 2-D | 2-D junction, linear seta, vs 2-D |", "|---|---:|---:|---:|---:|---:|"]
     for r in results:
         x = r["remainder_scaling_iou"]
-        lines.append(f"| {r['seta']} | {x['averaged']['between']:.3f} / {x['eq2']['between']:.3f} | "
-                     f"{x['averaged']['unscaled_vs_2d']:.3f} / {x['eq2']['unscaled_vs_2d']:.3f} |")
+        cells = [f"{x['averaged'][k]:.3f} / {x['eq2'][k]:.3f}" for k in
+                 ("between", "unscaled_vs_2d", "matched_between", "matched_unscaled_vs_2d",
+                  "matched_linear_seta_vs_2d")]
+        lines.append(f"| {r['seta']} | " + " | ".join(cells) + " |")
     lines += ["", "Per ray of the 2-D region (f_n >= -0.5): padded / 2-D detachment load, 5th, 50th and 95th percentile "
               "(figure pad_ray_ratio.png):", "", "| seta | averaged | eq2 |", "|---|---|---|"]
     for r in results:
         a, e = (r["ray_ratio"][m]["percentiles_5_50_95"] for m in ("averaged", "eq2"))
         lines.append(f"| {r['seta']} | {a[0]:.3f} / {a[1]:.3f} / {a[2]:.3f} | {e[0]:.3f} / {e[1]:.3f} / {e[2]:.3f} |")
+    lines += ["", "The 2-D linear junction (mesh of the 2-D regions): rho = S_aa / c_r, its moment gain against the guided "
+              "beam's, the linear forms kept of the windows, the time of its solves (with the model's build; cached "
+              "after) and of the padded seta's region of 2000 samples on 848 rays:", "",
+              "| seta | rho | a (2-D junction) | a (guided beam) | forms / windows | solves (s) | region (ms) |",
+              "|---|---:|---|---|---:|---:|---:|"]
+    for r in results:
+        j = r["linear_junction"]
+        a, b = j["moment_gain"], j["coupled_moment_gain"]
+        lines.append(f"| {r['seta']} | {j['rho']:.4f} | ({a[0]:.4f}, {a[1]:.4f}) | ({b[0]:.4f}, {b[1]:.4f}) | "
+                     f"{j['forms']} / {j['windows']} | {j['solve_seconds']:.2f} | "
+                     f"{1e3 * j['region_2000_seconds']:.0f} |")
     lines += ["", "| seta | footprint (µm) | bending length (µm) | tip spring k_r | seta tip compliance s_aa | "
               "1-D beam rays | coupled table rays (FE rays) |",
               "|---|---|---:|---:|---:|---:|---:|"]
@@ -317,6 +359,7 @@ def figure(results: list, path: Path) -> None:
 
     fig, axes = plt.subplots(1, len(results), figsize=(5.2 * len(results), 5.0), squeeze=False)
     style = {"2-D averaged": ("k", "-", 2.0), "padded averaged": ("tab:red", "-", 1.2),
+             "Winkler pad averaged": ("tab:orange", "-", 0.8),
              "2-D eq2": ("0.5", "--", 2.0), "padded eq2": ("tab:blue", "--", 1.2),
              "coupled, no pad": ("tab:green", ":", 1.2), "1-D beam + rigid pad": ("tab:purple", "-.", 1.0)}
     for ax, r in zip(axes[0], results):
@@ -362,8 +405,9 @@ def ratio_figure(results: list, path: Path) -> None:
 
 
 def traction_figure(names, path: Path, mesh=(60, 6, 6), joint_height: float = 0.5, load=(0.03, 0.03)) -> dict:
-    """The normal traction under the pad at one load: the 2-D model, the Winkler pad and Hetényi's closed form driven
-    by the 2-D traction's own resultants, and Eq. 2's line; returns the largest window means ``{seta: {...}}``."""
+    """The normal traction under the pad at one load: the 2-D model; the 2-D linear junction's influence functions,
+    the Winkler pad and Hetényi's closed form driven by the 2-D traction's own resultants; and Eq. 2's line; returns
+    the largest window means ``{seta: {...}}``."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -372,6 +416,7 @@ def traction_figure(names, path: Path, mesh=(60, 6, 6), joint_height: float = 0.
     from calibration.pad import pad_geometry, winkler_pad
     from common.io import atomic
     from fem.continuum import ContinuumModel
+    from fem.continuum.influence import linear_pad
     from reduced.pad import HetenyiPad
 
     fig, axes = plt.subplots(1, len(names), figsize=(5.2 * len(names), 4.2), squeeze=False)
@@ -392,6 +437,13 @@ def traction_figure(names, path: Path, mesh=(60, 6, 6), joint_height: float = 0.
         ell = geo.width / 20
         starts = np.linspace(-geo.width / 2, geo.width / 2 - ell, 401)
         row = {"2-D": st.criterion}
+        # the 2-D linear junction driven by the loads and the 2-D model's own pad moment about the tip
+        lp = linear_pad(model.setup)
+        _, M = model.eq2_resultants(st)
+        q = np.array([load[0], load[1], -M / (lp.chord_length * model.force_unit)])
+        xs, sig_lin = model.trace.sample(q @ lp.sigma)
+        ax.plot(xs, sig_lin / sad, color="tab:green", lw=1.2, ls="--", label="2-D linear junction (its pad moment)")
+        row["2-D linear junction"] = float(np.max(q @ lp.means))
         for (label, pad), col in zip(pads.items(), ("tab:red", "tab:orange", "tab:blue")):
             ax.plot(x, pad.traction(x, P, Q) / sad, color=col, lw=1.2, label=label)
             c = pad.cumulative(starts + ell) - pad.cumulative(starts)

@@ -180,29 +180,42 @@ def test_padded_region_scans_and_bad_input_is_refused(default_strip):
 
 
 def test_padded_region_against_a_coarse_2d_region():
-    """Detachment loads of the padded coupled seta (calibrated from the beam, ~3 s) against the 2-D model's default
-    (averaged) criterion on 12 rays of a coarse mesh (20 x 2 + 2, ~1 s), slender strip (h = 2.1 µm).
+    """Detachment loads of the padded coupled seta (calibrated from the beam, 3-15 s) against the 2-D model's default
+    (averaged) criterion on 12 rays of a coarse mesh (20 x 2 + 2, ~1-5 s), slender strip (h = 2.1 µm).
 
-    Tolerance: the largest relative difference 0.15 and the mean 0.06 (measured 0.097 and 0.033; the coarse mesh is
-    4-7 % from its limit in IoU, docs/detachment.md §6, and the padded seta's own error on the fine mesh is IoU 0.87,
-    §6.2). The rigid pad (Eq. 2, the coupled seta alone) is off by a factor of about 2 on this seta: the test fails
-    on it."""
+    * On the 2-D level's own linear junction solved on the same mesh (calibration.pad.matched_padded_seta), the
+      linear limit is the 2-D model's, so what is left is the large-rotation remainder alone: largest relative
+      difference below 0.06 and mean below 0.022 (measured 0.041 and 0.016; on the default strip 0.039 and 0.013).
+      The same junction with the linear seta (no remainder) is off by up to a factor of 2.8: the test tells.
+    * The closed-form Winkler pad: largest 0.15 and mean 0.06 (measured 0.097 and 0.033; the coarse mesh is 4-7 %
+      from its limit in IoU, docs/detachment.md §6). The rigid pad (Eq. 2, the coupled seta alone) is off by a
+      factor of about 2 on this seta: the test fails on it."""
     from calibration.coupled import calibrate_coupled
-    from calibration.pad import pad_geometry, padded_seta
+    from calibration.pad import matched_padded_seta, pad_geometry, padded_seta
     from fem import Contact, Seta
     from fem.continuum import ContinuumSetup, MeshSpec, MicroSeta, micro_contact
     from fem.continuum.detachment import adhesion_region
+    from fem.continuum.influence import linear_pad
 
     seta, contact = Seta(section="rectangle", depth=4.2e-6, height=2.1e-6), Contact()
     th = np.linspace(-math.pi, math.pi, 12, endpoint=False) + 0.1
-    fe = adhesion_region(ContinuumSetup(MicroSeta(seta), micro_contact(contact), mesh=MeshSpec(20, 2, 2)),
-                         np.column_stack([np.cos(th), np.sin(th)]), workers=1)
+    setup = ContinuumSetup(MicroSeta(seta), micro_contact(contact), mesh=MeshSpec(20, 2, 2))
+    fe = adhesion_region(setup, np.column_stack([np.cos(th), np.sin(th)]), workers=1)
     assert all(r.status == "detached" for r in fe.rays)
     ref = np.array([r.t for r in fe.rays])
     coupled = calibrate_coupled(seta, contact)
-    r, status = padded_seta(coupled, pad_geometry(seta, contact), "averaged").detachment_along(th)
-    assert np.all(status == "detached")
-    err = np.abs(r / ref - 1)
+    geo = pad_geometry(seta, contact)
+    lp = linear_pad(setup)
+
+    def error(model):
+        r, status = model.detachment_along(th)
+        assert np.all(status == "detached")
+        return np.abs(r / ref - 1)
+
+    err = error(matched_padded_seta(coupled, geo, lp, "averaged"))
+    assert err.max() < 0.06 and err.mean() < 0.022, err
+    assert error(matched_padded_seta(coupled.linear, geo, lp, "averaged")).max() > 0.5
+    err = error(padded_seta(coupled, geo, "averaged"))
     assert err.max() < 0.15 and err.mean() < 0.06, err
     assert np.max(np.abs(coupled.detachment_along(th)[0] / ref - 1)) > 0.5
 

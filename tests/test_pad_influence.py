@@ -1,0 +1,155 @@
+"""The 2-D model's linear response at the strip's junction with its pad (fem/continuum/influence.py) and the padded
+seta built on it (calibration.pad.matched_padded_seta): identities in the linear limit, equilibrium, convergence
+with the mesh, and the padded seta against a coarse 2-D region at equal mesh and criterion."""
+import math
+
+import numpy as np
+import pytest
+
+from fem import Contact, Seta
+from fem.continuum import ContinuumModel, ContinuumSetup, MeshSpec, MicroSeta, micro_contact
+from fem.continuum.influence import LinearPad, linear_pad
+
+COARSE = MeshSpec(20, 2, 2)
+
+
+def _strip(h):
+    return Seta(section="rectangle", depth=4.2e-6, height=h), Contact()
+
+
+def _setup(seta, contact, mesh=COARSE, measure="averaged"):
+    return ContinuumSetup(MicroSeta(seta), micro_contact(contact), mesh=mesh, measure=measure)
+
+
+def _directions(n=16):
+    th = np.linspace(-math.pi, math.pi, n, endpoint=False) + 0.05
+    return np.column_stack([np.cos(th), np.sin(th)])
+
+
+@pytest.mark.parametrize("h", [4.2e-6, 8.4e-6])
+def test_the_free_root_solves_recombine_into_the_fixed_root_models_own_linear_response(h):
+    """The fixed root (phi = 0) is the Schur complement of the free-root solves: the traction, the root displacement
+    and the criterion's rate must equal the fixed-root model's own ``dz/df`` at zero load to solver precision
+    (1e-12 measured; 1e-8 allowed: two factorisations of different matrices)."""
+    seta, contact = _strip(h)
+    lp = linear_pad(_setup(seta, contact))
+    model = ContinuumModel(_setup(seta, contact))
+    dz = model.zero_state().dz_df
+    sigma_fixed, _ = model._pad_tractions(dz)
+    q = np.column_stack([np.eye(2), lp.moment_gain])  # junction loads (f_t, f_n, m_c) per unit f_t, f_n
+    sigma = q @ lp.sigma
+    np.testing.assert_allclose(sigma, sigma_fixed, atol=1e-8 * np.abs(sigma_fixed).max())
+    L0 = lp.chord_length
+    u = np.stack([-dz[:, model.n_free], dz[:, model.n_free + 1]]) / L0  # columns: per unit f_t, f_n
+    np.testing.assert_allclose(lp.compliance, u, rtol=1e-8)
+    for d in _directions(8):
+        assert lp.criterion_rate(d) == pytest.approx(model.criterion_rate_at_zero(d), rel=1e-8)
+
+
+def test_the_traction_balances_the_junction_loads():
+    """Per unit junction load the interface tractions have the force and the moment about the tip of that load
+    (equilibrium of the whole free-root body), per unit depth and sigma_ad w: per unit f_n a normal resultant 1,
+    per unit f_t a shear resultant k_s u_x of -1 (the pad slides toward -x), per unit m_c a moment
+    about the tip of -L0 (m_c > 0 lifts the proximal edge); the others vanish (to 1e-8: the solves' round-off,
+    2e-10 measured)."""
+    from fem.continuum.cohesive import PadTrace
+
+    seta, contact = _strip(4.2e-6)
+    setup = _setup(seta, contact)
+    lp = linear_pad(setup)
+    trace = PadTrace(np.arange(lp.x.size), lp.x)
+    sad, w, tp, L0 = setup.contact.sigma_ad, setup.contact.pad_width, setup.contact.pad_thickness, lp.chord_length
+    F = np.array([trace.resultants(s)[0] for s in lp.sigma]) / (sad * w)
+    T = np.array([trace.resultants(t)[0] for t in lp.tau]) / (sad * w)
+    M = np.array([trace.resultants(s)[1] + tp * trace.resultants(t)[0] for s, t in zip(lp.sigma, lp.tau)])
+    np.testing.assert_allclose(F, [0, 1, 0], atol=1e-8)
+    np.testing.assert_allclose(T, [-1, 0, 0], atol=1e-8)
+    np.testing.assert_allclose(M / (sad * w * L0), [0, 0, -1], atol=1e-8)
+    # symmetric compliance (Maxwell-Betti), positive rotational compliance
+    assert abs(lp.compliance[0, 1] - lp.compliance[1, 0]) < 1e-12 * np.abs(lp.compliance).max()
+    assert lp.rotational_compliance > 0
+    # the JSON round trip is exact
+    again = LinearPad.from_dict(lp.as_dict())
+    np.testing.assert_array_equal(again.means, lp.means)
+    assert again.rotational_compliance == lp.rotational_compliance
+
+
+def test_the_influence_functions_converge_with_the_mesh():
+    """The criterion's rate over 32 directions, the moment gain and the rotational compliance on the graded meshes
+    10f x f + f, f = 2, 4, 8: the changes shrink at an order above 1.2 (measured 1.5-2 for the rate on the
+    default strip, 2.1 for the compliance; docs/detachment.md §2 gives 2.1 for the detachment load) and f = 8
+    is within 0.5 % of f = 4 in the rate."""
+    seta, contact = _strip(4.2e-6)
+    d = _directions(32)
+    out = []
+    for f in (2, 4, 8):
+        lp = linear_pad(_setup(seta, contact, MeshSpec(10 * f, f, f)))
+        out.append((np.array([lp.criterion_rate(x) for x in d]), lp.moment_gain, lp.rotational_compliance))
+    for k in range(3):
+        a, b, c = (np.atleast_1d(o[k]) for o in out)
+        d1, d2 = np.max(np.abs(b - a)) / np.abs(c).max(), np.max(np.abs(c - b)) / np.abs(c).max()
+        assert math.log2(d1 / d2) > 1.2, (k, d1, d2)
+    assert np.max(np.abs(out[2][0] - out[1][0])) / out[2][0].max() < 0.015
+
+
+@pytest.fixture(scope="module")
+def linear_setae():
+    """Linear coupled setae (the guided beam's exact linear limit, no table) with their pad geometry and linear pad."""
+    from calibration.coupled import linear_guided
+    from calibration.pad import pad_geometry
+    from fem import stiffness
+    from reduced import CoupledSeta
+
+    out = []
+    for h in (4.2e-6, 8.4e-6, 2.1e-6):
+        seta, contact = _strip(h)
+        C, a = linear_guided(stiffness(seta).compliance, seta.theta0, seta.chord_length, contact.force_scale)
+        out.append((seta, contact, CoupledSeta(seta.theta0, seta.chord_length / contact.pad_width, C, a),
+                    pad_geometry(seta, contact), linear_pad(_setup(seta, contact))))
+    return out
+
+
+@pytest.mark.parametrize("measure", ["averaged", "peak", "eq2"])
+def test_the_matched_padded_seta_is_the_2d_model_in_the_linear_limit(linear_setae, measure):
+    """On three setae the padded linear coupled seta's criterion along 16 directions, its pad moment and its root
+    displacement equal the 2-D model's linear response (the fixed-root model's criterion_rate_at_zero, dz/df) at
+    the same mesh and measure: to 1e-8 (round-off of the two solves, and the criterion's rate taken at t = 1e-7).
+    The closed-form Winkler pad misses the averaged rate by 1-11 % (docs/detachment.md §6.2): the test tells."""
+    from calibration.pad import matched_padded_seta, padded_seta
+
+    d = _directions()
+    t = 1e-7
+    for seta, contact, lin, geo, lp in linear_setae:
+        model = ContinuumModel(_setup(seta, contact, measure=measure))
+        ref = np.array([model.criterion_rate_at_zero(x) for x in d])
+        padded = matched_padded_seta(lin, geo, lp, measure)
+        got = padded.criterion(t * d[:, 0], t * d[:, 1]) / t
+        np.testing.assert_allclose(got, ref, rtol=1e-8, atol=1e-8 * ref.max())
+        r = padded.response(d[:, 0], d[:, 1])
+        dz = model.zero_state().dz_df
+        np.testing.assert_allclose(np.stack([r["u_t"], r["u_n"]]),
+                                   (np.stack([-dz[:, model.n_free], dz[:, model.n_free + 1]]) / lp.chord_length) @ d.T,
+                                   rtol=1e-8)
+        if measure == "averaged":
+            old = padded_seta(lin, geo, measure).criterion(t * d[:, 0], t * d[:, 1]) / t
+            assert np.max(np.abs(old - ref)) / ref.max() > 1e-3
+
+
+def test_bad_input_is_refused_in_one_line(linear_setae):
+    from reduced.pad import InfluenceCriterion
+    from reduced.padded import Junction, PaddedSeta
+
+    _, _, lin, geo, lp = linear_setae[0]
+    with pytest.raises(ValueError, match=r"^means: expected finite values of shape \(3, k >= 1\), got \(2, 5\)"):
+        InfluenceCriterion(np.zeros((2, 5)))
+    with pytest.raises(ValueError, match=r"^rotational_compliance: expected a number > 0, got -1"):
+        Junction(lp.moment_gain, lp.compliance, -1.0)
+    with pytest.raises(ValueError, match=r"^compliance: expected a positive definite matrix"):
+        Junction(lp.moment_gain, -np.eye(2), 1.0)
+    junction = Junction(lp.moment_gain, lp.compliance, lp.rotational_compliance)
+    with pytest.raises(ValueError, match=r"^tip_stiffness: expected inf with a junction"):
+        PaddedSeta(lin, None, 1.0, geo.tip_compliance, junction=junction)
+    with pytest.raises(ValueError, match=r"^tip_compliance: expected a number > 0 with a junction"):
+        PaddedSeta(lin, None, junction=junction)
+    with pytest.raises(ValueError, match=r"^junction: expected a Junction or None, got 'dict'"):
+        PaddedSeta(lin, None, tip_compliance=1.0, junction={})
