@@ -210,7 +210,7 @@ def junction_seta(seta, contact, linear, delta: float = SOFT_TIP, n_elements: in
 
 
 def matched_padded_seta(coupled, geometry: PadGeometry, linear, measure: str = "averaged",
-                        scale_remainder: bool = True, soft_tip: bool = False):
+                        scale_remainder: bool = True, soft_tip: bool = False, tol: float = 1e-5):
     """The :class:`reduced.padded.PaddedSeta` whose junction is the 2-D level's own linear response.
 
     Parameters
@@ -222,16 +222,18 @@ def matched_padded_seta(coupled, geometry: PadGeometry, linear, measure: str = "
     scale_remainder : see :class:`reduced.padded.PaddedSeta`
     soft_tip : ``coupled`` is calibrated on :func:`junction_seta` (its tip already carries the junction's
         rotational compliance): ``rho = 1``, the remainder is that seta's as tabulated
+    tol : the criterion's forms kept to this relative error (:class:`reduced.pad.InfluenceCriterion`; 0: exact)
 
-    In the linear limit its pad moment, root compliance and criterion are the 2-D model's (to round-off); the
-    large-rotation remainder is the coupled seta's.
+    In the linear limit its pad moment, root compliance and criterion are the 2-D model's (to round-off, and ``tol``
+    in the criterion); the large-rotation remainder is the coupled seta's.
     """
     from common import validate
     from reduced.pad import InfluenceCriterion
     from reduced.padded import Junction, PaddedSeta
 
     validate.one_of("measure", measure, MEASURES)
-    law = None if measure == "eq2" else InfluenceCriterion(linear.means if measure == "averaged" else linear.peaks)
+    law = None if measure == "eq2" else InfluenceCriterion(
+        linear.means if measure == "averaged" else linear.peaks, tol)
     junction = Junction(linear.moment_gain, linear.compliance, linear.rotational_compliance)
     s_aa = linear.rotational_compliance if soft_tip else geometry.tip_compliance
     return PaddedSeta(coupled, law, tip_compliance=s_aa, scale_remainder=scale_remainder, junction=junction)

@@ -8,8 +8,10 @@ For four setae — the fem/ default strip (``fem.Seta`` rectangle 4.2 x 4.2 µm,
   (Eq. 2 of its traction's resultants about the strip's tip), adaptive rays (:func:`fem.rays.adaptive_rays`,
   tolerance 1 %), mesh ``--mesh`` (default (60, 6, 6));
 * the coupled reduced seta on the 2-D level's own linear junction (:func:`calibration.pad.matched_padded_seta`: the
-  influence functions and compliance of :func:`fem.continuum.influence.linear_pad` on the same mesh), criterion
-  ``"averaged"`` (against the 2-D default) and ``"eq2"`` (against the 2-D ``eq2``) — the pad correction;
+  influence functions and compliance of :func:`fem.continuum.influence.linear_pad` on the same mesh), its table
+  calibrated on the seta with the junction's rotational compliance at its tip (:func:`calibration.pad.junction_seta`),
+  criterion ``"averaged"`` (against the 2-D default) and ``"eq2"`` (against the 2-D ``eq2``) — the pad correction;
+  and the same junction with the guided seta's remainder scaled by ``rho`` instead;
 * the closed forms beside it: the coupled seta with the Winkler pad (:mod:`reduced.pad`) and with Hetényi's, and the
   coupled seta without pad, on the 2-D rays and on its own;
 * the 1-D beam + rigid pad (adaptive rays) and the two springs + extension,
@@ -163,8 +165,8 @@ def compare(seta_name: str, cache: Path, mesh=(60, 6, 6), joint_height: float = 
     """Every level's region against the 2-D averaged and ``eq2`` regions of one seta: ``{"rows": [...], ...}``."""
     from calibration.model_error import reduced_models
     from calibration.cache import Cache
-    from calibration.pad import (linear_pad_response, matched_padded_seta, pad_geometry, padded_seta, tip_stiffness,
-                                 winkler_pad)
+    from calibration.pad import (junction_seta, linear_pad_response, matched_padded_seta, pad_geometry, padded_seta,
+                                 tip_stiffness, winkler_pad)
     from reduced.metrics import compare_regions, reduced_polygon
     from reduced.pad import HetenyiPad
 
@@ -178,13 +180,20 @@ def compare(seta_name: str, cache: Path, mesh=(60, 6, 6), joint_height: float = 
     t0 = time.perf_counter()
     lin_pad = linear_pad_response(seta, contact, mesh, cache=Cache(None if cache is None else Path(cache) / "fe"))
     lin_seconds = time.perf_counter() - t0
-    matched = {m: matched_padded_seta(cs, geo, lin_pad, m) for m in ("averaged", "eq2")}
     t0 = time.perf_counter()
-    matched_region = matched["averaged"].adhesion_region(n=2000)
+    soft = junction_seta(seta, contact, lin_pad)
+    cs_soft = coupled(soft, contact, cache)
+    soft_seconds = time.perf_counter() - t0
+    junction_models = {m: matched_padded_seta(cs_soft, geo, lin_pad, m, soft_tip=True) for m in ("averaged", "eq2")}
+    scaled = {m: matched_padded_seta(cs, geo, lin_pad, m) for m in ("averaged", "eq2")}
+    t0 = time.perf_counter()
+    matched_region = junction_models["averaged"].adhesion_region(n=2000)
     region_seconds = time.perf_counter() - t0
     reduced = {
-        "coupled + 2-D linear junction, averaged": (matched["averaged"], "averaged"),
-        "coupled + 2-D linear junction, Eq. 2 about the tip": (matched["eq2"], "eq2"),
+        "coupled + 2-D linear junction (soft tip), averaged": (junction_models["averaged"], "averaged"),
+        "coupled + 2-D linear junction (soft tip), Eq. 2 about the tip": (junction_models["eq2"], "eq2"),
+        "coupled + 2-D linear junction (remainder scaled by rho), averaged": (scaled["averaged"], "averaged"),
+        "coupled + 2-D linear junction (remainder scaled by rho), Eq. 2 about the tip": (scaled["eq2"], "eq2"),
         "coupled + Winkler pad, averaged, tip spring": (padded_seta(cs, geo, "averaged", joint_height), "averaged"),
         "coupled + Winkler pad, averaged, no tip spring": (padded_seta(cs, geo, "averaged", joint_height,
                                                                         tip_spring=False), "averaged"),
@@ -227,7 +236,7 @@ def compare(seta_name: str, cache: Path, mesh=(60, 6, 6), joint_height: float = 
         remainder[m] = {"between": compare_regions(_on_rays(linear_only, ref[m]), _on_rays(p, ref[m]))["iou"],
                         "unscaled_vs_2d": compare_regions(_on_rays(linear_only, ref[m]), ref_poly[m])["iou"],
                         "matched_between": compare_regions(_on_rays(unscaled, ref[m]),
-                                                           _on_rays(matched[m], ref[m]))["iou"],
+                                                           _on_rays(scaled[m], ref[m]))["iou"],
                         "matched_unscaled_vs_2d": compare_regions(_on_rays(unscaled, ref[m]), ref_poly[m])["iou"],
                         "matched_linear_seta_vs_2d": compare_regions(
                             _on_rays(matched_padded_seta(cs.linear, geo, lin_pad, m), ref[m]), ref_poly[m])["iou"]}
@@ -237,10 +246,13 @@ def compare(seta_name: str, cache: Path, mesh=(60, 6, 6), joint_height: float = 
            "beam": {k: beam[k] for k in ("rays", "area", "area_change", "iou_change")},
            "coupled": {k: cs.source[k] for k in ("rays", "fe_rays")}, "rows": rows, "joint_height_study": sens,
            "remainder_scaling_iou": remainder, "tip_stiffness": tip_stiffness(geo, pad),
-           "linear_junction": {"rho": matched["averaged"].rho, "moment_gain": lin_pad.moment_gain.tolist(),
+           "soft_tip": {"delta": soft.modulus.delta / soft.length, "kappa": soft.modulus.kappa,
+                        "seconds": soft_seconds, "rays": cs_soft.source.get("rays"),
+                        "iou_by_delta": soft_tip_study(seta, contact, lin_pad, cache, ref, ref_poly)},
+           "linear_junction": {"rho": scaled["averaged"].rho, "moment_gain": lin_pad.moment_gain.tolist(),
                                "coupled_moment_gain": cs.moment_gain.tolist(),
                                "rotational_compliance": lin_pad.rotational_compliance,
-                               "forms": int(matched["averaged"].criterion_law.forms.shape[0]),
+                               "forms": int(junction_models["averaged"].criterion_law.forms.shape[0]),
                                "windows": int(lin_pad.starts.size), "solve_seconds": lin_pad.seconds,
                                "seconds": lin_seconds, "region_2000_seconds": region_seconds,
                                "region_rays": 720 + 128},
@@ -253,8 +265,8 @@ def compare(seta_name: str, cache: Path, mesh=(60, 6, 6), joint_height: float = 
         out["mesh_error"] = {m: {"fine_mesh": list(fine_mesh), "fine_rays": f["rays"],
                                  **compare_regions(ref_poly[m], polygon(f))} for m, f in fine.items() if f is not None}
     ratios = {}
-    for m, key in (("averaged", "coupled + 2-D linear junction, averaged"),
-                   ("eq2", "coupled + 2-D linear junction, Eq. 2 about the tip")):
+    for m, key in (("averaged", "coupled + 2-D linear junction (soft tip), averaged"),
+                   ("eq2", "coupled + 2-D linear junction (soft tip), Eq. 2 about the tip")):
         d = np.array(ref[m]["directions"], float)
         pts = np.array([[np.nan if v is None else v for v in p] for p in ref[m]["points"]], float)
         ok = np.isfinite(pts[:, 0]) & (pts[:, 1] >= -0.5)
@@ -266,12 +278,29 @@ def compare(seta_name: str, cache: Path, mesh=(60, 6, 6), joint_height: float = 
     out["ray_ratio"] = ratios
     out["polygons"] = {"2-D averaged": ref_poly["averaged"].tolist(), "2-D eq2": ref_poly["eq2"].tolist(),
                        "padded averaged": reduced_polygon(matched_region).tolist(),
-                       "padded eq2": reduced_polygon(matched["eq2"].adhesion_region(n=400)).tolist(),
+                       "padded eq2": reduced_polygon(junction_models["eq2"].adhesion_region(n=400)).tolist(),
                        "Winkler pad averaged": reduced_polygon(
                            reduced["coupled + Winkler pad, averaged, tip spring"][0].adhesion_region(n=400)).tolist(),
                        "coupled, no pad": reduced_polygon(
                            reduced["coupled, Eq. 2 about the tip (no pad)"][0].adhesion_region(n=400)).tolist(),
                        "1-D beam + rigid pad": polygon(beam).tolist()}
+    return out
+
+
+def soft_tip_study(seta, contact, lin_pad, cache, ref, ref_poly, deltas=(0.025, 0.05, 0.1)) -> list:
+    """IoU of the soft-tip padded seta against both 2-D regions for soft tips of ``deltas`` of the seta's length."""
+    from calibration.pad import junction_seta, matched_padded_seta, pad_geometry
+    from reduced.metrics import compare_regions
+
+    geo = pad_geometry(seta, contact)
+    out = []
+    for d in deltas:
+        cs = coupled(junction_seta(seta, contact, lin_pad, d), contact, cache)
+        row = {"delta": d}
+        for m in ("averaged", "eq2"):
+            p = matched_padded_seta(cs, geo, lin_pad, m, soft_tip=True)
+            row[m] = compare_regions(_on_rays(p, ref[m]), ref_poly[m])["iou"]
+        out.append(row)
     return out
 
 
@@ -327,6 +356,15 @@ def table(results: list) -> list:
     for r in results:
         a, e = (r["ray_ratio"][m]["percentiles_5_50_95"] for m in ("averaged", "eq2"))
         lines.append(f"| {r['seta']} | {a[0]:.3f} / {a[1]:.3f} / {a[2]:.3f} | {e[0]:.3f} / {e[1]:.3f} / {e[2]:.3f} |")
+    lines += ["", "The soft tip's length (over the seta's) that carries the junction's rotational compliance: IoU of the "
+              "padded seta against the 2-D averaged / eq2 regions (the default 0.05):", "",
+              "| seta | " + " | ".join(f"delta = {x['delta']:g}" for x in results[0]["soft_tip"]["iou_by_delta"]) +
+              " | kappa (0.05) | table rays (0.05) |", "|---|" + "---:|" * (len(results[0]["soft_tip"]["iou_by_delta"]) + 2)]
+    for r in results:
+        x = r["soft_tip"]
+        lines.append(f"| {r['seta']} | " + " | ".join(f"{y['averaged']:.4f} / {y['eq2']:.4f}"
+                                                       for y in x["iou_by_delta"]) +
+                     f" | {x['kappa']:.3f} | {x['rays']} |")
     lines += ["", "The 2-D linear junction (mesh of the 2-D regions): rho = S_aa / c_r, its moment gain against the guided "
               "beam's, the linear forms kept of the windows, the time of its solves (with the model's build; cached "
               "after) and of the padded seta's region of 2000 samples on 848 rays:", "",

@@ -542,37 +542,48 @@ class InfluenceCriterion:
     Parameters
     ----------
     means : (3, k) the measure's values per unit ``f_t``, ``f_n`` and ``m_c`` (dimensionless: the window means of
-        ``sigma_n / sigma_ad`` of the averaged measure, or the sampled trace of the peak measure), ``k >= 1``
+        ``sigma_n / sigma_ad`` of the averaged measure, or the sampled trace of the peak measure), ``k >= 1``, in the
+        order of the windows across the pad
+    tol : in [0, 1), the criterion's largest error allowed for fewer forms, relative to ``max |A| |q|`` (``q`` the
+        junction loads); 0 keeps every vertex of the hull (exact)
 
-    Calling it with ``(f_t, f_n, m_c)`` (broadcast) gives the largest of the ``k`` linear forms
-    ``f_t A_t + f_n A_n + m_c A_m``: the pad lets go where it reaches 1. Only the vertices of the convex hull of
-    the ``k`` points can be the largest, so only those are kept (exact: a linear form's maximum over a finite set
-    is attained at a vertex of its hull).
+    Calling it with ``(f_t, f_n, m_c)`` (broadcast) gives the largest of the linear forms
+    ``f_t A_t + f_n A_n + m_c A_m``: the pad lets go where it reaches 1. Only the vertices of the convex hull of the
+    ``k`` points can be the largest (a linear form's maximum over a finite set is attained at a vertex of its hull).
+    Of those, a form ``A_k`` between two kept neighbours ``A_i``, ``A_j`` (in window order) is dropped while its
+    distance ``e`` to the segment ``A_i A_j`` is at most ``tol max |A|`` (Douglas–Peucker): for any ``q``,
+    ``q . A_k - max(q . A_i, q . A_j) <= |q| e``, so the criterion is low by at most that. At the default 1e-5 about
+    130 of 430 windows of the default strip are kept; the 2-D level's own root tolerance is 1e-4.
     """
 
     means: np.ndarray
+    tol: float = 1e-5
     _forms: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         A = np.asarray(self.means, dtype=float)
         if A.ndim != 2 or A.shape[0] != 3 or A.shape[1] < 1 or not np.all(np.isfinite(A)):
             raise _validate.expected("means", "finite values of shape (3, k >= 1)", np.shape(self.means))
+        tol = _validate.number("tol", self.tol, 0.0, 1.0, hi_open=True)
         object.__setattr__(self, "means", A)
-        object.__setattr__(self, "_forms", _hull_vertices(A.T))
+        pts = _hull_vertices(A.T)
+        if tol > 0 and pts.shape[0] > 2:
+            pts = pts[_decimated(pts, tol * np.abs(A).max())]
+        object.__setattr__(self, "_forms", np.ascontiguousarray(pts.T))
 
     @property
     def forms(self) -> np.ndarray:
-        """The linear forms kept (the hull's vertices), shape (m, 3)."""
-        return self._forms
+        """The linear forms kept, shape (m, 3)."""
+        return self._forms.T
 
     def __call__(self, f_t, f_n, m_c) -> np.ndarray:
-        f_t, f_n, m_c = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (f_t, f_n, m_c)))
-        A = self._forms
-        return np.max(f_t[..., None] * A[:, 0] + f_n[..., None] * A[:, 1] + m_c[..., None] * A[:, 2], axis=-1)
+        q = np.stack(np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (f_t, f_n, m_c))), axis=-1)
+        return np.max(q @ self._forms, axis=-1)
 
 
 def _hull_vertices(pts: np.ndarray) -> np.ndarray:
-    """The rows of ``pts`` (k, d) at the vertices of their convex hull (all of them where the hull is degenerate)."""
+    """The rows of ``pts`` (k, d) at the vertices of their convex hull, in their order (all of them where the hull is
+    degenerate)."""
     if pts.shape[0] <= pts.shape[1] + 1:
         return pts.copy()
     from scipy.spatial import ConvexHull, QhullError
@@ -581,3 +592,25 @@ def _hull_vertices(pts: np.ndarray) -> np.ndarray:
         return pts[np.sort(ConvexHull(pts).vertices)]
     except QhullError:  # flat (e.g. a rigid pad): every point kept, still exact
         return pts.copy()
+
+
+def _decimated(pts: np.ndarray, eps: float) -> np.ndarray:
+    """Douglas–Peucker on the polyline ``pts`` (k, d): a mask keeping the ends and every point farther than ``eps``
+    from the segment between its kept neighbours."""
+    keep = np.zeros(pts.shape[0], bool)
+    keep[0] = keep[-1] = True
+    stack = [(0, pts.shape[0] - 1)]
+    while stack:
+        i, j = stack.pop()
+        if j <= i + 1:
+            continue
+        a, d = pts[i], pts[j] - pts[i]
+        inner = pts[i + 1:j] - a
+        L2 = float(d @ d)
+        t = np.clip(inner @ d / L2, 0.0, 1.0) if L2 > 0 else np.zeros(j - i - 1)
+        dist = np.linalg.norm(inner - t[:, None] * d, axis=1)
+        k = int(np.argmax(dist))
+        if dist[k] > eps:
+            keep[i + 1 + k] = True
+            stack += [(i, i + 1 + k), (i + 1 + k, j)]
+    return keep

@@ -122,7 +122,7 @@ def test_the_matched_padded_seta_is_the_2d_model_in_the_linear_limit(linear_seta
     for seta, contact, lin, geo, lp in linear_setae:
         model = ContinuumModel(_setup(seta, contact, measure=measure))
         ref = np.array([model.criterion_rate_at_zero(x) for x in d])
-        padded = matched_padded_seta(lin, geo, lp, measure)
+        padded = matched_padded_seta(lin, geo, lp, measure, tol=0.0)
         got = padded.criterion(t * d[:, 0], t * d[:, 1]) / t
         np.testing.assert_allclose(got, ref, rtol=1e-8, atol=1e-8 * ref.max())
         r = padded.response(d[:, 0], d[:, 1])
@@ -135,6 +135,24 @@ def test_the_matched_padded_seta_is_the_2d_model_in_the_linear_limit(linear_seta
             assert np.max(np.abs(old - ref)) / ref.max() > 1e-3
 
 
+def test_fewer_forms_keep_the_criterion_within_their_bound(linear_setae):
+    """reduced.pad.InfluenceCriterion with tol > 0 drops forms within tol max|A| of the segment between kept
+    neighbours: on 20,000 random junction loads the criterion is never above the exact one and never below it by more
+    than tol max|A| |q| (the bound of its docstring), and the default keeps a third of the windows or fewer."""
+    from reduced.pad import InfluenceCriterion
+
+    rng = np.random.default_rng(5)
+    for _, _, _, _, lp in linear_setae:
+        exact = InfluenceCriterion(lp.means, 0.0)
+        q = rng.normal(size=(3, 20000)) * np.array([[0.3], [0.3], [0.02]])
+        bound = np.abs(lp.means).max() * np.linalg.norm(q, axis=0)
+        for tol in (1e-5, 1e-3):
+            fewer = InfluenceCriterion(lp.means, tol)
+            gap = exact(*q) - fewer(*q)
+            assert gap.min() >= -1e-13 and np.all(gap <= tol * bound * (1 + 1e-9)), (tol, gap.max())
+        assert InfluenceCriterion(lp.means).forms.shape[0] <= lp.means.shape[1] / 3
+
+
 def test_bad_input_is_refused_in_one_line(linear_setae):
     from reduced.pad import InfluenceCriterion
     from reduced.padded import Junction, PaddedSeta
@@ -142,6 +160,8 @@ def test_bad_input_is_refused_in_one_line(linear_setae):
     _, _, lin, geo, lp = linear_setae[0]
     with pytest.raises(ValueError, match=r"^means: expected finite values of shape \(3, k >= 1\), got \(2, 5\)"):
         InfluenceCriterion(np.zeros((2, 5)))
+    with pytest.raises(ValueError, match=r"^tol: expected a finite number in \[0, 1\), got -1"):
+        InfluenceCriterion(lp.means, -1.0)
     with pytest.raises(ValueError, match=r"^rotational_compliance: expected a number > 0, got -1"):
         Junction(lp.moment_gain, lp.compliance, -1.0)
     with pytest.raises(ValueError, match=r"^compliance: expected a positive definite matrix"):
@@ -153,3 +173,35 @@ def test_bad_input_is_refused_in_one_line(linear_setae):
         PaddedSeta(lin, None, junction=junction)
     with pytest.raises(ValueError, match=r"^junction: expected a Junction or None, got 'dict'"):
         PaddedSeta(lin, None, tip_compliance=1.0, junction={})
+
+
+def test_the_soft_tip_carries_the_junctions_rotational_compliance(linear_setae):
+    """calibration.pad.junction_seta: the seta with a soft tip whose rotational compliance (fem.stiffness on the
+    coupled calibration's 8 P3 elements) is the 2-D level's c_r to 1e-10 (kappa solved exactly: the compliance is
+    linear in it), the rest of the seta untouched; the padded seta on its linear coupled seta is the 2-D model in the
+    linear limit (criterion and root displacement to 1e-8), as on the plain seta."""
+    from calibration.coupled import linear_guided
+    from calibration.pad import SOFT_TIP, junction_seta, matched_padded_seta
+    from fem import stiffness
+    from reduced import CoupledSeta
+
+    d = _directions()
+    t = 1e-7
+    for seta, contact, _, geo, lp in linear_setae[:2]:
+        soft = junction_seta(seta, contact, lp)
+        S = stiffness(soft, order=3, n_elements=8).compliance
+        L0, Fu = seta.chord_length, contact.force_scale
+        assert S[2, 2] * L0 * Fu == pytest.approx(lp.rotational_compliance, rel=1e-10)
+        s = np.linspace(0, seta.length * (1 - SOFT_TIP), 50)
+        np.testing.assert_allclose(soft.modulus_at(s), seta.modulus_at(s), rtol=1e-15)
+        assert soft.modulus_at(seta.length) < seta.modulus_at(seta.length)
+        C, a = linear_guided(S, seta.theta0, L0, Fu)
+        padded = matched_padded_seta(CoupledSeta(seta.theta0, seta.chord_length / contact.pad_width, C, a), geo, lp,
+                                     soft_tip=True, tol=0.0)
+        assert padded.rho == pytest.approx(1.0, rel=1e-10)
+        model = ContinuumModel(_setup(seta, contact))
+        ref = np.array([model.criterion_rate_at_zero(x) for x in d])
+        np.testing.assert_allclose(padded.criterion(t * d[:, 0], t * d[:, 1]) / t, ref, rtol=1e-8,
+                                   atol=1e-8 * ref.max())
+    with pytest.raises(ValueError, match=r"^delta: expected a finite number in \(0, 0.5\], got 0.7"):
+        junction_seta(seta, contact, lp, 0.7)

@@ -180,18 +180,21 @@ def test_padded_region_scans_and_bad_input_is_refused(default_strip):
 
 
 def test_padded_region_against_a_coarse_2d_region():
-    """Detachment loads of the padded coupled seta (calibrated from the beam, 3-15 s) against the 2-D model's default
-    (averaged) criterion on 12 rays of a coarse mesh (20 x 2 + 2, ~1-5 s), slender strip (h = 2.1 µm).
+    """Detachment loads of the padded coupled seta against the 2-D model's default (averaged) criterion on 12 rays of
+    a coarse mesh (20 x 2 + 2, 1-5 s), slender strip (h = 2.1 µm); the coupled setae calibrated from the beam on
+    12-48 rays (5-10 s each; the 12 directions need no more).
 
-    * On the 2-D level's own linear junction solved on the same mesh (calibration.pad.matched_padded_seta), the
-      linear limit is the 2-D model's, so what is left is the large-rotation remainder alone: largest relative
-      difference below 0.06 and mean below 0.022 (measured 0.041 and 0.016; on the default strip 0.039 and 0.013).
-      The same junction with the linear seta (no remainder) is off by up to a factor of 2.8: the test tells.
+    * On the 2-D level's own linear junction solved on the same mesh, with the junction's rotational compliance
+      carried by a soft tip of the seta (calibration.pad.junction_seta: the default), the linear limit is the 2-D
+      model's and the large-rotation response the beam's with the junction in series: largest relative difference
+      below 0.025 and mean below 0.01 (measured 0.0128 and 0.0044; on the default strip 0.0042 and 0.0019).
+    * The same junction with the guided seta's remainder scaled by rho instead (measured 0.041 and 0.016) fails
+      that bound and passes 0.06 / 0.022; with the linear seta (no remainder) it is off by up to a factor of 2.8.
     * The closed-form Winkler pad: largest 0.15 and mean 0.06 (measured 0.097 and 0.033; the coarse mesh is 4-7 %
       from its limit in IoU, docs/detachment.md §6). The rigid pad (Eq. 2, the coupled seta alone) is off by a
       factor of about 2 on this seta: the test fails on it."""
-    from calibration.coupled import calibrate_coupled
-    from calibration.pad import matched_padded_seta, pad_geometry, padded_seta
+    from calibration.coupled import CoupledSettings, calibrate_coupled
+    from calibration.pad import junction_seta, matched_padded_seta, pad_geometry, padded_seta
     from fem import Contact, Seta
     from fem.continuum import ContinuumSetup, MeshSpec, MicroSeta, micro_contact
     from fem.continuum.detachment import adhesion_region
@@ -203,7 +206,8 @@ def test_padded_region_against_a_coarse_2d_region():
     fe = adhesion_region(setup, np.column_stack([np.cos(th), np.sin(th)]), workers=1)
     assert all(r.status == "detached" for r in fe.rays)
     ref = np.array([r.t for r in fe.rays])
-    coupled = calibrate_coupled(seta, contact)
+    settings = CoupledSettings(rays=12, max_rays=48)
+    coupled = calibrate_coupled(seta, contact, settings)
     geo = pad_geometry(seta, contact)
     lp = linear_pad(setup)
 
@@ -212,8 +216,11 @@ def test_padded_region_against_a_coarse_2d_region():
         assert np.all(status == "detached")
         return np.abs(r / ref - 1)
 
+    soft = calibrate_coupled(junction_seta(seta, contact, lp), contact, settings)
+    err = error(matched_padded_seta(soft, geo, lp, "averaged", soft_tip=True))
+    assert err.max() < 0.025 and err.mean() < 0.01, err
     err = error(matched_padded_seta(coupled, geo, lp, "averaged"))
-    assert err.max() < 0.06 and err.mean() < 0.022, err
+    assert err.max() > 0.025 and err.max() < 0.06 and err.mean() < 0.022, err
     assert error(matched_padded_seta(coupled.linear, geo, lp, "averaged")).max() > 0.5
     err = error(padded_seta(coupled, geo, "averaged"))
     assert err.max() < 0.15 and err.mean() < 0.06, err
