@@ -2,6 +2,8 @@
 
 A scene asks for a sweep with one sub-table per swept parameter (a grid over all of them)::
 
+    [sweep]
+    model = "coupled"                    # the region's model (default); or "two-springs"
     [sweep.arc_angle_deg]
     values = [20.0, 40.0, 60.0]          # or: start = 20.0, stop = 80.0, n = 7
     [sweep.taper]
@@ -9,7 +11,11 @@ A scene asks for a sweep with one sub-table per swept parameter (a grid over all
     stop = 1.0
     n = 4
 
-Each grid point is a calibration of the scene's seta with the swept values (see :data:`PARAMETERS`). Points run on
+Each grid point is a calibration of the scene's seta with the swept values (see :data:`PARAMETERS`): its linear
+stiffnesses (eta, k_c, k_g, k_t, the same for either model) and the adhesion region of the sweep's model
+(:data:`MODELS`): by default the coupled reduced seta (:class:`reduced.CoupledSeta`, calibrated from FE rays, about
+1 s a point; the thesis's two-spring region is mapped beside it), or the two springs + extension alone (milliseconds a
+point, IoU 0.1-0.2 against the 1-D beam + pad on curved setae, docs/reduced.md). Points run on
 all local cores (a process pool), or on a Dask distributed cluster given its scheduler address. Every finished
 point is written at once, atomically, to ``OUT/points/<key>.json`` (key: the hash of the point's inputs, with a
 digest of key, parameters and result); a rerun of an interrupted sweep loads those and computes only the rest. A
@@ -31,16 +37,37 @@ from common.io import json_text
 from .calibrate import BUDGET_MODEL
 from .parameters import PARAMETERS, changed
 
-#: quantities mapped by a sweep
+#: the region models a sweep can map, and what its JSON says of each
+MODELS = {
+    "coupled": "coupled reduced seta (reduced.CoupledSeta, the guided beam tabulated from FE rays, calibrated per "
+               "point, about 1 s): area, robustness and closed are its region's; two_spring_* the thesis's two "
+               "springs + extension beside it (docs/reduced.md gives both models' error against the 1-D beam + pad)",
+    "two-springs": BUDGET_MODEL,
+}
+
+#: quantities mapped by a sweep (the coupled model adds :data:`COUPLED_METRICS`)
 METRICS = ("eta", "k_c", "k_g", "k_t", "lam", "area", "robustness", "closed", "detach_rotation_deg")
+#: the coupled model's extras: the two-spring region beside it and the table's held-out error (largest criterion
+#: error and relative boundary error of a held-out FE ray)
+COUPLED_METRICS = ("two_spring_area", "two_spring_robustness", "two_spring_closed", "criterion_error",
+                   "boundary_error")
+
+
+def metrics(model: str) -> tuple:
+    """The quantities a sweep of ``model`` maps."""
+    return METRICS + (COUPLED_METRICS if model == "coupled" else ())
 
 
 @dataclass(frozen=True)
 class SweepSpec:
-    """Swept parameters and their values (a full grid, first parameter varying slowest)."""
+    """Swept parameters and their values (a full grid, first parameter varying slowest), and the region's model."""
 
     names: tuple
     values: tuple  # tuple of 1-D tuples
+    model: str = "coupled"
+
+    def __post_init__(self):
+        validate.one_of("[sweep] model", self.model, tuple(MODELS))
 
     def points(self) -> list[dict]:
         """Every grid point as ``{name: value}``."""
@@ -61,7 +88,12 @@ def sweep_spec(scene) -> SweepSpec:
     if not table:
         raise validate.expected(where, f"one or more swept parameters from {', '.join(PARAMETERS)}", table)
     names, values = [], []
+    model = table.get("model", "coupled")
+    if not isinstance(model, str) or model not in MODELS:
+        raise validate.expected(f"{where}: key 'model'", " or ".join(f"'{m}'" for m in MODELS), model)
     for name, sub in table.items():
+        if name == "model":
+            continue
         w = f"{where}.{name}"
         validate.one_of(f"{where}: parameter", name, PARAMETERS)
         if not isinstance(sub, dict):
@@ -85,7 +117,9 @@ def sweep_spec(scene) -> SweepSpec:
                 raise validate.expected(f"{w}: value ({PARAMETERS[name].unit})", f"a number in [{lo:g}, {hi:g}]", x)
         names.append(name)
         values.append(vals)
-    spec = SweepSpec(tuple(names), tuple(values))
+    if not names:
+        raise validate.expected(where, f"one or more swept parameters from {', '.join(PARAMETERS)}", table)
+    spec = SweepSpec(tuple(names), tuple(values), model)
     if math.prod(spec.shape) > 100000:
         raise validate.expected(f"{where}: grid points", "at most 100000", math.prod(spec.shape))
     seta, contact = scene.seta, scene.contact
@@ -96,27 +130,46 @@ def sweep_spec(scene) -> SweepSpec:
     return spec
 
 
-def evaluate_point(seta, contact, order: int, elements, region_n: int, f_n_min: float) -> dict:
-    """Calibrate one seta and measure its two-spring region: the sweep's unit of work (a pure function).
+def evaluate_point(seta, contact, order: int, elements, region_n: int, f_n_min: float,
+                   model: str = "two-springs") -> dict:
+    """Calibrate one seta and measure the region of ``model`` (:data:`MODELS`): the sweep's unit of work (a pure
+    function).
 
-    Returns the :data:`METRICS` (dimensionless) and ``beta_f``, ``beta_m``, or ``{"error": message}`` when the
-    seta has no two-spring equivalent or the FE solve fails."""
+    Returns the quantities of :func:`metrics` (dimensionless) and ``beta_f``, ``beta_m``, or ``{"error": message}``
+    when the seta has no two-spring equivalent, the FE solve fails or the coupled seta cannot be tabulated."""
     from fem import stiffness
     from fem.errors import ConvergenceError
+    from reduced.errors import ReducedModelError
 
     from .calibrate import calibrate
 
     try:
         cal = calibrate(stiffness(seta, order=order, n_elements=elements), contact)
         region = cal.gecko().adhesion_region(n=region_n, f_n_min=f_n_min)
-        rob = float(region.robustness)
-    except (ValueError, ConvergenceError) as exc:
+        out = {"eta": cal.eta, "k_c": cal.k_c, "k_g": cal.k_g, "k_t": cal.k_t, "lam": cal.lam,
+               "area": float(region.area), "robustness": float(region.robustness), "beta_f": cal.beta_f,
+               "beta_m": cal.beta_m, "closed": float(region.closed),
+               # chord rotation at the f_n = 0 boundary, m_c = k_c dtheta = 1/(6 lam) (Eq. 3, 8)
+               "detach_rotation_deg": math.degrees(1.0 / (6.0 * cal.lam * cal.k_c))}
+        if model == "coupled":
+            out.update(_coupled_metrics(seta, contact, region_n, f_n_min))
+            out.update({"two_spring_area": float(region.area), "two_spring_robustness": float(region.robustness),
+                        "two_spring_closed": float(region.closed)})
+    except (ValueError, ConvergenceError, ReducedModelError) as exc:
         return {"error": f"{type(exc).__name__}: {exc}"}
-    return {"eta": cal.eta, "k_c": cal.k_c, "k_g": cal.k_g, "k_t": cal.k_t, "lam": cal.lam, "area": float(region.area),
-            "robustness": rob, "beta_f": cal.beta_f, "beta_m": cal.beta_m,
-            "closed": float(region.closed),
-            # chord rotation at the f_n = 0 boundary, m_c = k_c dtheta = 1/(6 lam) (Eq. 3, 8)
-            "detach_rotation_deg": math.degrees(1.0 / (6.0 * cal.lam * cal.k_c))}
+    return out
+
+
+def _coupled_metrics(seta, contact, region_n: int, f_n_min: float) -> dict:
+    """Area, robustness and closedness of the coupled seta's region, with its table's held-out errors (the same
+    calibration as the main job's, :func:`calibration.pipeline.fe_coupled`)."""
+    from .coupled import CoupledSettings, calibrate_coupled
+
+    coupled = calibrate_coupled(seta, contact, CoupledSettings(f_n_min=min(f_n_min, -0.5)))
+    region = coupled.adhesion_region(n=region_n, f_n_min=f_n_min)
+    err = coupled.table.error
+    return {"area": float(region.area), "robustness": float(region.robustness), "closed": float(region.closed),
+            "criterion_error": float(err["criterion"]), "boundary_error": float(err["boundary"])}
 
 
 @dataclass(frozen=True)
@@ -143,9 +196,11 @@ def _jobs(scene, spec):
         seta, contact = scene.seta, scene.contact
         for name, v in p.items():
             seta, contact = changed(seta, contact, name, v)
-        args = (seta, contact, scene.fe.order, scene.fe.elements, scene.region_n, scene.f_n_min)
+        args = (seta, contact, scene.fe.order, scene.fe.elements, scene.region_n, scene.f_n_min, spec.model)
+        # a two-spring point keeps the key it had before sweeps had a model, so its files still resume
+        extra = {"model": spec.model} if spec.model != "two-springs" else {}
         key = cache_key("sweep_point", seta=seta, contact=contact, order=scene.fe.order, elements=scene.fe.elements,
-                        region_n=scene.region_n, f_n_min=scene.f_n_min)
+                        region_n=scene.region_n, f_n_min=scene.f_n_min, **extra)
         jobs.append((p, key, args))
     return jobs
 
@@ -157,7 +212,7 @@ def _point_digest(key: str, parameters: dict, result: dict) -> str:
     return hashlib.sha256(json_text([key, parameters, result], indent=None).encode()).hexdigest()
 
 
-def _check_point(doc, key: str, parameters: dict):
+def _check_point(doc, key: str, parameters: dict, model: str = "two-springs"):
     """The result of a point file read back, or the reason it cannot be used (a str): the schema (an object with
     ``key``, ``parameters``, ``result`` and ``digest``; the result the metrics as numbers or null, or an
     ``error`` string), the key and parameters of this point, and the digest."""
@@ -172,7 +227,7 @@ def _check_point(doc, key: str, parameters: dict):
         if set(r) != {"error"} or not isinstance(r["error"], str):
             return "result: an error entry must be {\"error\": message}"
     else:
-        want = set(METRICS) | {"beta_f", "beta_m"}
+        want = set(metrics(model)) | {"beta_f", "beta_m"}
         if set(r) != want:
             return f"result: expected the metrics {sorted(want)}, got {sorted(r)}"
         bad = [m for m, v in r.items() if not (v is None or (isinstance(v, (int, float)) and not isinstance(v, bool)))]
@@ -185,7 +240,7 @@ def _check_point(doc, key: str, parameters: dict):
     return ("ok", r)
 
 
-def _load(path: str, key: str, parameters: dict):
+def _load(path: str, key: str, parameters: dict, model: str = "two-springs"):
     """``(result or None, reason or None)`` for the point file ``path``: ``(None, None)`` if there is none."""
     try:
         with open(path, encoding="utf-8") as fh:
@@ -198,7 +253,7 @@ def _load(path: str, key: str, parameters: dict):
         doc = json.loads(text)
     except ValueError:
         return None, "not JSON"
-    got = _check_point(doc, key, parameters)
+    got = _check_point(doc, key, parameters, model)
     return (got[1], None) if isinstance(got, tuple) else (None, got)
 
 
@@ -232,7 +287,7 @@ def run_sweep(scene, out_dir, *, workers: int | None = None, scheduler: str | No
     todo, rejected = [], []
     for i, (p, key, args) in enumerate(jobs):
         path = os.path.join(pdir, f"{key[:32]}.json") if key else None
-        result, reason = _load(path, key, p) if key else (None, None)
+        result, reason = _load(path, key, p, spec.model) if key else (None, None)
         if reason is not None:
             rejected.append(f"{os.path.basename(path)}: {reason}")
         if result is not None and "error" not in result:  # failed points are tried again
@@ -312,25 +367,28 @@ def _finish(scene, spec, jobs, results, n_resumed, n_computed, out_dir, rejected
     from common.io import write_text
 
     points = []
-    maps = {m: np.full(spec.shape, np.nan) for m in METRICS}
+    names = metrics(spec.model)
+    maps = {m: np.full(spec.shape, np.nan) for m in names}
     for i, (p, _, _) in enumerate(jobs):
         r = results[i]
         points.append({**p, **r})
         idx = np.unravel_index(i, spec.shape)
-        for m in METRICS:
+        for m in names:
             if r.get(m) is not None:
                 maps[m][idx] = r[m]
     n_failed = sum("error" in r for r in results.values())
     files = {}
     doc = {"scene": scene.source, "parameters": list(spec.names), "values": [list(v) for v in spec.values],
-           "metrics": list(METRICS), "model": BUDGET_MODEL, "points": points, "n_failed": n_failed}
+           "metrics": list(names), "model": spec.model, "model_description": MODELS[spec.model], "points": points,
+           "n_failed": n_failed}
 
     files["json"] = write_text(os.path.join(str(out_dir), "sweep.json"), json_text(doc, indent=1))
-    cols = list(spec.names) + list(METRICS) + ["error"]
+    cols = list(spec.names) + list(names) + ["error"]
     lines = [",".join(cols)] + [",".join(_cell(p.get(c)) for c in cols) for p in points]
     files["csv"] = write_text(os.path.join(str(out_dir), "sweep.csv"), "\n".join(lines) + "\n")
     if len(spec.names) <= 2:
-        files["figure"] = sweep_figure(spec, maps, os.path.join(str(out_dir), "sweep.png"), scene.source)
+        files["figure"] = sweep_figure(spec, maps, os.path.join(str(out_dir), "sweep.png"),
+                                       f"{scene.source} ({spec.model} region)")
     return SweepResult(spec, tuple(points), maps, len(jobs), n_resumed, n_computed, n_failed, files, rejected)
 
 

@@ -1,7 +1,8 @@
 """A sweep: how the taper and the arc angle of a seta set eta, k_c, k_t, the region's area and its robustness.
 
-``python examples/calibrate_sweep.py [OUT]`` runs a 6 x 4 grid on all cores; ``sweep(out, n_taper, n_arc)`` is
-what ``tests/test_calibration_examples.py`` runs at small size.
+``python examples/calibrate_sweep.py [OUT]`` runs a 6 x 4 grid on all cores with the coupled reduced seta's region
+(the default model, about 1 s of FE rays a point, the two-spring region beside it); ``sweep(out, n_taper, n_arc,
+model="two-springs")`` is what ``tests/test_calibration_examples.py`` runs at small size.
 """
 import sys
 
@@ -9,18 +10,19 @@ from calibration.scene import default_scene_text, parse_scene
 from calibration.sweep import run_sweep
 from common.toml import loads_toml
 
-def scene(n_taper: int = 6, n_arc: int = 4, region_n: int = 100):
-    """The default scene's seta and pad (calibration/default_scene.toml) with a taper x arc-angle sweep."""
+def scene(n_taper: int = 6, n_arc: int = 4, region_n: int = 100, model: str = "coupled"):
+    """The default scene's seta and pad (calibration/default_scene.toml) with a taper x arc-angle sweep of the
+    region of ``model`` (``"coupled"`` or ``"two-springs"``)."""
     default = loads_toml(default_scene_text(), "default_scene.toml")
     return parse_scene({"seta": default["seta"], "contact": default["contact"], "fe": {"elements": 16},
                         "region": {"n": region_n},
-                        "sweep": {"taper": {"start": 0.15, "stop": 1.0, "n": n_taper},
+                        "sweep": {"model": model, "taper": {"start": 0.15, "stop": 1.0, "n": n_taper},
                                   "arc_angle_deg": {"start": 0.0, "stop": 90.0, "n": n_arc}}}, "calibrate_sweep.py")
 
 
-def sweep(out, n_taper: int = 6, n_arc: int = 4, region_n: int = 100, workers=None):
+def sweep(out, n_taper: int = 6, n_arc: int = 4, region_n: int = 100, workers=None, model: str = "coupled"):
     """Run the taper x arc-angle sweep into ``out``; returns the :class:`calibration.sweep.SweepResult`."""
-    return run_sweep(scene(n_taper, n_arc, region_n), out, workers=workers)
+    return run_sweep(scene(n_taper, n_arc, region_n, model), out, workers=workers)
 
 
 if __name__ == "__main__":

@@ -17,7 +17,7 @@ def test_main_job_steps():
 def test_sweep_example(tmp_path):
     import calibrate_sweep as ex
 
-    res = ex.sweep(tmp_path, n_taper=2, n_arc=2, region_n=30, workers=1)
+    res = ex.sweep(tmp_path, n_taper=2, n_arc=2, region_n=30, workers=1, model="two-springs")
     assert res.n_points == 4 and res.n_failed == 0
     assert res.maps["eta"][0, 0] < res.maps["eta"][1, 0]  # more taper (smaller tip) -> smaller eta
     assert (tmp_path / "sweep.png").is_file()

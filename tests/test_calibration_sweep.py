@@ -5,6 +5,7 @@ import os
 
 import numpy as np
 import pytest
+from dataclasses import replace
 
 import calibration.sweep as sweep_mod
 from calibration.cli import main
@@ -20,6 +21,8 @@ SWEEP = SETA_TOML + CONTACT_TOML + """
 elements = 12
 [region]
 n = 30
+[sweep]
+model = "two-springs"  # the sweep's machinery on the millisecond model; the coupled model: tests below
 [sweep.taper]
 values = [0.4, 1.0]
 [sweep.arc_angle_deg]
@@ -108,6 +111,8 @@ def test_changed_parameters():
     ("[sweep.taper]\nstart = 0.2\nstop = 1.0\n", "'n'"),
     ("[sweep.taper]\nvalues = [0.5]\nstep = 1\n", "step"),
     ("[sweep.taper]\nvalues = [-0.5]\n", "-0.5"),
+    ("[sweep]\nmodel = \"beam\"\n[sweep.taper]\nvalues = [0.5]\n", "'coupled' or 'two-springs'"),
+    ("[sweep]\nmodel = \"coupled\"\n", "one or more swept parameters"),
 ])
 def test_bad_sweep_tables(tmp_path, table, key):
     assert_rejected(tmp_path, table, key)
@@ -240,3 +245,69 @@ def test_resumed_and_fresh_sweeps_write_the_same_files(finished_sweep, tmp_path)
     for name in ("sweep.json", "sweep.csv"):
         assert (tmp_path / "a" / name).read_bytes() == (done / name).read_bytes(), name
     assert b"np.float64" not in (done / "sweep.csv").read_bytes()
+
+
+COUPLED_SWEEP = SETA_TOML + CONTACT_TOML + """
+[fe]
+elements = 12
+[region]
+n = 40
+[sweep.arc_angle_deg]
+values = [60.0]
+"""
+
+
+@pytest.fixture(scope="module")
+def coupled_sweep(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("coupled")
+    p = tmp / "sweep.toml"
+    p.write_text(COUPLED_SWEEP)  # no model key: the default, the coupled seta
+    sc = load_scene(str(p))
+    return sc, tmp / "out", run_sweep(sc, tmp / "out", workers=1)
+
+
+def test_the_default_sweep_maps_the_coupled_seta_beside_the_two_springs(coupled_sweep):
+    """The sweep's default region is the coupled seta's, calibrated as the main job calibrates it (the same
+    function, so the same region to the bit), with the two-spring region and the table's error beside it."""
+    from calibration.coupled import CoupledSettings, calibrate_coupled
+
+    scene, out, res = coupled_sweep
+    assert res.spec.model == "coupled" and res.n_failed == 0
+    doc = json.loads((out / "sweep.json").read_text())
+    assert doc["model"] == "coupled" and "CoupledSeta" in doc["model_description"]
+    assert "two_spring_area" in doc["metrics"] and "criterion_error" in (out / "sweep.csv").read_text()
+    seta, contact = changed(scene.seta, scene.contact, "arc_angle_deg", 60.0)
+    own = calibrate_coupled(seta, contact, CoupledSettings(f_n_min=-0.5)).adhesion_region(n=40, f_n_min=-0.5)
+    assert res.maps["area"][0] == own.area and res.maps["robustness"][0] == own.robustness
+    # the curved seta: its chord straightens under tension and turns the pad (the coupling the two springs drop),
+    # so its region is much smaller than the two springs' (docs/reduced.md: 0.28 against 0.64 on the default seta)
+    assert res.maps["area"][0] < 0.7 * res.maps["two_spring_area"][0]
+    # each point's table error is the calibration's own, under its tolerance (CoupledSettings.tol)
+    assert np.all(res.maps["criterion_error"] <= CoupledSettings().tol)
+
+
+def test_a_coupled_sweep_resumes_to_the_same_files(coupled_sweep, tmp_path, monkeypatch):
+    """A coupled point file carries the extra metrics: read back, it is used (nothing is computed again)."""
+    import shutil
+
+    scene, done, ref = coupled_sweep
+    shutil.copytree(done, tmp_path / "a")
+    monkeypatch.setattr(sweep_mod, "evaluate_point", lambda *a: pytest.fail("a finished point was computed again"))
+    res = run_sweep(scene, tmp_path / "a", workers=1)
+    assert res.n_resumed == ref.n_points and res.rejected == ()
+    for name in ("sweep.json", "sweep.csv"):
+        assert (tmp_path / "a" / name).read_bytes() == (done / name).read_bytes()
+
+
+def test_a_two_spring_point_file_is_not_taken_for_a_coupled_one(coupled_sweep, tmp_path):
+    """The model is in the point's key: a two-spring sweep of the same grid in the same folder computes its own
+    points and leaves the coupled ones alone."""
+    import shutil
+
+    scene, done, ref = coupled_sweep
+    shutil.copytree(done, tmp_path / "a")
+    two = replace(scene, sweep={"model": "two-springs", **scene.sweep})
+    res = run_sweep(two, tmp_path / "a", workers=1)
+    assert res.n_resumed == 0 and res.n_computed == ref.n_points
+    assert "two_spring_area" not in res.maps
+    np.testing.assert_array_equal(res.maps["area"], ref.maps["two_spring_area"])
