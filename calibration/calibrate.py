@@ -183,8 +183,9 @@ def fit_from_path(path, stiff, contact) -> Eq5Fit:
     return fit_eq5(np.asarray(path.dtheta), m, stiff.theta0)
 
 
-#: the reduced model that sweeps and inverse design use, and why (they say so in their JSON): a sweep point or a
-#: design step has a budget of milliseconds; the coupled seta's table costs seconds of FE rays per seta
+#: the reduced model that inverse design uses, and sweeps with ``model = "two-springs"``, and why (they say so in their
+#: JSON): a design step (hundreds per design) has a budget of milliseconds; the coupled seta's table costs about a
+#: second of FE rays per seta, which a sweep pays by default (calibration.sweep.MODELS)
 BUDGET_MODEL = ("two springs + extension (reduced.GeckoSeta, Eq. 6-10, calibrated from the linear beam): a sweep "
                 "point or design step costs milliseconds, the coupled seta's table seconds of FE rays per seta; "
                 "docs/reduced.md gives its error (IoU 0.1-0.2 against the 1-D beam + pad on curved setae)")

@@ -112,8 +112,11 @@ def region_from_rays(model, n: int, f_n_min: float, rays: int) -> AdhesionRegion
     words = {"inadmissible": "the seta lies flat before its pad lets go", "fold": "the seta snaps first",
              "window": "uncertified: beyond the table", "failed": "uncertified: the beam failed"}
     notes = "".join(f"; {v} of {rays} rays end '{k}' ({words[k]})" for k, v in counts.items())
+    # a row the closed polygon does not cross lies wholly outside it: no stuck load there (the top of a region
+    # whose tongue ends below f_n = 1), not a missing boundary point
+    empty = (count == 0) & (f_n < 1.0)
     return AdhesionRegion(f_n, lo, hi, dth_lo, dth_hi, _METHOD.format(rays=rays, notes=notes), model, intervals,
-                          open_lo, open_hi)
+                          open_lo, open_hi, empty)
 
 
 def _rotation(model, f_t, f_n):

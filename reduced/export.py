@@ -51,7 +51,8 @@ def region_warnings(region) -> list:
             out.append(f"open on the f_t_{side} side for f_n in [{region.f_n[m].min():.4g}, {region.f_n[m].max():.4g}]: "
                        f"the seta {what} before the pad lets go; the area is infinite and the robustness undefined")
     part = (region.f_n >= 0) & below
-    missing = part & ~(np.isfinite(region.f_t_min) & np.isfinite(region.f_t_max)) & ~region.open_min & ~region.open_max
+    missing = (part & ~(np.isfinite(region.f_t_min) & np.isfinite(region.f_t_max)) & ~region.open_min & ~region.open_max
+               & ~region.empty)
     if missing.any():
         out.append(f"no boundary point for f_n in [{region.f_n[missing].min():.4g}, {region.f_n[missing].max():.4g}] "
                    "(the chord would leave (0, pi) or collapse, or the branch from zero load snaps first): the region "
@@ -76,6 +77,8 @@ def region_json(region, with_robustness: bool = True, warnings=()) -> str:
     if not region.closed:  # where each side is unbounded (the seta lies flat / stands over before letting go)
         doc["open_min"] = [bool(v) for v in region.open_min]
         doc["open_max"] = [bool(v) for v in region.open_max]
+    if region.empty.any():  # rows with no stuck load (null sides there are not missing boundary points)
+        doc["empty"] = [bool(v) for v in region.empty]
     if region.intervals:
         doc["intervals"] = [[list(iv) for iv in level] for level in region.intervals]
     own = region_warnings(region)

@@ -60,6 +60,8 @@ class AdhesionRegion:
     intervals : per ``f_n``, the tuple of stuck ``(f_t_lo, f_t_hi)`` intervals
     method : how the boundary was obtained
     model : the seta model
+    empty : (n,) True where the row is known to hold no stuck load (its NaN sides are not missing boundary points
+        but an empty row: the closed boundary of a ray polygon passes below it); default all False
     """
 
     f_n: np.ndarray
@@ -72,9 +74,10 @@ class AdhesionRegion:
     intervals: tuple = field(default=(), repr=False)
     open_min: np.ndarray | None = field(default=None, repr=False)
     open_max: np.ndarray | None = field(default=None, repr=False)
+    empty: np.ndarray | None = field(default=None, repr=False)
 
     def __post_init__(self):
-        for name in ("open_min", "open_max"):
+        for name in ("open_min", "open_max", "empty"):
             if getattr(self, name) is None:
                 object.__setattr__(self, name, np.zeros(self.f_n.shape, dtype=bool))
 
@@ -95,9 +98,10 @@ class AdhesionRegion:
 
     @property
     def _unbounded_above_zero(self) -> bool:
-        """True if a side is open or has no boundary point at some sampled ``0 <= f_n < 1``."""
+        """True if a side is open or has no boundary point at some sampled ``0 <= f_n < 1`` (a row known to be
+        empty has none and needs none)."""
         part = (self.f_n >= 0) & (self.f_n < 1)
-        bounded = np.isfinite(self.f_t_min) & np.isfinite(self.f_t_max) & ~self.open_min & ~self.open_max
+        bounded = (np.isfinite(self.f_t_min) & np.isfinite(self.f_t_max) & ~self.open_min & ~self.open_max) | self.empty
         return not bool(np.all(bounded[part]))
 
     @cached_property

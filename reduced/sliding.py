@@ -139,7 +139,7 @@ def sliding_region(region, law: FrictionLaw) -> SlidingRegion:
     # a side the peel region leaves without a boundary point (not open) stays uncertified
     part = (f_n >= 0) & (f_n < 1)
     p_lo, p_hi = np.asarray(region.f_t_min, float), np.asarray(region.f_t_max, float)
-    missing = part & ((~np.isfinite(p_lo) & ~region.open_min) | (~np.isfinite(p_hi) & ~region.open_max))
+    missing = part & ~region.empty & ((~np.isfinite(p_lo) & ~region.open_min) | (~np.isfinite(p_hi) & ~region.open_max))
     return SlidingRegion(f_n, lo, hi, b_lo, b_hi, tuple(intervals), o_lo, o_hi, law, region,
                          bool(np.any(missing)))
 
