@@ -17,7 +17,10 @@ for proportional loading ``s (f_t, f_n)``, ``0 <= s <= 1``. Quasi-statically the
 2. elsewhere marches in ``x`` with step ``step`` (default 0.01 rad) to bracket the first root, and watches
    the load factor ``q(x)`` at which ``x`` is an equilibrium: where ``q`` falls after rising, the path folds
    (a snap at load factor ``s_f``, from the fold to the first later ``x`` with ``q(x) = s_f``).
-   Folds narrower than ``step`` can go unseen; the final state is exact regardless.
+   Folds narrower than ``step`` can go unseen; the final state is exact regardless: a stride is never longer
+   than the distance over which ``R`` provably keeps its sign (:func:`root_free_length`, from ``R``, ``dR/dx`` and
+   a bound on ``|d2R/dx2|``), so no pair of close roots is stepped over, and where samples stand in for the
+   march (:func:`sampled_first_root`) the same bound covers every gap between them.
 
 A chord angle outside ``(0, pi)`` means the seta lies flat on the surface or folds over: such loads
 have no admissible equilibrium and are flagged, not solved.
@@ -31,7 +34,6 @@ import numpy as np
 
 from .errors import ReducedModelError
 from .mechanics import axial_load
-from .spring_laws import LinearSpring
 
 #: absolute tolerance of the chord rotation at a root, rad
 XTOL = 1e-13
@@ -109,20 +111,51 @@ def certified(lo, hi, f_t, f_n, theta0, k_t, spring):
     return bound > 0
 
 
+def curvature_bound(lo, hi, f_t, f_n, k_t, spring):
+    """An upper bound of ``|d2R/dx2|`` on ``[lo, hi]`` for ``s = 1``: with ``psi = atan2(f_n, f_t) - theta``,
+    ``R = g - |f| sin psi - |f|^2 sin(2 psi) / (2 k_t)``, so ``|R''| <= max |g''| + |f| + 2 |f|^2 / k_t``."""
+    f = np.hypot(f_t, f_n)
+    ext = 2.0 * f * f / k_t if math.isfinite(k_t) else 0.0
+    return spring.curvature_max(lo, hi) + f + ext
+
+
+def root_free_length(r, slope, curvature):
+    """Distance ``t >= 0`` ahead over which a function cannot vanish, given its value ``r``, its slope along the
+    direction of travel and a bound ``curvature`` of its second derivative: ``|R(t)| >= rho + sigma t - M t^2 / 2``
+    with ``rho = |r|`` and ``sigma = sign(r) slope`` (at ``r = 0``, a simple root, it leaves zero at ``|slope|``),
+    which stays positive for ``t`` below the positive root of that quadratic (``inf`` if there is none)."""
+    rho = np.abs(r)
+    sigma = np.where(r == 0, np.abs(slope), np.sign(r) * slope)
+    m = np.broadcast_to(curvature, np.shape(rho))
+    disc = np.sqrt(sigma * sigma + 2.0 * m * rho)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ahead = np.where(m > 0, (sigma + disc) / m, np.inf)  # sigma >= 0: no cancellation
+        back = 2.0 * rho / (disc - sigma)  # sigma < 0: the same root, written without cancellation
+    return np.where(sigma >= 0, ahead, back)
+
+
 def sampled_first_root(x, f_t, f_n, theta0, k_t, spring, n=64):
-    """True where, on ``n`` samples of ``(0, x)``, ``R(.; 1)`` keeps the sign it has at 0 and the load
-    factor ``q`` rises monotonically: ``x`` is then the first root and the path to it has no fold
-    (to the resolution ``|x| / n``)."""
-    t = np.linspace(0.0, 1.0, n + 1)[1:-1]
+    """True where ``x`` (a root of ``R(.; 1)``) is certified the first root on the way from 0, with no fold on
+    the way to the resolution ``|x| / n``: on ``n + 1`` samples of ``[0, x]`` ``R`` keeps the sign it has at 0, the
+    root-free lengths (:func:`root_free_length`) from the two ends of every gap between samples cover it, so no
+    root hides between them, and the load factor ``q`` rises monotonically."""
+    t = np.linspace(0.0, 1.0, n + 1)
     xs = x[:, None] * t[None, :]
     ft, fn = f_t[:, None], f_n[:, None]
-    r, _ = residual(xs, ft, fn, theta0, k_t, spring)
-    r0, _ = residual(np.zeros_like(x), f_t, f_n, theta0, k_t, spring)
-    q = load_factor(xs, ft, fn, theta0, k_t, spring)
-    same = np.all(np.sign(r) == np.sign(r0)[:, None], axis=1)
-    with np.errstate(invalid="ignore"):  # inf - inf where no load factor exists; such rows fail anyway
+    r, dr = residual(xs, ft, fn, theta0, k_t, spring)
+    r[:, -1] = 0.0  # x is a root (to XTOL): the gap before it is covered from its end by the slope there
+    r0 = r[:, 0]
+    q = load_factor(xs[:, 1:-1], ft, fn, theta0, k_t, spring)
+    same = np.all(np.sign(r[:, 1:-1]) == np.sign(r0)[:, None], axis=1)
+    d = np.where(x < 0, -1.0, 1.0)[:, None]
+    m = curvature_bound(np.minimum(0.0, x), np.maximum(0.0, x), f_t, f_n, k_t, spring)[:, None]
+    gap = np.abs(x) / n
+    with np.errstate(invalid="ignore"):
+        covered = np.all(root_free_length(r[:, :-1], d * dr[:, :-1], m)
+                         + root_free_length(r[:, 1:], -d * dr[:, 1:], m) > gap[:, None], axis=1)
+        # inf - inf where no load factor exists; such rows fail anyway
         rising = np.all(np.diff(q, axis=1) > 0, axis=1) & np.all(np.isfinite(q), axis=1)
-    return same & rising
+    return same & covered & rising
 
 
 def bracketed_root(fun, a, b, ra, max_iter=200, x0=None):
@@ -171,10 +204,9 @@ def radial_branch(spring, theta0: float, f_t, f_n, k_t: float, step: float = 0.0
     """Solve every load of the flat arrays ``f_t, f_n`` on its branch from zero (module docstring).
 
     ``watch_folds=False`` is for callers that need the final state only (the adhesion regions): where the
-    march cannot certify a stride it may still take it whole when ``|R|`` at its start exceeds a Lipschitz
-    bound of ``R`` times its length (no root inside; linear springs: ``|dR/dx| <= k + |f| + |f|^2 / k_t``).
-    The final state is the same; folds passed inside such a stride go unrecorded (``snapped`` and the
-    ``snap_*`` fields are then not reliable)."""
+    march cannot certify a stride it may still take it whole when it is shorter than the root-free length
+    ahead (:func:`root_free_length`: no root inside). The final state is the same; folds passed inside such a
+    stride go unrecorded (``snapped`` and the ``snap_*`` fields are then not reliable)."""
     f_t = np.asarray(f_t, dtype=float).ravel()
     f_n = np.asarray(f_n, dtype=float).ravel()
     n = f_t.size
@@ -275,14 +307,18 @@ def _march(idx, a, b, d, spring, theta0, f_t, f_n, k_t, step, x_range,
 
     The step adapts: a stride over which ``R`` is certified increasing (no fold, at most one root) is
     taken whole and doubled next time; a stride that fails the certificate is halved down to ``step``,
-    and strides of ``step`` are then taken with the fold watch on ``q``.
+    and strides of at most ``step`` are then taken with the fold watch on ``q``. No stride is longer than the
+    root-free length ahead of its start (:func:`root_free_length`) unless it is certified, so a pair of close
+    roots is never stepped over: near a root that the march only touches the strides shrink toward it, and a
+    root-free length below ``XTOL`` is that root. ``watch_folds=False`` takes every root-free stride whole.
     """
     x_lo, x_hi = x_range
     lo_edge, hi_edge = x_lo * (1 - 1e-12), x_hi * (1 - 1e-12)
     ft, fn, dd = f_t[idx], f_n[idx], d[idx]
     m = idx.size
     x_prev = start[idx].copy()  # a hair off the straight state where that is an (unstable) root
-    r_prev, _ = residual(x_prev, ft, fn, theta0, k_t, spring)
+    r_prev, dr_prev = residual(x_prev, ft, fn, theta0, k_t, spring)
+    curv = curvature_bound(np.full(m, lo_edge), np.full(m, hi_edge), ft, fn, k_t, spring)
     stride = np.full(m, 0.25)
     qmax = np.zeros(m)
     x_at_max = np.zeros(m)
@@ -290,29 +326,30 @@ def _march(idx, a, b, d, spring, theta0, f_t, f_n, k_t, step, x_range,
     landed = np.zeros(m, dtype=bool)
     act = np.arange(m)
     max_iter = 64 * int(math.ceil((x_hi - x_lo) / step))
-    lipschitz = None
-    if not watch_folds and isinstance(spring, LinearSpring):
-        fm = np.hypot(ft, fn)
-        lipschitz = spring.k + fm + (fm * fm / k_t if math.isfinite(k_t) else 0.0)
     for _ in range(max_iter):
-        if lipschitz is not None:  # a stride with no root in it, by the Lipschitz bound (docstring)
-            safe = np.minimum(0.9 * np.abs(r_prev[act]) / lipschitz[act], 1.0)
-            stride[act] = np.maximum(stride[act], safe)
+        free = root_free_length(r_prev[act], dd[act] * dr_prev[act], curv[act])
+        if not watch_folds:  # a stride with no root in it (a hair short of the bound, against its rounding)
+            stride[act] = np.maximum(stride[act], np.minimum(0.99 * free, 1.0))
         xp = x_prev[act]
         x = np.clip(xp + dd[act] * stride[act], lo_edge, hi_edge)
-        ok = certified(np.minimum(xp, x), np.maximum(xp, x), ft[act], fn[act], theta0, k_t, spring)
-        if lipschitz is not None:
-            ok |= np.abs(r_prev[act]) > lipschitz[act] * np.abs(x - xp)
+        cert = certified(np.minimum(xp, x), np.maximum(xp, x), ft[act], fn[act], theta0, k_t, spring)
+        ok = (cert | (np.abs(x - xp) <= free)) if not watch_folds else cert
         retry = ~ok & (stride[act] > step)
         stride[act[retry]] *= 0.5
         go = ~retry
         act_go = act[go]
-        xp, x = xp[go], x[go]
-        out = (x == lo_edge) | (x == hi_edge)
-        r, _ = residual(x, ft[act_go], fn[act_go], theta0, k_t, spring)
+        xp, x, free, cert = xp[go], x[go], free[go], cert[go]
+        # an uncertified stride goes no farther than R provably keeps its sign; a root-free length below XTOL
+        # is a root the march touches (a double root, or one closer than the tolerance)
+        short = ~cert & (np.abs(x - xp) >= free)
+        at_root = short & (free <= XTOL)
+        x = np.where(short & ~at_root, np.clip(xp + dd[act_go] * free, lo_edge, hi_edge), x)
+        x = np.where(at_root, xp, x)
+        out = ((x == lo_edge) | (x == hi_edge)) & ~at_root
+        r, dr = residual(x, ft[act_go], fn[act_go], theta0, k_t, spring)
         q = np.nan_to_num(load_factor(x, ft[act_go], fn[act_go], theta0, k_t, spring), nan=-np.inf)
         # first fold: q falls below its running maximum while that maximum is < 1
-        crossed = np.sign(r) != np.sign(r_prev[act_go])
+        crossed = (np.sign(r) != np.sign(r_prev[act_go])) | at_root
         newfold = ~folded[act_go] & ~crossed & (q < qmax[act_go]) & (qmax[act_go] < 1.0)
         if newfold.any():
             k = act_go[newfold]
@@ -333,8 +370,9 @@ def _march(idx, a, b, d, spring, theta0, f_t, f_n, k_t, step, x_range,
         a[idx[k]] = xp[crossed]
         b[idx[k]] = x[crossed]
         r_prev[act_go] = r
+        dr_prev[act_go] = dr
         x_prev[act_go] = x
-        grow = ok[go]
+        grow = ok[go] & ~short
         stride[act_go[grow]] = np.minimum(2.0 * stride[act_go[grow]], 1.0)
         finished = np.zeros(m, dtype=bool)
         finished[act_go[crossed | out]] = True
@@ -392,13 +430,21 @@ def first_root_from(spring, theta0: float, f_t: float, f_n: float, k_t: float, x
     if r0 == 0:
         return float(x0)
     d = 1.0 if r0 < 0 else -1.0
+    curv = float(curvature_bound(x_lo, x_hi, f_t, f_n, k_t, spring))
     x, r, stride = float(x0), float(r0), 0.05
+    _, dr = residual(x, f_t, f_n, theta0, k_t, spring)
     while True:
         x1 = min(max(x + d * stride, x_lo), x_hi)
-        if stride > step and not certified(min(x, x1), max(x, x1), f_t, f_n, theta0, k_t, spring):
+        cert = bool(certified(min(x, x1), max(x, x1), f_t, f_n, theta0, k_t, spring))
+        if stride > step and not cert:
             stride *= 0.5
             continue
-        r1, _ = residual(x1, f_t, f_n, theta0, k_t, spring)
+        if not cert:  # no farther than R provably keeps its sign (radial_branch's march does the same)
+            free = float(root_free_length(r, d * dr, curv))
+            if free <= XTOL:
+                return x  # a root the path touches
+            x1 = min(max(x + d * min(stride, free), x_lo), x_hi)
+        r1, dr = residual(x1, f_t, f_n, theta0, k_t, spring)
         if np.sign(r1) != np.sign(r):
             def fun(xx, idx):
                 return residual(xx, f_t, f_n, theta0, k_t, spring)

@@ -1,6 +1,6 @@
 """Moment–rotation laws of the seta's bending, ``m = g(dtheta)``.
 
-A spring law exposes its moment ``g``, tangent ``g'`` and energy ``G = int_0^dtheta g``, plus the two
+A spring law exposes its moment ``g``, tangent ``g'`` and energy ``G = int_0^dtheta g``, plus the three
 bounds the branch solver uses to certify that a root is the first one and that no fold lies before it.
 """
 from __future__ import annotations
@@ -31,6 +31,9 @@ class SpringLaw(Protocol):
     def rotation_bound(self, m):
         """Largest ``|x|`` with ``|g(x)| <= m`` (``inf`` when there is no cheap bound)."""
 
+    def curvature_max(self, lo, hi):
+        """An upper bound of ``|g''|`` on ``[lo, hi]`` (bounds how fast the residual can turn back to zero)."""
+
 
 @dataclass(frozen=True)
 class LinearSpring:
@@ -54,6 +57,10 @@ class LinearSpring:
     def rotation_bound(self, m):
         """Largest ``|dtheta|`` with ``|g(dtheta)| <= m``."""
         return m / self.k
+
+    def curvature_max(self, lo, hi):
+        """``|g''| = 0``."""
+        return np.zeros(np.broadcast(np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)).shape)
 
 
 @dataclass(frozen=True)
@@ -87,6 +94,14 @@ class CubicSpring:
             inside = (lo <= xv) & (xv <= hi)
             cands.append(np.where(inside, self.tangent(xv), np.inf))
         return np.minimum.reduce(np.broadcast_arrays(*cands))
+
+    def curvature_max(self, lo, hi):
+        """Exact maximum of ``|g''| = |2 k2 / theta0 + 6 k3 x / theta0^2|`` on ``[lo, hi]`` (linear in ``x``: at an
+        end)."""
+        def g2(x):
+            return np.abs(2.0 * self.k2 / self.theta0 + 6.0 * self.k3 * np.asarray(x, dtype=float) / self.theta0 ** 2)
+
+        return np.maximum(g2(lo), g2(hi))
 
     def rotation_bound(self, m):
         """No cheap bound in general: the caller marches instead."""

@@ -1,0 +1,75 @@
+"""Loads a hair past a fold, where ``R(.; 1)`` has a pair of roots closer together than the branch solver's samples
+and march step (reduced/branch.py): the state is the pair's first root. The solver had stepped over such pairs and
+called the load inadmissible (the seta lying flat) or returned a later root; now no stride or sample gap is longer
+than the distance over which ``R`` provably keeps its sign. Checked against an independent dense scan."""
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq, fsolve
+
+import reduced
+from reduced.branch import first_root_from, residual, root_free_length
+
+# (theta0, k_c, eta, k_t, load direction phi, a start for the double root (x, |f|)): two-spring setae at which the
+# solver had answered NaN (lying flat) one part in 1e6 past the fold (found by a random search over setae)
+CASES = [
+    (0.8248864242608167, 0.03791172025503526, 0.6281501882808437, 0.31654792230921824, -2.510, (0.2556, 0.278)),
+    (0.6353469555288795, 0.018262126765250866, 0.40470349639576997, 0.12798887608847986, -1.902, (-0.009, 0.155)),
+    (0.6335143122208095, 0.04789022023096315, 0.14936684455669644, 0.6400677900893794, -1.864, (-0.0045, 0.80)),
+]
+
+
+def scan_first_root(seta, ft, fn, n=400001):
+    """The first sign change of R(.; 1) from 0 in the direction of motion on a grid of n points (then brentq):
+    an independent reading of reduced/branch.py's definition of the state."""
+    sp, th0, kt = seta.spring_law, seta.theta0, seta.tensile_stiffness
+    r0, _ = residual(0.0, ft, fn, th0, kt, sp)
+    edge = (math.pi - th0 if r0 < 0 else -th0) * (1 - 1e-12)
+    xs = np.linspace(0.0, edge, n)
+    r, _ = residual(xs, ft, fn, th0, kt, sp)
+    ch = np.flatnonzero(np.sign(r[1:]) != np.sign(r[:-1]))
+    root = brentq(lambda x: residual(x, ft, fn, th0, kt, sp)[0], xs[ch[0]], xs[ch[0] + 1], xtol=1e-15)
+    return root, xs[ch[:2]]
+
+
+def pair_load(case, rel):
+    """The seta and a load ``(1 + rel)`` times the fold's, along ``phi``: R has a double root at the fold."""
+    th0, k_c, eta, k_t, phi, guess = case
+    seta = reduced.GeckoSeta(theta0=th0, lam=10.0, k_c=k_c, eta=eta, k_t=k_t)
+
+    def double_root(v):
+        r, dr = residual(v[0], v[1] * math.cos(phi), v[1] * math.sin(phi), th0, k_t, seta.spring_law)
+        return [r, dr]
+
+    (x, f), info, ier, _ = fsolve(double_root, guess, full_output=True)
+    assert max(map(abs, double_root((x, f)))) < 1e-10  # R and dR/dx are O(1e-1) here
+    f *= 1 + rel
+    return seta, f * math.cos(phi), f * math.sin(phi), x
+
+
+@pytest.mark.parametrize("case", CASES)
+@pytest.mark.parametrize("rel", [1e-8, 1e-6])
+def test_a_close_pair_of_roots_is_not_stepped_over(case, rel):
+    seta, ft, fn, x_fold = pair_load(case, rel)
+    ref, first_changes = scan_first_root(seta, ft, fn)
+    # the case is what it claims: the scan's first two sign changes are the pair, closer than the march step
+    assert abs(first_changes[1] - first_changes[0]) < 0.01 and abs(ref - x_fold) < 0.01
+    e = seta.equilibrium(ft, fn)
+    assert e.admissible.item()
+    assert e.dtheta.item() == pytest.approx(ref, abs=1e-10)  # scan grid 8e-6 wide, brentq to 1e-15: the root itself
+    # a load step along a path ends at the same first root
+    assert first_root_from(seta.spring_law, seta.theta0, ft, fn, seta.k_t, 0.0) == pytest.approx(ref, abs=1e-10)
+
+
+def test_root_free_length_is_the_quadratic_bound():
+    """|R(t)| >= rho + sigma t - M t^2 / 2: the length is that quadratic's positive root, for either sign of the
+    slope, infinite without curvature and a rising function, and 2 |slope| / M from a simple root."""
+    rho, m = 0.3, 2.0
+    for sigma in (-0.5, 0.0, 0.7):
+        t = root_free_length(np.array(rho), np.array(sigma), m)
+        assert rho + sigma * t - m * t * t / 2 == pytest.approx(0.0, abs=1e-15)
+    assert root_free_length(np.array(-rho), np.array(0.7), m) == root_free_length(np.array(rho), np.array(-0.7), m)
+    assert math.isinf(root_free_length(np.array(rho), np.array(0.1), 0.0))
+    assert root_free_length(np.array(rho), np.array(-0.1), 0.0) == pytest.approx(3.0, rel=1e-15)
+    assert root_free_length(np.array(0.0), np.array(-0.4), m) == pytest.approx(0.4, rel=1e-15)
