@@ -1,7 +1,8 @@
 """The main job: a scene -> FE stiffnesses -> reduced parameters -> regions, robustness, energy map, shapes.
 
 :func:`compute` runs only the steps the scene's outputs need (``Results.computed`` lists them) and takes
-the FE work through a :class:`calibration.cache.Cache`; :func:`calibration.report.write_outputs` writes the
+the FE work, and the reduced results derived from it (:mod:`calibration.derived`), through a
+:class:`calibration.cache.Cache`; :func:`calibration.report.write_outputs` writes the
 files; :func:`run` does both. Progress goes through an optional ``progress(stage, done, total)`` callback;
 the library never prints.
 """
@@ -13,6 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import derived
 from .cache import Cache, cached
 from .calibrate import Calibration, Eq5Fit, calibrate, fit_from_path, fit_levels
 
@@ -25,7 +27,8 @@ class Results:
     "thesis"; ``models``: name -> the reduced model; ``solution``: the guided-tip FE solve (deformed shapes);
     ``vtk_load``: its root load ``(f_t, f_n)`` (``solution`` is a :class:`Shapes`); ``model_error``: a
     :class:`ModelError` (the reduced model against the 1-D beam + pad and the 2-D continuum); ``computed``: the steps run, in order;
-    ``fe_calls``: FE computations actually run (cache misses); ``cache_rejected``: kind -> the reasons cache entries
+    ``fe_calls``: FE computations actually run (cache misses); ``cache_hits``: FE results taken from the cache, by
+    kind; ``cache_rejected``: kind -> the reasons cache entries
     on disk were not used (recomputed); ``seconds``: wall time per step."""
 
     scene: object
@@ -165,9 +168,6 @@ def fe_model_error(scene, cache: Cache, counter: dict | None = None, coupled=Non
     ``coupled`` seta where given) against the 1-D beam + pad and the 2-D continuum (a circle section through its
     equivalent strip), every level on the same rays, each FE level's error estimated from a coarser one.
     ``progress(stage, done, total)`` is called after each batch of rays."""
-    import hashlib
-    import json
-
     from .model_error import HierarchyRow
 
     me = scene.model_error
@@ -203,8 +203,7 @@ def fe_model_error(scene, cache: Cache, counter: dict | None = None, coupled=Non
         return ModelError(tuple(rows), info)
 
     # the coupled seta enters by its content (its table), so a recalibrated one is never served a stale study
-    digest = (hashlib.sha256(json.dumps(coupled.as_dict(), sort_keys=True).encode()).hexdigest()
-              if coupled is not None else None)
+    digest = derived.table_digest(coupled) if coupled is not None else None
     return cached(cache, "model_error", ModelError, compute, decode=decode, encode=encode, seta=scene.seta,
                   contact=scene.contact, meshes=me.meshes, rays=me.rays, beam=me.beam, f_n_min=scene.f_n_min,
                   order=scene.fe.order, elements=scene.fe.elements, coupled=digest, layout=2)
@@ -288,10 +287,12 @@ def compute(scene, *, cache: Cache | None = None, progress=None, detail=None) ->
                      "spring_nl": lambda: out["fit"].spring(cal.lam), "thesis": lambda: scene.thesis.model(),
                      "coupled": lambda: fe_coupled(scene, cache, counter)}[arg]()
             out["models"][arg] = model
-            out["regions"][arg] = model.adhesion_region(n=scene.region_n, f_n_min=scene.f_n_min)
+            out["regions"][arg] = derived.region(model, scene.region_n, scene.f_n_min, cache,
+                                                 with_robustness=want("robustness"))
         elif name == "energy":
             (a, b), (c, d), (nt, nn) = scene.energy_f_t, scene.energy_f_n, scene.energy_n
-            out["energy"] = out["models"]["gecko"].energy_map(np.linspace(a, b, nt), np.linspace(c, d, nn))
+            out["energy"] = derived.energy_map(out["models"]["gecko"], np.linspace(a, b, nt), np.linspace(c, d, nn),
+                                               cache)
         elif name == "vtk":
             from fem.seta import root_load_to_chord
 
@@ -311,7 +312,8 @@ def compute(scene, *, cache: Cache | None = None, progress=None, detail=None) ->
         computed.append(name)
         if progress is not None:
             progress(name, i + 1, total)
-    hits = {k: v - hits0.get(k, 0) for k, v in cache.hits.items() if v - hits0.get(k, 0)}
+    hits = {k: v - hits0.get(k, 0) for k, v in cache.hits.items()
+            if v - hits0.get(k, 0) and k not in derived.KINDS}  # the FE work reused
     rejected = {k: v[rejected0.get(k, 0):] for k, v in cache.rejected.items() if v[rejected0.get(k, 0):]}
     return Results(scene=scene, computed=tuple(computed), fe_calls=counter, cache_hits=hits,
                    cache_rejected=rejected, **out)

@@ -30,8 +30,9 @@ def stiffness_dict(stiff, contact) -> dict:
     return stiff.as_dict(contact)
 
 
-def summary(res) -> dict:
-    """JSON-ready summary of :class:`calibration.pipeline.Results` (the numbers of the report)."""
+def summary(res, cache=None) -> dict:
+    """JSON-ready summary of :class:`calibration.pipeline.Results` (the numbers of the report); ``cache`` (a
+    :class:`calibration.cache.Cache`), if given, keeps the regions' comparison for the next run of the same numbers."""
     from reduced.export import model_parameters
 
     sc = res.scene
@@ -58,7 +59,7 @@ def summary(res) -> dict:
                 d["robustness_center"] = [float(x) for x in r.robustness_center]
             doc["regions"][name] = d
     if "coupled" in res.models:
-        doc["trusted_model"] = _trusted(res)
+        doc["trusted_model"] = _trusted(res, cache)
     if res.regions and sc.seta is not None and res.stiffness is not None:
         # the chord of a curved seta can lengthen by straightening only up to its arc length (then it stretches
         # axially, ~1e-3): the linear k_t of Eq. 10 is a small-strain stand-in for that
@@ -429,7 +430,7 @@ def write_outputs(res, out_dir, run_id: str | None = None, cache=None) -> dict:
     os.makedirs(out_dir, exist_ok=True)
     p = lambda name: os.path.join(str(out_dir), name)  # noqa: E731
     files: dict = {}
-    base = summary(res)  # the numbers of the report (the run id and the files are added at the end)
+    base = summary(res, cache)  # the numbers of the report (the run id and the files are added at the end)
     key_doc = None
     if cache is not None and cache_key("scene", scene=sc) is not None:  # a scene with Python callables: not keyed
         key_doc = {"summary": json.loads(json_text({k: v for k, v in base.items() if k not in _BOOKKEEPING})),
@@ -502,7 +503,7 @@ def _par(v) -> str:
     return "inf" if v is None else str(v)
 
 
-def _trusted(res) -> dict:
+def _trusted(res, cache=None) -> dict:
     """Which calibrated model to trust and how far it is from the 1-D beam + pad it reduces, from its held-out
     rays (every coupled calibration measures this; the two springs are set beside it where the main job has them)."""
     m = res.models["coupled"]
@@ -512,10 +513,12 @@ def _trusted(res) -> dict:
            "displacement_error_L0": err["u_where_released"], "unresolved_deg": list(err["unresolved_deg"]),
            "unresolved_boundary_error": err.get("unresolved_boundary", 0.0), "calibration_s": m.source["seconds"]}
     if "gecko" in res.regions and "coupled" in res.regions:
-        from reduced.metrics import compare_regions, reduced_polygon
+        from reduced.metrics import reduced_polygon
 
-        c = compare_regions(reduced_polygon(res.regions["gecko"]), reduced_polygon(res.regions["coupled"]),
-                            f_n_min=max(res.scene.f_n_min, -0.5))
+        from .derived import compared
+
+        c = compared(reduced_polygon(res.regions["gecko"]), reduced_polygon(res.regions["coupled"]),
+                     max(res.scene.f_n_min, -0.5), cache)
         out["two_springs_against_coupled"] = {"iou": c["iou"], "area_ratio": c["area_ratio"],
                                               "max_distance": c["max_distance"]}
     return out
