@@ -94,14 +94,33 @@ def _unarray(doc) -> np.ndarray:
 
 
 # --- adhesion regions --------------------------------------------------------------------------------------
-_REGION_ARRAYS = ("f_n", "f_t_min", "f_t_max", "dtheta_min", "dtheta_max", "open_min", "open_max")
+def _region_fields() -> dict:
+    """AdhesionRegion's fields but its model: name -> "array", "text" or "intervals" (how each is stored). Read from
+    the dataclass, so that a field added to it is stored too (or, if it is of another kind, refused)."""
+    import dataclasses
+
+    from reduced.region import AdhesionRegion
+
+    kinds = {}
+    for f in dataclasses.fields(AdhesionRegion):
+        if f.name != "model":
+            kinds[f.name] = {"method": "text", "intervals": "intervals"}.get(f.name, "array")
+    return kinds
 
 
 def _encode_region(region, with_robustness: bool) -> dict:
-    doc = {name: _array(getattr(region, name)) for name in _REGION_ARRAYS}
-    doc["method"] = region.method
-    doc["interval_counts"] = [len(level) for level in region.intervals]
-    doc["intervals"] = _array(np.array([x for level in region.intervals for iv in level for x in iv], float))
+    doc = {}
+    for name, kind in _region_fields().items():
+        v = getattr(region, name)
+        if kind == "text":
+            doc[name] = str(v)
+        elif kind == "intervals":
+            doc["interval_counts"] = [len(level) for level in v]
+            doc[name] = _array(np.array([x for level in v for iv in level for x in iv], float))
+        elif isinstance(v, np.ndarray):
+            doc[name] = _array(v)
+        else:
+            raise TypeError(f"AdhesionRegion.{name}: cannot store a {type(v).__name__}")
     doc["max_strain"] = _array(np.array([region.max_strain], float))
     if with_robustness:
         doc["robustness"] = _array(np.array([region.robustness, *region.robustness_center], float))
@@ -111,9 +130,13 @@ def _encode_region(region, with_robustness: bool) -> dict:
 def _decode_region(doc, model):
     from reduced.region import AdhesionRegion
 
-    arrays = {name: _unarray(doc[name]) for name in _REGION_ARRAYS}
-    n = arrays["f_n"].shape
-    if len(n) != 1 or any(a.shape != n for a in arrays.values()):
+    fields = _region_fields()
+    stored = set(doc) - {"interval_counts", "max_strain", "robustness"}
+    if stored != set(fields):
+        raise ValueError(f"expected the fields {sorted(fields)}, got {sorted(stored)}")
+    kw = {name: _unarray(doc[name]) for name, kind in fields.items() if kind == "array"}
+    n = kw["f_n"].shape
+    if len(n) != 1 or any(a.shape != n for a in kw.values()):
         raise ValueError("arrays: expected one value per normal-load sample in each")
     flat, counts = _unarray(doc["intervals"]).tolist(), [int(c) for c in doc["interval_counts"]]
     if sum(counts) * 2 != len(flat) or (counts and len(counts) != n[0]):
@@ -122,7 +145,7 @@ def _decode_region(doc, model):
     for c in counts:
         intervals.append(tuple((flat[i + 2 * j], flat[i + 2 * j + 1]) for j in range(c)))
         i += 2 * c
-    region = AdhesionRegion(method=str(doc["method"]), model=model, intervals=tuple(intervals), **arrays)
+    region = AdhesionRegion(method=str(doc["method"]), model=model, intervals=tuple(intervals), **kw)
     (max_strain,) = _unarray(doc["max_strain"]).tolist()
     known = {"max_strain": max_strain}
     if "robustness" in doc:

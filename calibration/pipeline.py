@@ -85,7 +85,7 @@ def fe_guided_path(scene, stiff, cache: Cache, counter: dict | None = None):
 
 @dataclass(frozen=True)
 class Shapes:
-    """The deformed shapes of a guided-tip FE solve, as the cache keeps them: ``states`` (:class:`fem.solver.State`,
+    """The deformed shapes of a guided-tip FE solve, as the cache keeps them: ``states`` (:class:`fem.state.State`,
     one per load step) and the final ``chord_rotation`` (rad) and ``chord_strain``."""
 
     states: tuple
@@ -103,7 +103,7 @@ class Shapes:
 def fe_shapes(scene, T: float, P: float, cache: Cache, counter: dict | None = None) -> Shapes:
     """Guided-tip large-deflection solve (:func:`fem.solve`) under chord-frame tip loads ``T``, ``P`` (N), through
     the cache (the states are stored, so a cached run writes the same .vtu files)."""
-    from fem.solver import State
+    from fem.state import State
 
     from .cache import _plain, _unplain
 

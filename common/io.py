@@ -68,14 +68,13 @@ def write_bytes(path, data: bytes) -> str:
     return atomic(path, writer)
 
 
-def json_text(obj, indent: int | None = 2) -> str:
-    """Strict JSON (RFC 8259) of ``obj``: NaN and infinities become ``null``, numpy scalars plain numbers."""
-    import json
+def _clean(obj):
+    """``obj`` with numpy scalars and arrays as plain numbers and lists, NaN and infinities as ``None``."""
     import math
 
     import numpy as np
 
-    def clean(v):
+    def walk(v):
         if isinstance(v, (np.floating, np.integer)):
             v = v.item()
         if isinstance(v, np.ndarray):
@@ -83,9 +82,23 @@ def json_text(obj, indent: int | None = 2) -> str:
         if isinstance(v, float):
             return v if math.isfinite(v) else None
         if isinstance(v, dict):
-            return {k: clean(x) for k, x in v.items()}
+            return {k: walk(x) for k, x in v.items()}
         if isinstance(v, (list, tuple)):
-            return [clean(x) for x in v]
+            return [walk(x) for x in v]
         return v
 
-    return json.dumps(clean(obj), indent=indent, allow_nan=False)
+    return walk(obj)
+
+
+def json_text(obj, indent: int | None = 2) -> str:
+    """Strict JSON (RFC 8259) of ``obj``: NaN and infinities become ``null``, numpy scalars plain numbers.
+
+    A document without numpy arrays, numpy integers or non-finite numbers is encoded as it is (numpy floats are
+    floats: the encoder writes them as :func:`_clean` would); any other is walked by :func:`_clean` first. The walk
+    is in pure Python: about 0.1 s on a coupled seta's table, which the first way skips."""
+    import json
+
+    try:
+        return json.dumps(obj, indent=indent, allow_nan=False)
+    except (TypeError, ValueError):  # a value JSON has no word for as it stands: clean it, then encode (or refuse)
+        return json.dumps(_clean(obj), indent=indent, allow_nan=False)

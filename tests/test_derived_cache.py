@@ -1,5 +1,6 @@
 """The reduced models' results a run derives from its FE results, through the cache (calibration.derived): a region,
 energy map or comparison read back is the one computed, to the bit, and computes nothing when read."""
+import dataclasses
 import json
 import math
 
@@ -8,12 +9,13 @@ import pytest
 
 from calibration import derived
 from calibration.cache import Cache, digest
-from reduced import GeckoSeta, SpringSeta
+from reduced import AdhesionRegion, GeckoSeta, SpringSeta
 
 #: a two-spring seta with extension and a nonlinear spring (both regions have stuck intervals), thesis-like values
 MODELS = {"gecko": GeckoSeta(theta0=math.radians(45), lam=10.0, k_c=0.0375, eta=0.1, k_t=5.0),
           "cubic": SpringSeta(theta0=math.radians(45), lam=10.0, k=(0.12, 0.01, 0.02))}
-ARRAYS = ("f_n", "f_t_min", "f_t_max", "dtheta_min", "dtheta_max", "open_min", "open_max")
+#: every array field of AdhesionRegion (read from the dataclass, as the cache does: a new field is checked too)
+ARRAYS = [f.name for f in dataclasses.fields(AdhesionRegion) if f.name not in ("model", "method", "intervals")]
 
 
 def same_array(a, b):
@@ -58,12 +60,21 @@ def test_a_changed_model_or_sampling_is_another_entry(tmp_path):
     assert len(list(tmp_path.glob("region-*.json"))) == 4
 
 
-def test_a_damaged_entry_is_recomputed(tmp_path):
+def _miscount(value):
+    value["interval_counts"][3] += 1
+
+
+def _drop_a_field(value):  # an entry of a region without a field its class has now
+    del value["open_max"]
+
+
+@pytest.mark.parametrize("damage", [_miscount, _drop_a_field])
+def test_a_damaged_entry_is_recomputed(tmp_path, damage):
     model = MODELS["cubic"]
     fresh = derived.region(model, 30, -0.5, Cache(tmp_path))
     (path,) = tmp_path.glob("region-*.json")
     doc = json.loads(path.read_text())
-    doc["value"]["interval_counts"][3] += 1  # a well-formed entry (its digest redone) that does not decode
+    damage(doc["value"])  # a well-formed entry (its digest redone) that does not decode
     doc["digest"] = digest(doc["key"], doc["kind"], doc["value"])
     path.write_text(json.dumps(doc))
     cache = Cache(tmp_path)

@@ -38,10 +38,11 @@ n = 30
 n = [21, 17]
 """
 
-#: packages and modules a cached run must not import: the 2-D model, the FE levels of the model error, the VTK
-#: writer and the drawing library (their results come from the cache)
-NOT_LOADED = ("matplotlib", "pyvista", "vtkmodules", "skfem", "meshio", "fem.continuum", "fem.beampad", "fem.rays",
-              "fem.guided", "fem.vtk", "calibration.sweep", "calibration.design")
+#: packages and modules a cached run must not import: the beam solvers, the 2-D model, the FE levels of the model
+#: error, the VTK writer and the drawing library (their results come from the cache)
+NOT_LOADED = ("matplotlib", "pyvista", "vtkmodules", "skfem", "meshio", "fem.beam", "fem.clamped", "fem.path",
+              "fem.solver", "fem.continuum", "fem.beampad", "fem.rays", "fem.guided", "fem.vtk", "calibration.sweep",
+              "calibration.design")
 
 PROBE = """import json, sys
 from calibration.cli import main
@@ -83,4 +84,5 @@ def test_a_cached_run_does_not_import(cached_run, name):
 def test_the_probe_sees_what_the_run_needs(cached_run):
     # the check above can fail: the same probe sees the modules a cached run does use
     _, modules = cached_run
-    assert {"numpy", "scipy.optimize", "calibration.pipeline", "reduced.region", "fem.stiffnesses"} <= modules
+    assert {"numpy", "scipy.optimize", "calibration.pipeline", "calibration.derived", "reduced.region",
+            "fem.stiffnesses", "fem.state"} <= modules
