@@ -13,8 +13,8 @@ A scene asks for a sweep with one sub-table per swept parameter (a grid over all
 
 Each grid point is a calibration of the scene's seta with the swept values (see :data:`PARAMETERS`): its linear
 stiffnesses (eta, k_c, k_g, k_t, the same for either model) and the adhesion region of the sweep's model
-(:data:`MODELS`): by default the coupled reduced seta (:class:`reduced.CoupledSeta`, calibrated from FE rays, about
-1 s a point; the thesis's two-spring region is mapped beside it), or the two springs + extension alone (milliseconds a
+(:data:`MODELS`): by default the coupled reduced seta (:class:`reduced.CoupledSeta`, calibrated from FE rays: 1-7 s
+of CPU a point, about 1 s for the default seta on a quiet machine; the thesis's two-spring region is mapped beside it), or the two springs + extension alone (milliseconds a
 point, IoU 0.1-0.2 against the 1-D beam + pad on curved setae, docs/reduced.md). Points run on
 all local cores (a process pool), or on a Dask distributed cluster given its scheduler address. Every finished
 point is written at once, atomically, to ``OUT/points/<key>.json`` (key: the hash of the point's inputs, with a
@@ -40,17 +40,18 @@ from .parameters import PARAMETERS, changed
 #: the region models a sweep can map, and what its JSON says of each
 MODELS = {
     "coupled": "coupled reduced seta (reduced.CoupledSeta, the guided beam tabulated from FE rays, calibrated per "
-               "point, about 1 s): area, robustness and closed are its region's; two_spring_* the thesis's two "
+               "point, 1-7 s of CPU): area, robustness and closed are its region's; two_spring_* the thesis's two "
                "springs + extension beside it (docs/reduced.md gives both models' error against the 1-D beam + pad)",
     "two-springs": BUDGET_MODEL,
 }
 
 #: quantities mapped by a sweep (the coupled model adds :data:`COUPLED_METRICS`)
 METRICS = ("eta", "k_c", "k_g", "k_t", "lam", "area", "robustness", "closed", "detach_rotation_deg")
-#: the coupled model's extras: the two-spring region beside it and the table's held-out error (largest criterion
-#: error and relative boundary error of a held-out FE ray)
+#: the coupled model's extras: the two-spring region beside it and the table's held-out error — the largest
+#: criterion error and relative boundary error of a held-out FE ray, the gaps the calibration left unresolved
+#: (narrower than its smallest ray gap) included, and whether its refinement converged (1) or hit the ray cap (0)
 COUPLED_METRICS = ("two_spring_area", "two_spring_robustness", "two_spring_closed", "criterion_error",
-                   "boundary_error")
+                   "boundary_error", "table_converged")
 
 
 def metrics(model: str) -> tuple:
@@ -131,7 +132,7 @@ def sweep_spec(scene) -> SweepSpec:
 
 
 def evaluate_point(seta, contact, order: int, elements, region_n: int, f_n_min: float,
-                   model: str = "two-springs") -> dict:
+                   model: str = "coupled") -> dict:
     """Calibrate one seta and measure the region of ``model`` (:data:`MODELS`): the sweep's unit of work (a pure
     function).
 
@@ -169,7 +170,9 @@ def _coupled_metrics(seta, contact, region_n: int, f_n_min: float) -> dict:
     region = coupled.adhesion_region(n=region_n, f_n_min=f_n_min)
     err = coupled.table.error
     return {"area": float(region.area), "robustness": float(region.robustness), "closed": float(region.closed),
-            "criterion_error": float(err["criterion"]), "boundary_error": float(err["boundary"])}
+            "criterion_error": float(max(err["criterion"], err["unresolved_criterion"])),
+            "boundary_error": float(max(err["boundary"], err["unresolved_boundary"])),
+            "table_converged": float(bool(err["converged"]))}
 
 
 @dataclass(frozen=True)
@@ -212,7 +215,7 @@ def _point_digest(key: str, parameters: dict, result: dict) -> str:
     return hashlib.sha256(json_text([key, parameters, result], indent=None).encode()).hexdigest()
 
 
-def _check_point(doc, key: str, parameters: dict, model: str = "two-springs"):
+def _check_point(doc, key: str, parameters: dict, model: str):
     """The result of a point file read back, or the reason it cannot be used (a str): the schema (an object with
     ``key``, ``parameters``, ``result`` and ``digest``; the result the metrics as numbers or null, or an
     ``error`` string), the key and parameters of this point, and the digest."""
@@ -240,7 +243,7 @@ def _check_point(doc, key: str, parameters: dict, model: str = "two-springs"):
     return ("ok", r)
 
 
-def _load(path: str, key: str, parameters: dict, model: str = "two-springs"):
+def _load(path: str, key: str, parameters: dict, model: str):
     """``(result or None, reason or None)`` for the point file ``path``: ``(None, None)`` if there is none."""
     try:
         with open(path, encoding="utf-8") as fh:
@@ -316,16 +319,25 @@ def run_sweep(scene, out_dir, *, workers: int | None = None, scheduler: str | No
     return _finish(scene, spec, jobs, results, n_resumed, len(todo), out_dir, tuple(rejected))
 
 
+def _in_process(args) -> dict:
+    """A point computed here, an unexpected failure recorded as that point's error as :func:`_outcome` records a
+    worker's (an interruption, not an ``Exception``, still stops the sweep)."""
+    try:
+        return evaluate_point(*args)
+    except Exception as exc:  # noqa: BLE001 - recorded per point, retried on resume
+        return {"error": f"{type(exc).__name__}: {exc}"}
+
+
 def _run_local(workers: int, jobs, todo, done) -> None:
     if workers == 1 or len(todo) == 1:
         for i in todo:
-            done(i, evaluate_point(*jobs[i][2]))
+            done(i, _in_process(jobs[i][2]))
         return
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
     # the first point here: its one-off costs (imports, first-call set-up, ~0.1 s) are then inherited by the
     # forked workers instead of being paid again in each
-    done(todo[0], evaluate_point(*jobs[todo[0]][2]))
+    done(todo[0], _in_process(jobs[todo[0]][2]))
     rest = todo[1:]
     with ProcessPoolExecutor(max_workers=min(workers, len(rest))) as pool:
         futures = {pool.submit(evaluate_point, *jobs[i][2]): i for i in rest}

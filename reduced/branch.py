@@ -37,6 +37,8 @@ from .mechanics import axial_load
 
 #: absolute tolerance of the chord rotation at a root, rad
 XTOL = 1e-13
+#: strides of a scalar load step before it gives up (it creeps, by the root-free length, only near a double root)
+_MAX_STRIDES = 100_000
 
 
 @dataclass(frozen=True)
@@ -433,7 +435,7 @@ def first_root_from(spring, theta0: float, f_t: float, f_n: float, k_t: float, x
     curv = float(curvature_bound(x_lo, x_hi, f_t, f_n, k_t, spring))
     x, r, stride = float(x0), float(r0), 0.05
     _, dr = residual(x, f_t, f_n, theta0, k_t, spring)
-    while True:
+    for _ in range(_MAX_STRIDES):
         x1 = min(max(x + d * stride, x_lo), x_hi)
         cert = bool(certified(min(x, x1), max(x, x1), f_t, f_n, theta0, k_t, spring))
         if stride > step and not cert:
@@ -452,3 +454,5 @@ def first_root_from(spring, theta0: float, f_t: float, f_n: float, k_t: float, x
         if x1 in (x_lo, x_hi):
             return math.nan
         x, r, stride = x1, float(r1), min(2.0 * stride, 0.5)
+    raise ReducedModelError(f"the load step to (f_t, f_n) = ({f_t:.6g}, {f_n:.6g}) from dtheta = {x0:.6g} did not bracket "
+                            f"its first root in {_MAX_STRIDES} strides (stopped at dtheta = {x:.6g}, R = {r:.3g})")

@@ -155,11 +155,11 @@ def test_open_region_is_flagged():
     from calibration.sweep import evaluate_point
 
     seta, contact = changed(Seta(), Contact(1e6, 10.5e-6, 4.2e-6), "taper", 0.2)
-    r = evaluate_point(seta, contact, 2, 12, 40, -0.5)
+    r = evaluate_point(seta, contact, 2, 12, 40, -0.5, "two-springs")
     assert r["closed"] == 0.0 and r["detach_rotation_deg"] > 45.0
     expected = math.degrees(1 / (6 * r["lam"] * r["k_c"]))
     assert r["detach_rotation_deg"] == pytest.approx(expected, rel=1e-14)  # the same formula
-    ok = evaluate_point(*changed(Seta(), Contact(1e6, 10.5e-6, 4.2e-6), "taper", 0.6), 2, 12, 40, -0.5)
+    ok = evaluate_point(*changed(Seta(), Contact(1e6, 10.5e-6, 4.2e-6), "taper", 0.6), 2, 12, 40, -0.5, "two-springs")
     assert ok["closed"] == 1.0 and ok["detach_rotation_deg"] < 45.0
 
 
@@ -267,23 +267,58 @@ def coupled_sweep(tmp_path_factory):
 
 
 def test_the_default_sweep_maps_the_coupled_seta_beside_the_two_springs(coupled_sweep):
-    """The sweep's default region is the coupled seta's, calibrated as the main job calibrates it (the same
-    function, so the same region to the bit), with the two-spring region and the table's error beside it."""
-    from calibration.coupled import CoupledSettings, calibrate_coupled
-
+    """The sweep's default region is the coupled seta's, with the two-spring region and the table's held-out error
+    (unresolved gaps included) beside it."""
     scene, out, res = coupled_sweep
     assert res.spec.model == "coupled" and res.n_failed == 0
     doc = json.loads((out / "sweep.json").read_text())
     assert doc["model"] == "coupled" and "CoupledSeta" in doc["model_description"]
-    assert "two_spring_area" in doc["metrics"] and "criterion_error" in (out / "sweep.csv").read_text()
-    seta, contact = changed(scene.seta, scene.contact, "arc_angle_deg", 60.0)
-    own = calibrate_coupled(seta, contact, CoupledSettings(f_n_min=-0.5)).adhesion_region(n=40, f_n_min=-0.5)
-    assert res.maps["area"][0] == own.area and res.maps["robustness"][0] == own.robustness
+    assert "two_spring_area" in doc["metrics"] and "table_converged" in (out / "sweep.csv").read_text()
     # the curved seta: its chord straightens under tension and turns the pad (the coupling the two springs drop),
     # so its region is much smaller than the two springs' (docs/reduced.md: 0.28 against 0.64 on the default seta)
     assert res.maps["area"][0] < 0.7 * res.maps["two_spring_area"][0]
-    # each point's table error is the calibration's own, under its tolerance (CoupledSettings.tol)
-    assert np.all(res.maps["criterion_error"] <= CoupledSettings().tol)
+    point = doc["points"][0]
+    assert point["criterion_error"] > 0 and point["table_converged"] in (0.0, 1.0)
+
+
+def test_the_coupled_error_includes_the_unresolved_gaps(monkeypatch):
+    """criterion_error and boundary_error are the larger of the resolved and the unresolved held-out errors (the
+    resolved ones alone are under the calibration's tolerance by construction)."""
+    import calibration.coupled as cc
+
+    error = {"criterion": 0.004, "boundary": 0.009, "unresolved_criterion": 0.11, "unresolved_boundary": 0.002,
+             "converged": False}
+
+    class Region:
+        area, robustness, closed = 0.3, 0.2, True
+
+    class Fake:
+        table = type("T", (), {"error": error})()
+
+        def adhesion_region(self, n, f_n_min):
+            return Region()
+
+    monkeypatch.setattr(cc, "calibrate_coupled", lambda seta, contact, settings: Fake())
+    got = sweep_mod._coupled_metrics(Seta(), Contact(), 20, -0.5)
+    assert got["criterion_error"] == 0.11 and got["boundary_error"] == 0.009 and got["table_converged"] == 0.0
+
+
+def test_an_unexpected_failure_in_a_point_is_its_error_in_one_process_too(scene, tmp_path, monkeypatch):
+    """As in the process pool (_outcome), a point whose computation raises something unforeseen is recorded with
+    its error, and the other points are computed and saved."""
+    real = sweep_mod.evaluate_point
+    calls = []
+
+    def boom(*args):
+        calls.append(1)
+        if len(calls) == 3:
+            raise RuntimeError("robustness LP failed")
+        return real(*args)
+
+    monkeypatch.setattr(sweep_mod, "evaluate_point", boom)
+    res = run_sweep(scene, tmp_path / "out", workers=1)
+    assert res.n_failed == 1 and res.n_computed == 6
+    assert [p["error"] for p in res.points if "error" in p] == ["RuntimeError: robustness LP failed"]
 
 
 def test_a_coupled_sweep_resumes_to_the_same_files(coupled_sweep, tmp_path, monkeypatch):
