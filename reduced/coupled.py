@@ -48,6 +48,8 @@ _REFINE = 30
 #: magnitudes per ray at which the criterion is sampled before a crossing is refined
 _NODES = 20
 
+_FRAC = np.linspace(0.0, 1.0, _NODES)[None, :]
+
 #: the most load directions of a region (each costs ~_NODES evaluations of the table and a few refinements;
 #: 1e5 directions take about a second and 100 MB)
 MAX_RAYS = 100_000
@@ -151,6 +153,7 @@ class _Interpolant:
     def __init__(self, table: ResponseTable):
         self.table, self.n, self.n_r = table, table.phi.size, table.n_r
         self.r_scale, self.r_end, self.ends = table.r_scale, table.r_end, table.ends
+        self.ends_array = np.asarray(table.ends, dtype=object)
         self.phi0 = float(table.phi[0])
         self.nodes = np.append(table.phi, table.phi[0] + 2 * math.pi)
         self.s_end = np.arcsinh(table.r_end / table.r_scale)
@@ -160,6 +163,9 @@ class _Interpolant:
                       "dm_p": _fd_slopes(table.dm_p, hs)}
         for m in self.slope.values():
             m[:, 0] = 0.0  # every remainder is O(r^2) at zero load: no slope there (the exact linear limit)
+        # the pad moment's radial pieces in the power basis (slopes scaled to t), for the detachment searches
+        self.dm_power = _power(table.dm, self.slope["dm"] * hs)
+        self.dmp_power = _power(table.dm_p, self.slope["dm_p"] * hs)
 
     def wrap(self, phi):
         """Directions mapped into ``[phi0, phi0 + 2 pi)``."""
@@ -214,46 +220,51 @@ class _Interpolant:
         return dm, r * g, g + r * g_s / np.sqrt(r * r + self.r_scale ** 2), g_p
 
 
+def _power(y, m):
+    """Power-basis coefficients ``(c0, c1, c2, c3)`` in ``t`` of the cubic Hermite pieces between consecutive
+    samples ``y`` (last axis) with ``t``-scaled slopes ``m``: shape ``y.shape[:-1] + (n - 1, 4)``."""
+    y0, y1, m0, m1 = y[..., :-1], y[..., 1:], m[..., :-1], m[..., 1:]
+    return np.stack([y0, m0, 3.0 * (y1 - y0) - 2.0 * m0 - m1, 2.0 * (y0 - y1) + m0 + m1], axis=-1)
+
+
 class _RayMoment:
-    """``dm`` along fixed query rays: the bracketing rays and the angular Hermite weights computed once, so that
-    each evaluation at new magnitudes is a few gathers and products (the region's inner loop)."""
+    """``dm`` along fixed query rays: the bracketing rays' radial pieces combined with the angular Hermite weights
+    once (power-basis coefficients per query ray and side), so that each evaluation at new magnitudes is one gather
+    and a Horner step per side (the region's inner loop)."""
 
     def __init__(self, sp: _Interpolant, phi):
         j0, j1, t, width = sp.bracket(phi)
         (h00, h10, h01, h11), _ = _hermite(t)
         self.n_r, self.r_scale = sp.n_r, sp.r_scale
-        self.w = (h00, h10 * width, h01, h11 * width)
-        self.base = (j0 * sp.n_r, j1 * sp.n_r)
-        self.h = (sp.h[j0], sp.h[j1])
-        self.flat = [(sp.table.dm.ravel(), sp.slope["dm"].ravel()), (sp.table.dm_p.ravel(), sp.slope["dm_p"].ravel())]
+        dm, dmp = sp.dm_power, sp.dmp_power  # (n_phi, n_r - 1, 4) each
+        # side 0 (ray j0) and side 1 (ray j1): (2, n, n_r - 1, 4), flattened over (side, ray, piece)
+        coef = np.stack([h00[:, None, None] * dm[j0] + (h10 * width)[:, None, None] * dmp[j0],
+                         h01[:, None, None] * dm[j1] + (h11 * width)[:, None, None] * dmp[j1]])
+        self.n = phi.size
+        self.coef = coef.reshape(-1, 4)
+        self.h = np.stack([sp.h[j0], sp.h[j1]])  # (2, n)
+        self.base = np.arange(2)[:, None] * (self.n * (self.n_r - 1)) + np.arange(self.n)[None, :] * (self.n_r - 1)
 
     def __call__(self, r, sel=slice(None), deriv: bool = False):
         """``dm`` at magnitudes ``r`` (shape (n,) or (n, k), one row per query ray; ``sel`` picks the rays), and
         with ``deriv`` also ``d dm / dr``."""
-        q = np.sqrt(r * r + self.r_scale * self.r_scale)
         s = np.arcsinh(r / self.r_scale)
-        extra = (sel,) + (None,) * (np.ndim(r) - 1)
-        total, slope = 0.0, 0.0
-        for side in (0, 1):
-            h = self.h[side][extra]
-            x = s / h
-            if deriv:  # the table is held constant past a ray's end: no slope there
-                inside = x < self.n_r - 1
-            x = np.minimum(np.maximum(x, 0.0), self.n_r - 1)
-            i = np.minimum(x.astype(int), self.n_r - 2)
-            t = x - i
-            t2 = t * t
-            t3 = t2 * t
-            b00, b10, b01, b11 = 2 * t3 - 3 * t2 + 1, (t3 - 2 * t2 + t) * h, 3 * t2 - 2 * t3, (t3 - t2) * h
-            k = self.base[side][extra] + i
-            if deriv:  # d/dr = (d/dt) / (h q): dt/ds = 1/h, ds/dr = 1/q
-                e00, e10, e11 = 6 * (t2 - t), (3 * t2 - 4 * t + 1) * h, (3 * t2 - 2 * t) * h
-            for (y, m), w in zip(self.flat, self.w[2 * side:2 * side + 2]):
-                y0, m0, y1, m1 = y[k], m[k], y[k + 1], m[k + 1]
-                total = total + w[extra] * (b00 * y0 + b10 * m0 + b01 * y1 + b11 * m1)
-                if deriv:
-                    slope = slope + np.where(inside, w[extra] * (e00 * (y0 - y1) + e10 * m0 + e11 * m1) / (h * q), 0.0)
-        return (total, slope) if deriv else total
+        extra = (slice(None), sel) + (None,) * (np.ndim(r) - 1)
+        h = self.h[extra]
+        x = s[None] / h
+        top = self.n_r - 1
+        xc = np.minimum(np.maximum(x, 0.0), top)
+        i = np.minimum(xc.astype(int), top - 1)
+        t = xc - i
+        c = self.coef[self.base[extra] + i]  # (2, ..., 4)
+        c0, c1, c2, c3 = c[..., 0], c[..., 1], c[..., 2], c[..., 3]
+        total = (c0 + t * (c1 + t * (c2 + t * c3))).sum(axis=0)
+        if not deriv:
+            return total
+        # d/dr = (d/dt) / (h q): dt/ds = 1/h, ds/dr = 1/q; the table is held constant past a ray's end: no slope there
+        q = np.sqrt(r * r + self.r_scale * self.r_scale)
+        d = np.where(x < top, (c1 + t * (2.0 * c2 + 3.0 * t * c3)) / h, 0.0).sum(axis=0)
+        return total, d / q
 
 
 @dataclass(frozen=True, eq=False)
@@ -421,11 +432,9 @@ class CoupledSeta:
         last computed load where the pad does not let go within it (``inf`` for the linear model there).
 
         Returns ``(r, status)`` as :meth:`detachment_along` (the status says which)."""
-        r, status = self.detachment_along(phi)
-        if self._splines is not None:
-            reach, _ = self._splines.reach(np.asarray(phi, dtype=float).ravel())
-            r = np.where(np.isfinite(r), r, reach.reshape(np.shape(r)))
-        return r, status
+        phi = np.asarray(phi, dtype=float)
+        r, status, _ = self._boundary(phi.ravel())
+        return r.reshape(phi.shape), status.reshape(phi.shape)
 
     def detachment_along(self, phi, r_max: float = 20.0):
         """First detachment along rays ``f = r (cos phi, sin phi)``.
@@ -437,27 +446,34 @@ class CoupledSeta:
         phi = np.asarray(phi, dtype=float)
         shape = phi.shape
         phi = phi.ravel()
+        if self._splines is None:
+            return self._linear_detachment(np.cos(phi), np.sin(phi), r_max, shape)
+        r, status, _ = self._boundary(phi, detached_only=True)
+        return r.reshape(shape), status.reshape(shape)
+
+    def _boundary(self, phi, detached_only: bool = False):
+        """:meth:`boundary_along` (or, with ``detached_only``, :meth:`detachment_along`) on a flat array of
+        directions, with the sign of the pad moment at each detachment (0 where the ray does not detach): the
+        region's rays read it to find the tongue, whose tip is where that sign changes."""
         c, s = np.cos(phi), np.sin(phi)
         if self._splines is None:
-            return self._linear_detachment(c, s, r_max, shape)
+            r, status = self._linear_detachment(c, s, 20.0, phi.shape)
+            a = self.moment_gain
+            return r, status, np.where(np.isfinite(r), np.sign(a[0] * c + a[1] * s), 0.0)
         sp = self._splines
         reach, first = sp.reach(phi)
         dm = _RayMoment(sp, phi)
         gain = self.moment_gain[0] * c + self.moment_gain[1] * s
-
-        def crit(r, sel=slice(None)):
-            ex = (sel,) + (None,) * (np.ndim(r) - 1)
-            return r * s[ex] + 6.0 * self.lam * np.abs(r * gain[ex] + dm(r, sel))
+        six_lam = 6.0 * self.lam
 
         def crit_d(r, sel):
             v, dv = dm(r, sel, deriv=True)
             m = r * gain[sel] + v
-            return r * s[sel] + 6.0 * self.lam * np.abs(m), s[sel] + 6.0 * self.lam * np.sign(m) * (gain[sel] + dv)
+            return r * s[sel] + six_lam * np.abs(m), s[sel] + six_lam * np.sign(m) * (gain[sel] + dv)
 
         # the criterion at _NODES magnitudes of every ray up to its reach (uniform in s), then the first crossing
-        frac = np.linspace(0.0, 1.0, _NODES)[None, :]
-        r_nodes = sp.r_scale * np.sinh(np.arcsinh(reach / sp.r_scale)[:, None] * frac)  # (n, _NODES)
-        values = crit(r_nodes)
+        r_nodes = sp.r_scale * np.sinh(np.arcsinh(reach / sp.r_scale)[:, None] * _FRAC)  # (n, _NODES)
+        values = r_nodes * s[:, None] + six_lam * np.abs(r_nodes * gain[:, None] + dm(r_nodes))
         hit = values >= 1.0
         found = hit.any(axis=1)
         k = np.argmax(hit, axis=1)
@@ -465,9 +481,16 @@ class CoupledSeta:
         km = np.maximum(k - 1, 0)
         lo, hi = r_nodes[idx, km], r_nodes[idx, k]
         r_det = np.full(phi.size, np.inf)
-        r_det[found] = self._refine(crit_d, lo, hi, values[idx, km] - 1.0, values[idx, k] - 1.0, found)[found]
-        status = np.where(found, "detached", np.asarray(sp.ends, dtype=object)[first]).astype(object)
-        return r_det.reshape(shape), status.reshape(shape)
+        sign = np.zeros(phi.size)
+        if found.any():
+            r_det[found] = self._refine(crit_d, lo, hi, values[idx, km] - 1.0, values[idx, k] - 1.0, found)[found]
+            sel = np.flatnonzero(found)
+            rr = r_det[sel]
+            sign[sel] = np.sign(rr * gain[sel] + dm(rr, sel))
+        status = np.where(found, "detached", sp.ends_array[first]).astype(object)
+        if not detached_only:
+            r_det = np.where(found, r_det, reach)
+        return r_det, status, sign
 
     @staticmethod
     def _refine(crit_d, lo, hi, f_lo, f_hi, active):
