@@ -164,8 +164,10 @@ class _Interpolant:
         for m in self.slope.values():
             m[:, 0] = 0.0  # every remainder is O(r^2) at zero load: no slope there (the exact linear limit)
         # the pad moment's radial pieces in the power basis (slopes scaled to t), for the detachment searches
-        self.dm_power = _power(table.dm, self.slope["dm"] * hs)
-        self.dmp_power = _power(table.dm_p, self.slope["dm_p"] * hs)
+        self.gw_pieces = np.concatenate([_power(table.gw, self.slope["gw"] * hs),
+                                         _power(table.gw_p, self.slope["gw_p"] * hs)], axis=-1).reshape(-1, 8)
+        self.dm_pieces = np.concatenate([_power(table.dm, self.slope["dm"] * hs),
+                                         _power(table.dm_p, self.slope["dm_p"] * hs)], axis=-1).reshape(-1, 8)
 
     def wrap(self, phi):
         """Directions mapped into ``[phi0, phi0 + 2 pi)``."""
@@ -220,6 +222,27 @@ class _Interpolant:
         return dm, r * g, g + r * g_s / np.sqrt(r * r + self.r_scale ** 2), g_p
 
 
+    def gradient(self, r, phi):
+        """The polar components of ``grad dW`` (``d dW/dr``, ``(1/r) d dW/d phi``) at ``(r, phi)``, as
+        :meth:`fields` gives them, from the power-basis pieces of ``g`` and ``g_phi`` (what the displacements need:
+        the region's boundary rotations)."""
+        j0, j1, t, width = self.bracket(phi)
+        s = np.arcsinh(r / self.r_scale)
+        h = np.stack([self.h[j0], self.h[j1]])
+        x = np.minimum(np.maximum(s / h, 0.0), self.n_r - 1)
+        i = np.minimum(x.astype(int), self.n_r - 2)
+        u = x - i
+        c = self.gw_pieces[np.stack([j0, j1]) * (self.n_r - 1) + i]  # (2, n, 8): g's and g_phi's pieces
+        val = c[..., 0:8:4] + u[..., None] * (c[..., 1:8:4] + u[..., None] * (c[..., 2:8:4] + u[..., None] * c[..., 3:8:4]))
+        der = (c[..., 1:8:4] + u[..., None] * (2.0 * c[..., 2:8:4] + 3.0 * u[..., None] * c[..., 3:8:4])) / h[..., None]
+        (h00, h10, h01, h11), (d00, d10, d01, d11) = _hermite(t)
+        hw0, hw1 = h10 * width, h11 * width
+        g_s = h00 * der[0, :, 0] + hw0 * der[0, :, 1] + h01 * der[1, :, 0] + hw1 * der[1, :, 1]
+        g = h00 * val[0, :, 0] + hw0 * val[0, :, 1] + h01 * val[1, :, 0] + hw1 * val[1, :, 1]
+        g_p = (d00 * val[0, :, 0] + d01 * val[1, :, 0]) / width + d10 * val[0, :, 1] + d11 * val[1, :, 1]
+        return g + r * g_s / np.sqrt(r * r + self.r_scale ** 2), g_p
+
+
 def _power(y, m):
     """Power-basis coefficients ``(c0, c1, c2, c3)`` in ``t`` of the cubic Hermite pieces between consecutive
     samples ``y`` (last axis) with ``t``-scaled slopes ``m``: shape ``y.shape[:-1] + (n - 1, 4)``."""
@@ -228,22 +251,20 @@ def _power(y, m):
 
 
 class _RayMoment:
-    """``dm`` along fixed query rays: the bracketing rays' radial pieces combined with the angular Hermite weights
-    once (power-basis coefficients per query ray and side), so that each evaluation at new magnitudes is one gather
-    and a Horner step per side (the region's inner loop)."""
+    """``dm`` along fixed query rays: the bracketing rays and the angular Hermite weights computed once, so that
+    each evaluation at new magnitudes is one gather of the two rays' power-basis pieces and a Horner step (the
+    region's inner loop)."""
 
     def __init__(self, sp: _Interpolant, phi):
         j0, j1, t, width = sp.bracket(phi)
         (h00, h10, h01, h11), _ = _hermite(t)
         self.n_r, self.r_scale = sp.n_r, sp.r_scale
-        dm, dmp = sp.dm_power, sp.dmp_power  # (n_phi, n_r - 1, 4) each
-        # side 0 (ray j0) and side 1 (ray j1): (2, n, n_r - 1, 4), flattened over (side, ray, piece)
-        coef = np.stack([h00[:, None, None] * dm[j0] + (h10 * width)[:, None, None] * dmp[j0],
-                         h01[:, None, None] * dm[j1] + (h11 * width)[:, None, None] * dmp[j1]])
-        self.n = phi.size
-        self.coef = coef.reshape(-1, 4)
-        self.h = np.stack([sp.h[j0], sp.h[j1]])  # (2, n)
-        self.base = np.arange(2)[:, None] * (self.n * (self.n_r - 1)) + np.arange(self.n)[None, :] * (self.n_r - 1)
+        self.table = sp.dm_pieces  # (n_phi * (n_r - 1), 8): dm's and dm_p's coefficients
+        # side 0 (ray j0) and side 1 (ray j1), stacked: weights of dm and of dm_p, radial steps, piece offsets
+        self.w_m = np.stack([h00, h01])
+        self.w_p = np.stack([h10 * width, h11 * width])
+        self.h = np.stack([sp.h[j0], sp.h[j1]])
+        self.base = np.stack([j0, j1]) * (self.n_r - 1)
 
     def __call__(self, r, sel=slice(None), deriv: bool = False):
         """``dm`` at magnitudes ``r`` (shape (n,) or (n, k), one row per query ray; ``sel`` picks the rays), and
@@ -251,12 +272,13 @@ class _RayMoment:
         s = np.arcsinh(r / self.r_scale)
         extra = (slice(None), sel) + (None,) * (np.ndim(r) - 1)
         h = self.h[extra]
-        x = s[None] / h
+        x = s / h
         top = self.n_r - 1
         xc = np.minimum(np.maximum(x, 0.0), top)
         i = np.minimum(xc.astype(int), top - 1)
         t = xc - i
-        c = self.coef[self.base[extra] + i]  # (2, ..., 4)
+        g = self.table[self.base[extra] + i]  # (2, ..., 8)
+        c = g[..., :4] * self.w_m[extra][..., None] + g[..., 4:] * self.w_p[extra][..., None]
         c0, c1, c2, c3 = c[..., 0], c[..., 1], c[..., 2], c[..., 3]
         total = (c0 + t * (c1 + t * (c2 + t * c3))).sum(axis=0)
         if not deriv:
@@ -374,8 +396,18 @@ class CoupledSeta:
 
     def _displacement(self, ft, fn):
         """Root displacement ``(u_t, u_n)`` and coverage at loads (what the region's boundary rotations need)."""
-        resp = self._response(ft, fn, moment=False)
-        return resp["u_t"], resp["u_n"], resp["covered"]
+        C = self.compliance
+        u_t = C[0, 0] * ft + C[0, 1] * fn
+        u_n = C[1, 0] * ft + C[1, 1] * fn
+        if self._splines is None:
+            return u_t, u_n, np.ones(ft.shape, bool)
+        sp = self._splines
+        r = np.hypot(ft, fn)
+        phi = sp.wrap(np.arctan2(fn, ft))
+        dw_r, d_t = sp.gradient(r, phi)
+        c, si = np.cos(phi), np.sin(phi)
+        reach, _ = sp.reach(phi)
+        return u_t + dw_r * c - d_t * si, u_n + dw_r * si + d_t * c, r <= reach * (1 + 1e-12)
 
     def coverage(self, f_t, f_n) -> np.ndarray:
         """Why a load is not covered: '' where it is, else the end of the ray it lies beyond
@@ -524,7 +556,9 @@ class CoupledSeta:
                 xf = hi - f_hi * (hi - lo) / (f_hi - f_lo)
             xf = np.where(np.isfinite(xf) & (xf > lo) & (xf < hi), xf, 0.5 * (lo + hi))
             xn = np.where(np.isfinite(xn) & (xn > lo) & (xn < hi), xn, xf)
-            done = (np.abs(xn - x) <= 1e-11 * x) | (hi - lo <= 1e-11 * hi) | (f == 0.0)
+            # (a point at or above the crossing within rounding of it is the crossing: Newton from below then lands on
+            # it and is refused as leaving the bracket, and false position would only creep up to it)
+            done = (np.abs(xn - x) <= 1e-11 * x) | (hi - lo <= 1e-11 * hi) | (f == 0.0) | (up & (f <= 1e-14))
             # where the last point is below the crossing, the Newton point plus its step (the crossing lies within
             # it at quadratic convergence), never past the bracket: a stuck load lies below the value returned
             out[sel[done]] = np.where(up, x, np.minimum(hi, xn + np.abs(xn - x) + 1e-15 * xn))[done]
@@ -561,7 +595,7 @@ class CoupledSeta:
         from .region import MAX_SAMPLES
 
         n = _validate.count("n", n, 2, MAX_SAMPLES)
-        rays = 720 if rays is None else _validate.count("rays", rays, 16, MAX_RAYS)
+        rays = None if rays is None else _validate.count("rays", rays, 16, MAX_RAYS)
         return region_from_rays(self, n, _validate.real("f_n_min", f_n_min), rays)
 
     def energy_map(self, f_t, f_n):

@@ -15,6 +15,172 @@ from .region import AdhesionRegion, normal_load_samples
 _METHOD = ("first detachment along {rays} load rays on the tabulated guided-beam response (false position to 1e-12"
            "); rows are scan lines of that polygon{notes}")
 
+_ADAPTIVE = ("first detachment along {rays} load rays placed adaptively on the tabulated guided-beam response ({seeds} "
+             "either side of and between its tabulated rays, {levels} refinement levels; Newton to 1e-11); boundary "
+             "sampling error <= {err:.1e} (estimated chord error of the polygon; its last level moved the boundary by "
+             "{moved:.1e} and the area by {darea:.1e} relative); rows are scan lines of that polygon{notes}")
+
+#: the boundary's sampling tolerance in load units (``sigma_ad w b``): a gap between two rays is cut while the
+#: polygon's estimated chord error across it exceeds this
+RAY_TOL = 3e-5
+
+#: smallest angle between two rays (rad): a jump of the boundary or a change of a ray's end is located to this
+MIN_GAP = 1e-5
+
+#: the most parts a gap is cut into at one level (a jump, a change of status or of the pad moment's sign: this
+#: many; a smooth gap by the square root of its estimated error over the tolerance)
+MAX_SPLIT = 32
+
+#: refinement levels after the seeds (one detachment search each)
+LEVELS = 2
+
+#: neighbouring rays whose boundary loads differ by more than this fraction are a jump (no curvature estimate)
+JUMP = 0.2
+
+#: the seeds' largest angle between two rays (rad), and their offset either side of a tabulated ray
+SEED_GAP = math.radians(4.0)
+_JOINT = 1e-7
+
+#: seeds of a model without a table (uniform in angle)
+SEED_RAYS = 180
+
+
+def _seeds(model):
+    """First directions (sorted in ``[-pi, pi)``) and the table's own rays there (the joints of the interpolant):
+    a ray just either side of every tabulated ray (the response is smooth between two tabulated rays; at one, only
+    continuous in slope, and its reach jumps) and a few inside each bracket."""
+    table = getattr(model, "table", None)
+    if table is None:
+        return -math.pi + (np.arange(SEED_RAYS) + 0.5) * 2.0 * math.pi / SEED_RAYS, np.empty(0)
+    phi = table.phi
+    width = np.diff(np.append(phi, phi[0] + 2.0 * math.pi))
+    parts = np.maximum(2, np.ceil(width / SEED_GAP).astype(int))
+    cnt = parts - 1
+    j = np.repeat(np.arange(phi.size), cnt)
+    frac = (np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt) + 1) / np.repeat(parts, cnt)
+    seeds = np.concatenate([phi[j] + frac * width[j], phi - _JOINT, phi + _JOINT])
+    return np.sort(_wrap(seeds)), np.sort(_wrap(phi))
+
+
+def _wrap(phi):
+    return np.mod(phi + math.pi, 2.0 * math.pi) - math.pi
+
+
+def _signed_boundary(model, phi):
+    """``(r, status, sign of the pad moment at the detachment)`` along ``phi``."""
+    if hasattr(model, "_boundary"):
+        return model._boundary(phi)
+    r, status = model.boundary_along(phi)
+    sign = np.zeros(phi.size)
+    ok = (status == "detached") & np.isfinite(r)
+    if ok.any():
+        rr = r[ok] * (1.0 - 1e-12)
+        sign[ok] = np.sign(model._response(rr * np.cos(phi[ok]), rr * np.sin(phi[ok]))["m_c"])
+    return r, status, sign
+
+
+def _gaps(phi, r, status, sign, joints, tol):
+    """Per gap ``k`` (from ray ``k`` to ray ``k + 1``, cyclic): its width, how many parts to cut it into (0: none)
+    and its estimated chord error (NaN for a gap across a jump or a change of status or sign, whose error is its
+    edge's length)."""
+    n = phi.size
+    nxt = np.r_[1:n, 0]
+    prv = np.r_[n - 1, 0:n - 1]
+    gap = np.mod(phi[nxt] - phi, 2.0 * math.pi)
+    x, y = r * np.cos(phi), r * np.sin(phi)
+    r1 = r[nxt]
+    fin = np.isfinite(r) & np.isfinite(r1)
+    with np.errstate(invalid="ignore"):
+        jump = ~fin | (np.abs(r - r1) > JUMP * np.maximum(r, r1))
+    disc = jump | (status != status[nxt]) | (sign != sign[nxt])
+    # a gap across a tabulated ray (the two rays either side of it): no curvature across, never cut
+    j2 = np.concatenate([joints, joints + 2.0 * math.pi])
+    joint = np.searchsorted(j2, phi + gap, "left") > np.searchsorted(j2, phi, "right")
+    apart = disc | joint
+    # chord error from the second difference of three rays on one smooth piece: a vertex at distance dev from the
+    # chord of its neighbours (spans h_l, h_r) has curvature 2 dev / (h_l h_r) in angle, a gap of width h an error
+    # curvature h^2 / 8
+    ex, ey = x[nxt] - x[prv], y[nxt] - y[prv]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        dev = np.abs(ex * (y - y[prv]) - ey * (x - x[prv])) / np.hypot(ex, ey)
+        curv = np.where(~apart & ~apart[prv] & np.isfinite(dev), dev / (4.0 * gap[prv] * gap), 0.0)
+    est = np.maximum(curv, curv[nxt]) * gap * gap
+    edge = np.hypot(x[nxt] - x, y[nxt] - y)
+    cut_disc = disc & ~joint & (gap > MIN_GAP) & ~(edge <= tol)
+    cut_smooth = ~apart & (est > tol) & (gap > MIN_GAP)
+    with np.errstate(invalid="ignore"):
+        parts = np.where(cut_disc, MAX_SPLIT,
+                         np.where(cut_smooth, np.clip(np.ceil(np.sqrt(est / tol)), 2, MAX_SPLIT), 0)).astype(int)
+    # across a jump or a change of status or sign the boundary lies in the gap's sector between the two loads: the
+    # edge is within the gap's arc of it (and within its own length)
+    located = np.fmin(edge, np.fmax(r, r1) * gap)
+    err = np.where(disc & ~joint, np.where(fin, located, np.inf), np.where(joint, 0.0, est))
+    return gap, parts, err
+
+
+def adaptive_polygon(model, tol: float = RAY_TOL):
+    """Boundary ``(m, 2)`` of ``(f_t, f_n)`` from rays placed adaptively, each ray's status, and what the sampling
+    says of its own error (``rays``, ``seeds``, ``levels``, ``error``: the largest estimated chord error left,
+    ``moved``: the largest distance of the last level's boundary points from the polygon before them,
+    ``area_change``: the relative change of the area over the last level).
+
+    Seeds (:func:`_seeds`), then up to :data:`LEVELS` levels, each one detachment search along all the new rays:
+    a gap between two rays whose statuses, pad-moment signs (the tongue's tip lies between) or boundary loads
+    (a jump) differ is cut into :data:`MAX_SPLIT` parts until its edge is shorter than ``tol`` or its angle below
+    :data:`MIN_GAP`; a smooth gap is cut where its chord error, estimated from the second difference at its ends,
+    exceeds ``tol``."""
+    phi, joints = _seeds(model)
+    seeds = phi.size
+    r, status, sign = _signed_boundary(model, phi)
+    moved, area_change, levels = 0.0, 0.0, 0
+    for _ in range(LEVELS):
+        gap, parts, err = _gaps(phi, r, status, sign, joints, tol)
+        k = np.flatnonzero(parts)
+        if k.size == 0:
+            break
+        cnt = parts[k] - 1
+        start = np.repeat(k, cnt)
+        frac = (np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt) + 1) / np.repeat(parts[k], cnt)
+        new = _wrap(phi[start] + frac * gap[start])
+        rn, sn, gn = _signed_boundary(model, new)
+        # what the level changed: the new points' distance from the edge they were placed on, and the area
+        moved = _distance_from_edges(phi, r, start, new, rn)
+        area_before = _area(phi, r)
+        phi, r, status, sign = (np.concatenate(v) for v in ((phi, new), (r, rn), (status, sn), (sign, gn)))
+        order = np.argsort(phi, kind="stable")
+        phi, r, status, sign = phi[order], r[order], status[order], sign[order]
+        area = _area(phi, r)
+        area_change = abs(area - area_before) / area if area > 0 else 0.0
+        levels += 1
+    _, parts, err = _gaps(phi, r, status, sign, joints, tol)
+    poly = np.column_stack([r * np.cos(phi), r * np.sin(phi)])
+    return poly, status, {"rays": int(phi.size), "seeds": int(seeds), "levels": levels,
+                          "error": float(np.max(err)) if err.size else 0.0, "moved": float(moved),
+                          "area_change": float(area_change), "unconverged": int(np.count_nonzero(parts))}
+
+
+def _distance_from_edges(phi, r, start, new, rn):
+    """Largest distance of the new boundary points (at ``new``, ``rn``) from the edge of the old polygon (rays
+    ``phi``, ``r``) that their gap ``start`` spanned (0 where a point or the edge is not finite)."""
+    n = phi.size
+    a = np.column_stack([r[start] * np.cos(phi[start]), r[start] * np.sin(phi[start])])
+    j = (start + 1) % n
+    b = np.column_stack([r[j] * np.cos(phi[j]), r[j] * np.sin(phi[j])])
+    p = np.column_stack([rn * np.cos(new), rn * np.sin(new)])
+    e = b - a
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t = np.clip(np.sum((p - a) * e, axis=1) / np.sum(e * e, axis=1), 0.0, 1.0)
+        d = np.hypot(*(p - a - t[:, None] * e).T)
+    d = d[np.isfinite(d)]
+    return float(d.max()) if d.size else 0.0
+
+
+def _area(phi, r):
+    """Area of the star polygon through the finite boundary points (shoelace)."""
+    ok = np.isfinite(r)
+    x, y = r[ok] * np.cos(phi[ok]), r[ok] * np.sin(phi[ok])
+    return 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))) if x.size > 2 else 0.0
+
 
 def ray_polygon(model, rays: int) -> tuple[np.ndarray, np.ndarray]:
     """Boundary ``(m, 2)`` of ``(f_t, f_n)`` from ``rays`` uniform directions, plus rays that home in on the top of
@@ -70,19 +236,26 @@ def _scan_rows(poly: np.ndarray, f_n: np.ndarray):
     return row[order], x[order], edge[order]
 
 
-def region_from_rays(model, n: int, f_n_min: float, rays: int) -> AdhesionRegion:
-    """The :class:`reduced.AdhesionRegion` of ``model`` from the first detachment along ``rays`` directions."""
+def region_from_rays(model, n: int, f_n_min: float, rays: int | None = None) -> AdhesionRegion:
+    """The :class:`reduced.AdhesionRegion` of ``model`` from the first detachment along rays: placed adaptively
+    (:func:`adaptive_polygon`) when ``rays`` is None, else ``rays`` uniform directions and the rays that home in on
+    the tongue's tip (:func:`ray_polygon`)."""
     _validate.number("f_n_min", f_n_min, -100.0, 1.0, hi_open=True)
     window = model.source.get("f_n_min") if model.table is not None else None
     if window is not None and f_n_min < window - 1e-12:
         raise _validate.expected("f_n_min", f"a number >= {window:g}, the lowest normal load this CoupledSeta was "
                                  "tabulated for (calibrate it with a lower f_n_min)", f_n_min)
-    if rays not in model._polygons:  # the polygon depends on the model and the ray count only: kept for reuse
-        poly, status = ray_polygon(model, rays)
+    key = "adaptive" if rays is None else rays
+    if key not in model._polygons:  # the polygon depends on the model and the rays only: kept for reuse
+        if rays is None:
+            poly, status, info = adaptive_polygon(model)
+        else:
+            (poly, status), info = ray_polygon(model, rays), None
         poly.setflags(write=False)
         status.setflags(write=False)
-        model._polygons[rays] = poly, status
-    poly, status = model._polygons[rays]
+        model._polygons[key] = (poly, status) if info is None else (poly, status, info)
+    poly, status = model._polygons[key][:2]
+    info = model._polygons[key][2] if rays is None else None
     # a ray that ends in a fold (the seta snaps) or lies flat ends the stuck states reached from zero: a boundary,
     # as the two-spring regions' collapse side; one that ran out of table or failed leaves the region uncertified
     uncertified = (status == "window") | (status == "failed")
@@ -111,12 +284,17 @@ def region_from_rays(model, n: int, f_n_min: float, rays: int) -> AdhesionRegion
     counts = {s: int(np.sum(status == s)) for s in sorted(set(status.tolist())) if s != "detached"}
     words = {"inadmissible": "the seta lies flat before its pad lets go", "fold": "the seta snaps first",
              "window": "uncertified: beyond the table", "failed": "uncertified: the beam failed"}
-    notes = "".join(f"; {v} of {rays} rays end '{k}' ({words[k]})" for k, v in counts.items())
+    count_rays = status.size
+    notes = "".join(f"; {v} of {count_rays} rays end '{k}' ({words[k]})" for k, v in counts.items())
+    if info is None:
+        method = _METHOD.format(rays=rays, notes=notes)
+    else:
+        method = _ADAPTIVE.format(rays=count_rays, seeds=info["seeds"], levels=info["levels"], err=info["error"],
+                                  moved=info["moved"], darea=info["area_change"], notes=notes)
     # a row the closed polygon does not cross lies wholly outside it: no stuck load there (the top of a region
     # whose tongue ends below f_n = 1), not a missing boundary point
     empty = (count == 0) & (f_n < 1.0)
-    return AdhesionRegion(f_n, lo, hi, dth_lo, dth_hi, _METHOD.format(rays=rays, notes=notes), model, intervals,
-                          open_lo, open_hi, empty)
+    return AdhesionRegion(f_n, lo, hi, dth_lo, dth_hi, method, model, intervals, open_lo, open_hi, empty)
 
 
 def _rotation(model, f_t, f_n):
