@@ -28,12 +28,18 @@ def exact(ft, fn):
     return m_c, u_t, u_n, w
 
 
-def analytic_model(n_rays: int, r_end=1.2, steps=40, n_r=40) -> CoupledSeta:
+def analytic_model(n_rays: int, r_end=1.2, steps=40, n_r=40, sectors=()) -> CoupledSeta:
+    """The analytic response tabulated on ``n_rays`` rays; ``sectors``: ``(lo_deg, hi_deg, r_end, end)``, rays in
+    that sector end early for that reason (a fold, the window), as the beam's rays do."""
     rays = []
     for phi in np.linspace(-math.pi, math.pi, n_rays, endpoint=False):
-        r = np.linspace(0.0, r_end, steps + 1)
+        top, end = r_end, "detached"
+        for lo, hi, r_stop, why in sectors:
+            if lo <= math.degrees(phi) <= hi:
+                top, end = r_stop, why
+        r = np.linspace(0.0, top, steps + 1)
         m_c, u_t, u_n, _ = exact(r * math.cos(phi), r * math.sin(phi))
-        rays.append(RayStates(float(phi), r, m_c, u_t, u_n, "detached"))
+        rays.append(RayStates(float(phi), r, m_c, u_t, u_n, end))
     table = _table(rays, C, A, CoupledSettings(n_r=n_r, r_scale=0.05), LAM)
     return CoupledSeta(THETA0, LAM, C, A, table, {"f_n_min": -0.5})
 
@@ -155,17 +161,80 @@ def test_detachment_is_the_first_crossing_of_the_interpolated_criterion(model):
 
 def test_region_polygon_is_kept_and_reused(model):
     a = model.adhesion_region(n=200)
-    assert 720 in model._polygons
-    poly, status = model._polygons[720]
-    assert not poly.flags.writeable and not status.flags.writeable
+    assert "adaptive" in model._polygons
+    poly, status, info = model._polygons["adaptive"]
+    assert not poly.flags.writeable and not status.flags.writeable and info["rays"] == len(status)
     b = model.adhesion_region(n=200)
     np.testing.assert_array_equal(a.f_t_min, b.f_t_min)
     np.testing.assert_array_equal(a.f_t_max, b.f_t_max)
     fresh = CoupledSeta(model.theta0, model.lam, model.compliance, model.moment_gain, model.table, model.source)
     assert not fresh._polygons
     np.testing.assert_array_equal(fresh.adhesion_region(n=200).f_t_max, a.f_t_max)
-    c = model.adhesion_region(n=200, rays=360)  # another ray count is another polygon
+    c = model.adhesion_region(n=200, rays=360)  # uniform rays (and the tip's homing): another polygon
     assert 360 in model._polygons and not np.array_equal(c.f_t_max, a.f_t_max, equal_nan=True)
+    assert "360 load rays" in c.method
+
+
+def _dense_reference(model, n=5760):
+    """An independent dense sampling of the same model's region: ``n`` uniform rays (offset half a step: never on a
+    tabulated ray, where the reach is that ray's alone) and three rounds homing in on the tongue's tip."""
+    from reduced.coupled_region import _home_in_on_top
+
+    phi = -math.pi + (np.arange(n) + 0.5) * 2 * math.pi / n
+    r, status = model.boundary_along(phi)
+    phi, r, status = _home_in_on_top(model, phi, r, status, rounds=3)
+    return np.column_stack([r * np.cos(phi), r * np.sin(phi)]), status
+
+
+def _boundary_distance(a, b, f_n_min=-0.5, step=5e-5):
+    """Symmetric Hausdorff distance between two closed polygons' boundaries in the window ``f_n_min <= f_n <= 1``,
+    each edge sampled every ``step`` (to ``step / 2``; :func:`reduced.metrics.compare_regions` samples 20 points per
+    edge, coarse on a polygon with long edges)."""
+    from scipy.spatial import cKDTree
+
+    def dense(p):
+        q = np.roll(p, -1, axis=0)
+        k = np.maximum(1, np.ceil(np.hypot(*(q - p).T) / step).astype(int))
+        i = np.repeat(np.arange(len(p)), k)
+        t = (np.arange(k.sum()) - np.repeat(np.cumsum(k) - k, k)) / np.repeat(k, k)
+        pts = p[i] + t[:, None] * (q - p)[i]
+        return pts[(pts[:, 1] >= f_n_min) & (pts[:, 1] <= 1.0)]
+
+    da, db = dense(a), dense(b)
+    return max(cKDTree(db).query(da)[0].max(), cKDTree(da).query(db)[0].max())
+
+
+@pytest.mark.parametrize("sectors", [(), ((-128.0, -112.0, 0.5, "window"), (-96.0, -88.0, 0.12, "fold"))],
+                         ids=["all rays detach", "a window and a fold sector"])
+def test_adaptive_rays_are_as_accurate_as_the_uniform_ones_with_fewer_rays(sectors):
+    # against an independent dense sampling (5760 rays + the tip's homing) of the same model: the adaptive rays
+    # (the default) against the 720 uniform + 128 homing rays the region used before
+    from reduced.coupled_region import ray_polygon
+    from reduced.metrics import compare_regions
+
+    m = analytic_model(48, sectors=sectors)
+    fine, fine_status = _dense_reference(m)
+    region = m.adhesion_region(n=400)
+    poly, status, info = m._polygons["adaptive"]
+    old, old_status = ray_polygon(m, 720)
+    new_iou = compare_regions(poly, fine, n_lines=2000)["iou"]  # in the window -0.5 <= f_n <= 1, as the rows
+    old_iou = compare_regions(old, fine, n_lines=2000)["iou"]
+    new_d, old_d = _boundary_distance(poly, fine), _boundary_distance(old, fine)
+    assert new_iou >= 0.9995 and new_d <= 1e-3, (new_iou, new_d)
+    assert new_iou >= old_iou - 2e-5 and new_d <= old_d + 1e-4, (new_iou, old_iou, new_d, old_d)
+    assert info["rays"] < 848 and info["unconverged"] <= 6
+    # every way a ray ends is found, and the rows' uncertified sides (a 'window' ray on their edge) agree with the
+    # dense sampling's to a row or two (where the sector's edge crosses a row)
+    assert set(status.tolist()) == set(fine_status.tolist()) == set(old_status.tolist())
+    dense = m.adhesion_region(n=400, rays=5760)
+    for side in ("open_min", "open_max"):
+        assert np.sum(getattr(region, side) != getattr(dense, side)) <= 2
+    assert bool(np.any(region.open_min | region.open_max)) == ("window" in fine_status.tolist())
+    # the region states its rays and its sampling error, and the error is not understated by more than the gap
+    # to the dense sampling's own resolution
+    assert f"{info['rays']} load rays placed adaptively" in region.method
+    assert f"sampling error <= {info['error']:.1e}" in region.method
+    assert info["error"] <= 2e-4
 
 
 def test_region_sizes_are_capped_before_any_work(model):
