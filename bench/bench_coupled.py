@@ -171,13 +171,14 @@ def _one_by_one():
     return follow_many
 
 
-def speed(repeat: int = 15) -> dict:
+def speed(repeat: int = 31) -> dict:
     """Calibration and region times of the default seta, and the two-spring region's, in one run (medians).
 
     * calibration: the first one in the process (with the imports it triggers), the median of three more on setae
       1-3 % stiffer (nothing cached), and the same calibration with its rays followed one by one (baseline);
-    * region, 2,000 rows: on a model whose ray polygon is not computed yet (the first region of a new model) and
-      on one that has it (any further region, robustness, another ``n``); the two-spring regions as baselines.
+    * region, 2,000 rows: on a model whose ray polygon is not computed yet (the first region of a new model, with
+      the adaptive rays and with the 720 + 128 uniform rays used before) and on one that has it (any further region,
+      robustness, another ``n``); the two-spring regions as baselines.
     """
     import dataclasses
 
@@ -210,11 +211,15 @@ def speed(repeat: int = 15) -> dict:
     gecko = calibrate(stiffness(seta), contact).gecko()
     gecko_inext = type(gecko)(gecko.theta0, gecko.lam, gecko.k_c, eta=gecko.eta)
 
-    def fresh_region():
+    def fresh(rays=None):
         m = CoupledSeta(model.theta0, model.lam, model.compliance, model.moment_gain, model.table, model.source)
-        return m.adhesion_region(n=2000)
+        return m.adhesion_region(n=2000, rays=rays)
 
-    for label, fn in (("coupled region, 2000 rows, new model (720 + 128 rays)", fresh_region),
+    region = model.adhesion_region(n=2000)
+    _, status, info = model._polygons["adaptive"]
+    out["adaptive rays"], out["adaptive sampling error"] = info["rays"], info["error"]
+    for label, fn in (("coupled region, 2000 rows, new model (adaptive rays)", fresh),
+                      ("coupled region, 2000 rows, new model (720 + 128 uniform rays, before)", lambda: fresh(720)),
                       ("coupled region, 2000 rows, polygon known", lambda: model.adhesion_region(n=2000)),
                       ("coupled region, 200 rows, polygon known", lambda: model.adhesion_region(n=200)),
                       ("coupled equilibrium, 121 x 81 energy map", lambda: model.energy_map(
@@ -223,8 +228,15 @@ def speed(repeat: int = 15) -> dict:
                       ("two springs inextensible region, 2000 rows", lambda: gecko_inext.adhesion_region(n=2000))):
         out[label + " (ms)"] = 1e3 * median_time(fn, repeat)
     base = out["two springs inextensible region, 2000 rows (ms)"]
-    out["new-model region / two-spring inextensible region"] = out[
-        "coupled region, 2000 rows, new model (720 + 128 rays) (ms)"] / base
+    for label in ("adaptive rays", "720 + 128 uniform rays, before"):
+        out[f"new-model region ({label}) / two-spring inextensible region"] = out[
+            f"coupled region, 2000 rows, new model ({label}) (ms)"] / base
+    out["polygon-known region / two-spring inextensible region"] = out[
+        "coupled region, 2000 rows, polygon known (ms)"] / base
+    out["method"] = region.method
+    import os
+
+    out["load average"] = os.getloadavg()
     return out
 
 
