@@ -177,7 +177,7 @@ def speed(repeat: int = 31) -> dict:
     * calibration: the first one in the process (with the imports it triggers), the median of three more on setae
       1-3 % stiffer (nothing cached), and the same calibration with its rays followed one by one (baseline);
     * region, 2,000 rows: on a model whose ray polygon is not computed yet (the first region of a new model, with
-      the adaptive rays and with the 720 + 128 uniform rays used before) and on one that has it (any further region,
+      the default 720 + 128 uniform rays and with ``rays="adaptive"``; the two alternate repeat by repeat) and on one that has it (any further region,
       robustness, another ``n``); the two-spring regions as baselines.
     """
     import dataclasses
@@ -215,12 +215,21 @@ def speed(repeat: int = 31) -> dict:
         m = CoupledSeta(model.theta0, model.lam, model.compliance, model.moment_gain, model.table, model.source)
         return m.adhesion_region(n=2000, rays=rays)
 
-    region = model.adhesion_region(n=2000)
+    region = model.adhesion_region(n=2000, rays="adaptive")
     _, status, info = model._polygons["adaptive"]
     out["adaptive rays"], out["adaptive sampling error"] = info["rays"], info["error"]
-    for label, fn in (("coupled region, 2000 rows, new model (adaptive rays)", fresh),
-                      ("coupled region, 2000 rows, new model (720 + 128 uniform rays, before)", lambda: fresh(720)),
-                      ("coupled region, 2000 rows, polygon known", lambda: model.adhesion_region(n=2000)),
+    # the two first regions alternate repeat by repeat (a changing machine load falls on both alike)
+    pair = {"coupled region, 2000 rows, new model (adaptive rays) (ms)": lambda: fresh("adaptive"),
+            "coupled region, 2000 rows, new model (720 + 128 uniform rays, the default) (ms)": fresh}
+    times = {k: [] for k in pair}
+    for _ in range(repeat + 1):
+        for k, fn in pair.items():
+            t0 = time.perf_counter()
+            fn()
+            times[k].append(time.perf_counter() - t0)
+    for k, v in times.items():
+        out[k] = 1e3 * float(np.median(v[1:]))  # the first call of each warms up
+    for label, fn in (("coupled region, 2000 rows, polygon known", lambda: model.adhesion_region(n=2000)),
                       ("coupled region, 200 rows, polygon known", lambda: model.adhesion_region(n=200)),
                       ("coupled equilibrium, 121 x 81 energy map", lambda: model.energy_map(
                           np.linspace(-0.5, 2.0, 121), np.linspace(-0.5, 1.05, 81))),
@@ -228,7 +237,7 @@ def speed(repeat: int = 31) -> dict:
                       ("two springs inextensible region, 2000 rows", lambda: gecko_inext.adhesion_region(n=2000))):
         out[label + " (ms)"] = 1e3 * median_time(fn, repeat)
     base = out["two springs inextensible region, 2000 rows (ms)"]
-    for label in ("adaptive rays", "720 + 128 uniform rays, before"):
+    for label in ("adaptive rays", "720 + 128 uniform rays, the default"):
         out[f"new-model region ({label}) / two-spring inextensible region"] = out[
             f"coupled region, 2000 rows, new model ({label}) (ms)"] / base
     out["polygon-known region / two-spring inextensible region"] = out[

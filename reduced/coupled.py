@@ -575,7 +575,7 @@ class CoupledSeta:
         status = np.where(np.isfinite(r_det), "detached", "window").astype(object)
         return r_det.reshape(shape), status.reshape(shape)
 
-    def adhesion_region(self, n: int = 400, f_n_min: float = -0.5, rays: int | None = None):
+    def adhesion_region(self, n: int = 400, f_n_min: float = -0.5, rays: int | str | None = None):
         """The region of loads that stay stuck along their proportional path from zero.
 
         Parameters
@@ -584,7 +584,9 @@ class CoupledSeta:
             :data:`reduced.region.MAX_SAMPLES`
         f_n_min : lower end of the window, in [-100, 1)
         rays : load directions sampled uniformly in angle (default 720, every half degree; 16 to :data:`MAX_RAYS`),
-            plus 128 that home in on the top of the region
+            plus 128 that home in on the top of the region; or ``"adaptive"``: rays placed where the boundary needs
+            them (:func:`reduced.coupled_region.adaptive_polygon`; the method text states their count and the
+            polygon's sampling error)
 
         The boundary is the first detachment along each ray (false position to 1e-12 on the interpolated
         field); rows are the scan lines of that polygon (several intervals where it is not
@@ -595,7 +597,14 @@ class CoupledSeta:
         from .region import MAX_SAMPLES
 
         n = _validate.count("n", n, 2, MAX_SAMPLES)
-        rays = None if rays is None else _validate.count("rays", rays, 16, MAX_RAYS)
+        if rays is None:
+            rays = 720
+        elif isinstance(rays, str):
+            if rays != "adaptive":
+                raise _validate.expected("rays", f"an integer in [16, {MAX_RAYS}] or 'adaptive'", rays)
+            rays = None
+        else:
+            rays = _validate.count("rays", rays, 16, MAX_RAYS)
         return region_from_rays(self, n, _validate.real("f_n_min", f_n_min), rays)
 
     def energy_map(self, f_t, f_n):

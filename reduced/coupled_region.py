@@ -236,15 +236,16 @@ def _scan_rows(poly: np.ndarray, f_n: np.ndarray):
     return row[order], x[order], edge[order]
 
 
-def region_from_rays(model, n: int, f_n_min: float, rays: int | None = None) -> AdhesionRegion:
+def region_from_rays(model, n: int, f_n_min: float, rays: int | str | None = None) -> AdhesionRegion:
     """The :class:`reduced.AdhesionRegion` of ``model`` from the first detachment along rays: placed adaptively
-    (:func:`adaptive_polygon`) when ``rays`` is None, else ``rays`` uniform directions and the rays that home in on
+    (:func:`adaptive_polygon`) when ``rays`` is None or ``"adaptive"``, else ``rays`` uniform directions and the rays that home in on
     the tongue's tip (:func:`ray_polygon`)."""
     _validate.number("f_n_min", f_n_min, -100.0, 1.0, hi_open=True)
     window = model.source.get("f_n_min") if model.table is not None else None
     if window is not None and f_n_min < window - 1e-12:
         raise _validate.expected("f_n_min", f"a number >= {window:g}, the lowest normal load this CoupledSeta was "
                                  "tabulated for (calibrate it with a lower f_n_min)", f_n_min)
+    rays = None if rays == "adaptive" else rays
     key = "adaptive" if rays is None else rays
     if key not in model._polygons:  # the polygon depends on the model and the rays only: kept for reuse
         if rays is None:

@@ -161,18 +161,21 @@ def test_detachment_is_the_first_crossing_of_the_interpolated_criterion(model):
 
 def test_region_polygon_is_kept_and_reused(model):
     a = model.adhesion_region(n=200)
-    assert "adaptive" in model._polygons
+    assert 720 in model._polygons and "720 load rays" in a.method
+    poly, status = model._polygons[720]
+    assert not poly.flags.writeable and not status.flags.writeable
+    ad = model.adhesion_region(n=200, rays="adaptive")
     poly, status, info = model._polygons["adaptive"]
     assert not poly.flags.writeable and not status.flags.writeable and info["rays"] == len(status)
+    assert f"{info['rays']} load rays placed adaptively" in ad.method
     b = model.adhesion_region(n=200)
     np.testing.assert_array_equal(a.f_t_min, b.f_t_min)
     np.testing.assert_array_equal(a.f_t_max, b.f_t_max)
     fresh = CoupledSeta(model.theta0, model.lam, model.compliance, model.moment_gain, model.table, model.source)
     assert not fresh._polygons
     np.testing.assert_array_equal(fresh.adhesion_region(n=200).f_t_max, a.f_t_max)
-    c = model.adhesion_region(n=200, rays=360)  # uniform rays (and the tip's homing): another polygon
+    c = model.adhesion_region(n=200, rays=360)  # another ray count is another polygon
     assert 360 in model._polygons and not np.array_equal(c.f_t_max, a.f_t_max, equal_nan=True)
-    assert "360 load rays" in c.method
 
 
 def _dense_reference(model, n=5760):
@@ -208,13 +211,13 @@ def _boundary_distance(a, b, f_n_min=-0.5, step=5e-5):
                          ids=["all rays detach", "a window and a fold sector"])
 def test_adaptive_rays_are_as_accurate_as_the_uniform_ones_with_fewer_rays(sectors):
     # against an independent dense sampling (5760 rays + the tip's homing) of the same model: the adaptive rays
-    # (the default) against the 720 uniform + 128 homing rays the region used before
+    # (rays="adaptive") against the 720 uniform + 128 homing rays (the default)
     from reduced.coupled_region import ray_polygon
     from reduced.metrics import compare_regions
 
     m = analytic_model(48, sectors=sectors)
     fine, fine_status = _dense_reference(m)
-    region = m.adhesion_region(n=400)
+    region = m.adhesion_region(n=400, rays="adaptive")
     poly, status, info = m._polygons["adaptive"]
     old, old_status = ray_polygon(m, 720)
     new_iou = compare_regions(poly, fine, n_lines=2000)["iou"]  # in the window -0.5 <= f_n <= 1, as the rows
@@ -247,6 +250,8 @@ def test_region_sizes_are_capped_before_any_work(model):
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
     assert peak < 1e6
+    with pytest.raises(ValueError, match=r"^rays: expected an integer in \[16, 100000\] or 'adaptive', got 'dense'"):
+        model.adhesion_region(rays="dense")
 
 
 def test_bad_parameters_name_what_is_wrong():
