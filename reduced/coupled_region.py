@@ -294,8 +294,22 @@ def region_from_rays(model, n: int, f_n_min: float, rays: int | str | None = Non
                                   moved=info["moved"], darea=info["area_change"], notes=notes)
     # a row the closed polygon does not cross lies wholly outside it: no stuck load there (the top of a region
     # whose tongue ends below f_n = 1), not a missing boundary point
-    empty = (count == 0) & (f_n < 1.0)
+    empty = (count == 0) & (f_n < 1.0) & ~_beyond_uncertified(poly, uncertified, f_n)
     return AdhesionRegion(f_n, lo, hi, dth_lo, dth_hi, method, model, intervals, open_lo, open_hi, empty)
+
+
+def _beyond_uncertified(poly, uncertified, f_n):
+    """Rows an uncertified vertex may reach: its ray stopped while stuck, so the boundary lies farther out along it,
+    and a vertex at ``y > 0`` may reach the rows above it, one at ``y < 0`` those below (a vertex is ``r (cos phi,
+    sin phi)``). Such rows are not known empty however the polygon crosses them."""
+    y = poly[:, 1][uncertified]
+    up, down = y[y > 0], y[y < 0]
+    out = np.zeros(f_n.shape, dtype=bool)
+    if up.size:
+        out |= f_n > up.min()
+    if down.size:
+        out |= f_n < down.max()
+    return out
 
 
 def _rotation(model, f_t, f_n):

@@ -17,16 +17,17 @@ A = np.array([-0.208, 0.112])  # its pad moment per unit load: zero along phi0 =
 PHI0 = math.atan2(-A[0], A[1])
 
 
-def folded_model(cut: float = 0.6, width_deg: float = 8.0) -> CoupledSeta:
+def folded_model(cut: float = 0.6, width_deg: float = 8.0, status: str = "fold") -> CoupledSeta:
     """The linear coupled seta tabulated on 96 rays; the rays within ``width_deg`` of the zero-moment direction
-    end in a fold at ``|f| = cut`` (below the tongue's tip at ``|f| = 1 / sin phi0``)."""
+    end at ``|f| = cut`` (below the tongue's tip at ``|f| = 1 / sin phi0``) for the reason ``status`` (a fold, or
+    'window': the table ran out while the pad was stuck)."""
     rays = []
     for phi in np.linspace(-math.pi, math.pi, 96, endpoint=False):
         near = abs(math.remainder(phi - PHI0, 2 * math.pi)) < math.radians(width_deg)
         r = np.linspace(0.0, cut if near else 1.5, 41)
         ft, fn = r * math.cos(phi), r * math.sin(phi)
         u = C @ np.vstack([ft, fn])
-        rays.append(RayStates(float(phi), r, A[0] * ft + A[1] * fn, u[0], u[1], "fold" if near else "detached"))
+        rays.append(RayStates(float(phi), r, A[0] * ft + A[1] * fn, u[0], u[1], status if near else "detached"))
     return CoupledSeta(THETA0, LAM, C, A, _table(rays, C, A, CoupledSettings(n_r=40, r_scale=0.05), LAM),
                        {"f_n_min": -0.5})
 
@@ -62,3 +63,14 @@ def test_a_row_with_no_boundary_point_that_is_not_known_empty_still_opens_the_re
     assert empty.closed
     # trapezoids of the widths 0.3 (1 - f_n) = 0.45, 0.375, 0.3, 0.225 and three empty rows (width 0), spacing 0.25
     assert empty.area == pytest.approx(0.25 * (0.825 + 0.675 + 0.525 + 0.225) / 2, rel=1e-12)
+
+
+@pytest.mark.parametrize("n", [5, 6, 8, 9, 12, 60, 400])
+def test_rows_beyond_an_uncertified_ray_are_not_known_empty(n):
+    """The same polygon with its near-top rays run out of table ('window') instead of folded: their boundary lies
+    farther out, so the rows above them may hold stuck loads and the region is open there, at every row count (it
+    had come out closed at n = 5, 6, 8, 9 and 12, where no row crossed an edge touching those vertices)."""
+    model = folded_model(status="window")
+    region = model.adhesion_region(n=n)
+    assert not region.closed and math.isinf(region.area)
+    assert region_warnings(region) != []
