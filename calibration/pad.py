@@ -231,7 +231,13 @@ def matched_padded_seta(coupled, geometry: PadGeometry, linear, measure: str = "
     from reduced.pad import InfluenceCriterion
     from reduced.padded import Junction, PaddedSeta
 
+    from fem.continuum.influence import LinearPad
+
     validate.one_of("measure", measure, MEASURES)
+    validate.flag("soft_tip", soft_tip)
+    if not isinstance(linear, LinearPad):
+        raise validate.expected("linear", "a fem.continuum.influence.LinearPad (linear_pad_response)",
+                                type(linear).__name__)
     law = None if measure == "eq2" else InfluenceCriterion(
         linear.means if measure == "averaged" else linear.peaks, tol)
     junction = Junction(linear.moment_gain, linear.compliance, linear.rotational_compliance)

@@ -45,6 +45,11 @@ _NODES = 24
 _REFINE = 60
 
 
+#: how far the 2-D junction may be stiffer than the beam seta it sits under (relative): the strip and the beam differ
+#: by 0.1-0.2 % with a rigid pad; a junction 2 % stiffer belongs to another seta
+_JUNCTION_SLACK = 0.02
+
+
 @dataclass(frozen=True)
 class Junction:
     """The linear response of the seta on its pad as a finer level solves it (the 2-D model: docs/reduced.md,
@@ -137,9 +142,20 @@ class PaddedSeta:
                 raise _validate.expected("tip_compliance", "a number > 0 with a junction (the seta's own tip "
                                          "compliance S_aa L0 sigma_ad w b)", self.tip_compliance)
             rho = s / j.rotational_compliance
+            # the junction is the seta in series with the pad: it can only add compliance (to the 2-D strip's
+            # difference from the beam, 0.1-0.2 % with a rigid pad; docs/detachment.md §1): a junction of another
+            # seta, or a tip compliance that is not this seta's, is refused rather than giving rho > 1
+            if rho > 1.0 + _JUNCTION_SLACK:
+                raise _validate.expected("tip_compliance", f"at most the junction's rotational compliance "
+                                         f"{j.rotational_compliance:.6g} (the seta's own S_aa, in series with the pad)",
+                                         self.tip_compliance)
+            extra = j.compliance - self.seta.compliance
+            if np.linalg.eigvalsh(extra).min() < -_JUNCTION_SLACK * np.linalg.norm(self.seta.compliance, 2):
+                raise _validate.expected("junction", "the linear response of this seta on its pad (its root "
+                                         "compliance at least the seta's own; got one that is stiffer: another "
+                                         "seta's?)", "a Junction")
             scale = rho if self.scale_remainder else 1.0
             shift = j.moment_gain - scale * a
-            extra = j.compliance - self.seta.compliance
         else:
             rho = 1.0 if math.isinf(k) else s / (s + 1.0 / k)
             scale = rho if self.scale_remainder else 1.0
