@@ -205,3 +205,18 @@ def test_the_soft_tip_carries_the_junctions_rotational_compliance(linear_setae):
                                    atol=1e-8 * ref.max())
     with pytest.raises(ValueError, match=r"^delta: expected a finite number in \(0, 0.5\], got 0.7"):
         junction_seta(seta, contact, lp, 0.7)
+
+
+def test_the_matched_padded_seta_keeps_work_equal_to_stored_energy(linear_setae):
+    """Along a stuck path the work equals the stored energy (the junction's extra compliance C_2 - C is symmetric, so
+    u stays the gradient of W*: 1e-6, the trapezoid's error on 2000 samples), and the pad lets go where the 2-D
+    junction's criterion reaches 1."""
+    from calibration.pad import matched_padded_seta
+
+    _, _, lin, geo, lp = linear_setae[0]
+    padded = matched_padded_seta(lin, geo, lp)
+    path = padded.load_path([[0.01, 0.005], [0.0, 0.3]], n=2000)
+    k = int(np.flatnonzero(path.stuck)[-1])
+    assert path.work[k] == pytest.approx(path.energy[k], rel=1e-6)
+    assert padded.criterion(*path.detach_load) == pytest.approx(1.0, abs=1e-6)
+    np.testing.assert_allclose(padded.extra_compliance, padded.extra_compliance.T, atol=1e-15)
