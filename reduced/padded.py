@@ -41,7 +41,7 @@ from .coupled import CoupledSeta
 #: magnitudes per ray at which the criterion is sampled before the first crossing is refined
 _NODES = 24
 
-#: bisection-safeguarded false-position steps that refine a crossing
+#: most steps that refine a crossing (Illinois false position, then bisection)
 _REFINE = 60
 
 
@@ -300,21 +300,26 @@ class PaddedSeta:
         g_lo, g_hi = vals[idx, np.maximum(k - 1, 0)], vals[idx, k]
         sel = np.flatnonzero(found & (k > 0))
         lo, hi, g_lo, g_hi = lo[sel], hi[sel], g_lo[sel], g_hi[sel]
+        side = np.zeros(sel.size, int)
         for it in range(_REFINE):
             if sel.size == 0:
                 break
             with np.errstate(invalid="ignore", divide="ignore"):
                 x = hi - g_hi * (hi - lo) / (g_hi - g_lo)
             mid = 0.5 * (lo + hi)
-            x = np.where(np.isfinite(x) & (x > lo) & (x < hi) & (it % 3 != 2), x, mid)  # every third step bisects
+            # Illinois false position (superlinear), bisection where it leaves the bracket and after 30 steps
+            x = np.where(np.isfinite(x) & (x > lo) & (x < hi) & (it < 30), x, mid)
             gx = g(x, sel)
             up = gx >= 0.0
             lo, g_lo = np.where(up, lo, x), np.where(up, g_lo, gx)
             hi, g_hi = np.where(up, x, hi), np.where(up, gx, g_hi)
-            done = (hi - lo) <= 1e-11 * hi
+            g_lo = np.where(up & (side == 1), 0.5 * g_lo, g_lo)  # an end kept twice in a row counts half
+            g_hi = np.where(~up & (side == -1), 0.5 * g_hi, g_hi)
+            side = np.where(up, 1, -1)
+            done = ((hi - lo) <= 1e-11 * hi) | (gx == 0.0)
             nodes[sel[done], 0] = hi[done]  # store the result in the (no longer needed) first node
             keep = ~done
-            sel, lo, hi, g_lo, g_hi = sel[keep], lo[keep], hi[keep], g_lo[keep], g_hi[keep]
+            sel, lo, hi, g_lo, g_hi, side = sel[keep], lo[keep], hi[keep], g_lo[keep], g_hi[keep], side[keep]
         nodes[sel, 0] = hi
         r_det = np.where(found, np.where(k > 0, nodes[:, 0], 0.0), np.inf)
         # a ray the table ends after the guided beam's Eq. 2 detachment, on which the pad's criterion has not reached 1
