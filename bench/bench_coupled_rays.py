@@ -28,6 +28,7 @@ import numpy as np
 
 from bench_coupled import FAMILY, family_member
 from common.io import write_text
+from reduced.metrics import boundary_distance
 
 
 def _dense(model, n=23040):
@@ -37,24 +38,6 @@ def _dense(model, n=23040):
     r, status = model.boundary_along(phi)
     phi, r, status = _home_in_on_top(model, phi, r, status, rounds=3)
     return np.column_stack([r * np.cos(phi), r * np.sin(phi)])
-
-
-def boundary_distance(a, b, f_n_min=-0.5, step=5e-5):
-    """Symmetric Hausdorff distance between two closed polygons' boundaries in the window, edges sampled every
-    ``step``."""
-    from scipy.spatial import cKDTree
-
-    def dense(p):
-        p = p[np.all(np.isfinite(p), axis=1)]
-        q = np.roll(p, -1, axis=0)
-        k = np.maximum(1, np.ceil(np.hypot(*(q - p).T) / step).astype(int))
-        i = np.repeat(np.arange(len(p)), k)
-        t = (np.arange(k.sum()) - np.repeat(np.cumsum(k) - k, k)) / np.repeat(k, k)
-        pts = p[i] + t[:, None] * (q - p)[i]
-        return pts[(pts[:, 1] >= f_n_min) & (pts[:, 1] <= 1.0)]
-
-    da, db = dense(a), dense(b)
-    return float(max(cKDTree(db).query(da)[0].max(), cKDTree(da).query(db)[0].max()))
 
 
 def measure(name, arc, taper, slenderness, theta0) -> dict:

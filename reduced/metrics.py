@@ -54,6 +54,25 @@ def _boundary_points(poly: np.ndarray, per_edge: int = 20) -> np.ndarray:
     return (a[:, None, :] + s[None, :, None] * (b - a)[:, None, :]).reshape(-1, 2)
 
 
+def boundary_distance(poly_a: np.ndarray, poly_b: np.ndarray, f_n_min: float = -0.5, step: float = 5e-5) -> float:
+    """Symmetric Hausdorff distance between two closed polygons' boundaries in the window ``f_n_min <= f_n <= 1``,
+    each edge sampled every ``step`` (to ``step / 2``; :func:`compare_regions` samples 20 points per edge, coarse on
+    a polygon with long edges). Non-finite vertices are dropped."""
+    from scipy.spatial import cKDTree
+
+    def dense(p):
+        p = p[np.all(np.isfinite(p), axis=1)]
+        q = np.roll(p, -1, axis=0)
+        k = np.maximum(1, np.ceil(np.hypot(*(q - p).T) / step).astype(int))
+        i = np.repeat(np.arange(len(p)), k)
+        t = (np.arange(k.sum()) - np.repeat(np.cumsum(k) - k, k)) / np.repeat(k, k)
+        pts = p[i] + t[:, None] * (q - p)[i]
+        return pts[(pts[:, 1] >= f_n_min) & (pts[:, 1] <= 1.0)]
+
+    da, db = dense(poly_a), dense(poly_b)
+    return float(max(cKDTree(db).query(da)[0].max(), cKDTree(da).query(db)[0].max()))
+
+
 def compare_regions(poly_a: np.ndarray, poly_b: np.ndarray, f_n_min: float = -0.5,
                     n_lines: int = 2000) -> dict:
     """Area of each, area ratio ``A/B``, intersection over union and largest boundary distance.

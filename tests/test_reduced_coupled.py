@@ -9,6 +9,7 @@ import pytest
 from calibration.coupled import CoupledSettings, RayStates, _table
 from reduced import CoupledSeta
 from reduced.coupled import ResponseTable
+from reduced.metrics import boundary_distance
 
 THETA0, LAM = math.radians(45.0), 10.0
 C = np.array([[5.5, -4.1], [-4.1, 3.4]])  # the default seta's linear guided compliance, rounded (symmetric, SPD)
@@ -189,24 +190,6 @@ def _dense_reference(model, n=5760):
     return np.column_stack([r * np.cos(phi), r * np.sin(phi)]), status
 
 
-def _boundary_distance(a, b, f_n_min=-0.5, step=5e-5):
-    """Symmetric Hausdorff distance between two closed polygons' boundaries in the window ``f_n_min <= f_n <= 1``,
-    each edge sampled every ``step`` (to ``step / 2``; :func:`reduced.metrics.compare_regions` samples 20 points per
-    edge, coarse on a polygon with long edges)."""
-    from scipy.spatial import cKDTree
-
-    def dense(p):
-        q = np.roll(p, -1, axis=0)
-        k = np.maximum(1, np.ceil(np.hypot(*(q - p).T) / step).astype(int))
-        i = np.repeat(np.arange(len(p)), k)
-        t = (np.arange(k.sum()) - np.repeat(np.cumsum(k) - k, k)) / np.repeat(k, k)
-        pts = p[i] + t[:, None] * (q - p)[i]
-        return pts[(pts[:, 1] >= f_n_min) & (pts[:, 1] <= 1.0)]
-
-    da, db = dense(a), dense(b)
-    return max(cKDTree(db).query(da)[0].max(), cKDTree(da).query(db)[0].max())
-
-
 @pytest.mark.parametrize("sectors", [(), ((-128.0, -112.0, 0.5, "window"), (-96.0, -88.0, 0.12, "fold"))],
                          ids=["all rays detach", "a window and a fold sector"])
 def test_adaptive_rays_are_as_accurate_as_the_uniform_ones_with_fewer_rays(sectors):
@@ -222,7 +205,7 @@ def test_adaptive_rays_are_as_accurate_as_the_uniform_ones_with_fewer_rays(secto
     old, old_status = ray_polygon(m, 720)
     new_iou = compare_regions(poly, fine, n_lines=2000)["iou"]  # in the window -0.5 <= f_n <= 1, as the rows
     old_iou = compare_regions(old, fine, n_lines=2000)["iou"]
-    new_d, old_d = _boundary_distance(poly, fine), _boundary_distance(old, fine)
+    new_d, old_d = boundary_distance(poly, fine), boundary_distance(old, fine)
     assert new_iou >= 0.9995 and new_d <= 1e-3, (new_iou, new_d)
     assert new_iou >= old_iou - 2e-5 and new_d <= old_d + 1e-4, (new_iou, old_iou, new_d, old_d)
     assert info["rays"] < 848 and info["unconverged"] <= 6
