@@ -113,12 +113,27 @@ def certified(lo, hi, f_t, f_n, theta0, k_t, spring):
     return bound > 0
 
 
-def curvature_bound(lo, hi, f_t, f_n, k_t, spring):
+def _max_abs_sin(a, b):
+    """Maximum of ``|sin|`` over ``[a, b]`` (arrays, ``a <= b``): 1 where the interval holds an odd multiple of
+    ``pi/2``, else at an end."""
+    k = np.ceil((a - 0.5 * np.pi) / np.pi)
+    return np.where(0.5 * np.pi + np.pi * k <= b, 1.0, np.maximum(np.abs(np.sin(a)), np.abs(np.sin(b))))
+
+
+def curvature_bound(lo, hi, f_t, f_n, k_t, spring, theta0=None):
     """An upper bound of ``|d2R/dx2|`` on ``[lo, hi]`` for ``s = 1``: with ``psi = atan2(f_n, f_t) - theta``,
-    ``R = g - |f| sin psi - |f|^2 sin(2 psi) / (2 k_t)``, so ``|R''| <= max |g''| + |f| + 2 |f|^2 / k_t``."""
+    ``R = g - |f| sin psi - |f|^2 sin(2 psi) / (2 k_t)`` and ``R'' = g'' + |f| sin psi + 2 |f|^2 sin(2 psi) / k_t``,
+    so ``|R''| <= max |g''| + |f| max |sin psi| + 2 |f|^2 max |sin 2 psi| / k_t``, the maxima over the interval
+    (``theta0`` given) or 1 (``theta0 = None``, a bound for every interval). The local bound matters where ``R``
+    nearly vanishes along a stretch (a load along the chord at the buckling load, ``R ~ x^3``): there the global
+    one lets the march creep by strides ``~ x^2``, the local one by strides ``~ x``."""
     f = np.hypot(f_t, f_n)
     ext = 2.0 * f * f / k_t if math.isfinite(k_t) else 0.0
-    return spring.curvature_max(lo, hi) + f + ext
+    if theta0 is None:
+        return spring.curvature_max(lo, hi) + f + ext
+    a = np.arctan2(f_n, f_t) - theta0 - np.asarray(hi, dtype=float)  # psi falls as x rises
+    b = np.arctan2(f_n, f_t) - theta0 - np.asarray(lo, dtype=float)
+    return spring.curvature_max(lo, hi) + f * _max_abs_sin(a, b) + ext * _max_abs_sin(2.0 * a, 2.0 * b)
 
 
 def root_free_length(r, slope, curvature):
@@ -334,7 +349,16 @@ def _march(idx, a, b, d, spring, theta0, f_t, f_n, k_t, step, x_range,
             stride[act] = np.maximum(stride[act], np.minimum(0.99 * free, 1.0))
         xp = x_prev[act]
         x = np.clip(xp + dd[act] * stride[act], lo_edge, hi_edge)
-        cert = certified(np.minimum(xp, x), np.maximum(xp, x), ft[act], fn[act], theta0, k_t, spring)
+        lo, hi = np.minimum(xp, x), np.maximum(xp, x)
+        cert = certified(lo, hi, ft[act], fn[act], theta0, k_t, spring)
+        # where that cuts an uncertified stride: the same length from the curvature bound on this stride alone
+        # (it holds on any part of the stride)
+        cut = np.flatnonzero(~cert & (hi - lo > free))
+        if cut.size:
+            j = act[cut]
+            local = curvature_bound(lo[cut], hi[cut], ft[j], fn[j], k_t, spring, theta0)
+            free[cut] = np.maximum(free[cut], np.minimum(root_free_length(r_prev[j], dd[j] * dr_prev[j], local),
+                                                         hi[cut] - lo[cut]))
         ok = (cert | (np.abs(x - xp) <= free)) if not watch_folds else cert
         retry = ~ok & (stride[act] > step)
         stride[act[retry]] *= 0.5
@@ -442,7 +466,9 @@ def first_root_from(spring, theta0: float, f_t: float, f_n: float, k_t: float, x
             stride *= 0.5
             continue
         if not cert:  # no farther than R provably keeps its sign (radial_branch's march does the same)
-            free = float(root_free_length(r, d * dr, curv))
+            local = curvature_bound(min(x, x1), max(x, x1), f_t, f_n, k_t, spring, theta0)
+            free = max(float(root_free_length(r, d * dr, curv)),
+                       min(float(root_free_length(r, d * dr, local)), abs(x1 - x)))
             if free <= XTOL:
                 return x  # a root the path touches
             x1 = min(max(x + d * min(stride, free), x_lo), x_hi)

@@ -73,3 +73,54 @@ def test_root_free_length_is_the_quadratic_bound():
     assert math.isinf(root_free_length(np.array(rho), np.array(0.1), 0.0))
     assert root_free_length(np.array(rho), np.array(-0.1), 0.0) == pytest.approx(3.0, rel=1e-15)
     assert root_free_length(np.array(0.0), np.array(-0.4), m) == pytest.approx(0.4, rel=1e-15)
+
+
+@pytest.mark.parametrize("spring", ["linear", "cubic"])
+def test_the_local_curvature_bound_bounds_the_residual_curvature(spring):
+    """curvature_bound on a short interval (theta0 given) is >= |R''| there, R'' from a central difference of the
+    analytic dR/dx on a fine grid (independent of the bound's closed form), and <= the global bound."""
+    from reduced.branch import curvature_bound
+
+    from reduced.spring_laws import CubicSpring, LinearSpring
+
+    th0, kt = math.pi / 4, 5.0
+    sp = LinearSpring(0.0375) if spring == "linear" else CubicSpring(0.04, 0.02, 0.05, th0)
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        f, phi = rng.uniform(0.05, 2.0), rng.uniform(-math.pi, math.pi)
+        ft, fn = f * math.cos(phi), f * math.sin(phi)
+        lo = rng.uniform(-th0, math.pi - th0 - 0.3)
+        hi = lo + rng.uniform(1e-3, 0.3)
+        xs = np.linspace(lo, hi, 401)
+        h = 1e-6
+        d2 = (residual(xs + h, ft, fn, th0, kt, sp)[1] - residual(xs - h, ft, fn, th0, kt, sp)[1]) / (2 * h)
+        local = curvature_bound(lo, hi, ft, fn, kt, sp, th0)
+        assert np.max(np.abs(d2)) <= local * (1 + 1e-6) + 1e-8
+        assert local <= curvature_bound(lo, hi, ft, fn, kt, sp) * (1 + 1e-15)
+
+
+@pytest.mark.parametrize("rel", [1e-6, 1e-4])
+def test_a_load_along_the_chord_just_past_buckling(rel):
+    """Compression along the chord a hair past the buckling load (dR/dx(0) = 0, R ~ x^3 near 0): the state is the
+    scan's first root (the march takes strides ~ x there, from the local curvature bound, not ~ x^2)."""
+    from scipy.optimize import brentq as _brentq
+
+    seta = reduced.GeckoSeta(theta0=math.pi / 4, lam=10.0, k_c=0.0375, eta=0.1, k_t=5.0)
+    sp, th0, kt = seta.spring_law, seta.theta0, seta.k_t
+
+    def slope0(F):
+        return residual(0.0, -F * math.cos(th0), -F * math.sin(th0), th0, kt, sp)[1]
+
+    F = _brentq(slope0, 0.1, 1.0, xtol=1e-15) * (1 + rel)
+    ft, fn = -F * math.cos(th0), -F * math.sin(th0)
+    e = seta.equilibrium(ft, fn)
+    assert e.admissible.item() and e.bifurcated.item()
+    x = e.dtheta.item()
+    # the pitchfork's branch: |x| ~ sqrt(rel) (2.8 sqrt(rel) for this seta), and R vanishes there to round-off
+    assert 1.0 * math.sqrt(rel) < abs(x) < 10.0 * math.sqrt(rel)
+    side = math.copysign(1.0, x)
+    xs = np.linspace(0.0, side * 0.5, 200001)[1:]
+    r, _ = residual(xs, ft, fn, th0, kt, sp)
+    ch = np.flatnonzero(np.sign(r[1:]) != np.sign(r[:-1]))
+    ref = _brentq(lambda z: residual(z, ft, fn, th0, kt, sp)[0], xs[ch[0]], xs[ch[0] + 1], xtol=1e-15)
+    assert x == pytest.approx(ref, rel=1e-8)
