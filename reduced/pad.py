@@ -580,6 +580,29 @@ class InfluenceCriterion:
         q = np.stack(np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (f_t, f_n, m_c))), axis=-1)
         return np.max(q @ self._forms, axis=-1)
 
+    def as_dict(self) -> dict:
+        """JSON-ready: ``means``, ``tol`` and the kept ``forms`` (m, 3) (:meth:`from_dict` reads them back)."""
+        return {"means": self.means.tolist(), "tol": self.tol, "forms": self.forms.tolist()}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "InfluenceCriterion":
+        """The criterion of :meth:`as_dict` with its kept forms as stored: no hull is computed (``scipy.spatial``
+        stays unimported), so it is the same criterion to the last bit. Every stored form must be a column of
+        ``means`` (a document whose forms belong to other means is refused in one line)."""
+        means, forms = (np.asarray(d[k], dtype=float) for k in ("means", "forms"))
+        if means.ndim != 2 or means.shape[0] != 3 or means.shape[1] < 1 or not np.all(np.isfinite(means)):
+            raise _validate.expected("means", "finite values of shape (3, k >= 1)", means.shape)
+        tol = _validate.number("tol", d["tol"], 0.0, 1.0, hi_open=True)
+        if forms.ndim != 2 or forms.shape[1] != 3 or not 1 <= forms.shape[0] <= means.shape[1]:
+            raise _validate.expected("forms", f"shape (m, 3), 1 <= m <= {means.shape[1]}", forms.shape)
+        if not np.all((forms[:, None, :] == means.T[None, :, :]).all(axis=2).any(axis=1)):
+            raise _validate.expected("forms", "columns of means (the forms kept of these windows)", "other forms")
+        out = object.__new__(cls)
+        object.__setattr__(out, "means", means)
+        object.__setattr__(out, "tol", tol)
+        object.__setattr__(out, "_forms", np.ascontiguousarray(forms.T))
+        return out
+
 
 def _hull_vertices(pts: np.ndarray) -> np.ndarray:
     """The rows of ``pts`` (k, d) at the vertices of their convex hull, in their order (all of them where the hull is

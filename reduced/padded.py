@@ -83,8 +83,14 @@ class Junction:
                            _validate.positive("rotational_compliance", self.rotational_compliance))
 
     def as_dict(self) -> dict:
+        """JSON-ready (:meth:`from_dict` reads it back exactly)."""
         return {"moment_gain": self.moment_gain.tolist(), "compliance": self.compliance.tolist(),
                 "rotational_compliance": self.rotational_compliance}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "Junction":
+        """The junction of :meth:`as_dict` (validated as the constructor does)."""
+        return cls(d["moment_gain"], d["compliance"], d["rotational_compliance"])
 
 
 @dataclass(frozen=True, eq=False)
