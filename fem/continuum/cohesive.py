@@ -156,20 +156,24 @@ def peak(trace: PadTrace, sigma_n: np.ndarray) -> float:
     return float(np.max(trace.sample(sigma_n, per_edge=16)[1]))
 
 
-def _window_starts(trace: PadTrace, length: float, n: int) -> np.ndarray:
+def window_starts(trace: PadTrace, length: float, n: int) -> np.ndarray:
+    """Left ends of the windows of ``length`` the averaged measure looks at: ``n`` evenly spaced and every node
+    that starts one, ascending (length unit)."""
     x0, x1 = trace.x[0], trace.x[-1]
     if not 0 < length <= x1 - x0:
         raise ValueError(f"averaging length = {length!r}, allowed in (0, pad width = {x1 - x0:g}]")
     return np.unique(np.concatenate([np.linspace(x0, x1 - length, n), trace.x[(trace.x <= x1 - length)]]))
 
 
-def _window_means(trace: PadTrace, values: np.ndarray, starts: np.ndarray, length: float) -> np.ndarray:
+def window_means(trace: PadTrace, values: np.ndarray, starts: np.ndarray, length: float) -> np.ndarray:
+    """Means of the nodal ``values`` over the windows ``[starts, starts + length]`` (exact for the trace's
+    piecewise-linear interpolant), one per start."""
     return (trace.cumulative(values, starts + length) - trace.cumulative(values, starts)) / length
 
 
 def window_peak(trace: PadTrace, sigma_n: np.ndarray, length: float, n: int = 400) -> float:
     """Maximum over the pad of the mean normal traction over a window of ``length`` (stress unit)."""
-    return float(np.max(_window_means(trace, sigma_n, _window_starts(trace, length, n), length)))
+    return float(np.max(window_means(trace, sigma_n, window_starts(trace, length, n), length)))
 
 
 def measure_with_gradient(trace: PadTrace, sigma_n: np.ndarray, dsigma: np.ndarray, measure: str,
@@ -197,11 +201,11 @@ def measure_with_gradient(trace: PadTrace, sigma_n: np.ndarray, dsigma: np.ndarr
     """
     dsigma = np.atleast_2d(dsigma)
     if measure == "averaged":
-        starts = _window_starts(trace, length, n)
-        means = _window_means(trace, sigma_n, starts, length)
+        starts = window_starts(trace, length, n)
+        means = window_means(trace, sigma_n, starts, length)
         k = int(np.argmax(means))
         at = starts[k:k + 1]
-        grad = np.array([_window_means(trace, d, at, length)[0] for d in dsigma])
+        grad = np.array([window_means(trace, d, at, length)[0] for d in dsigma])
         return float(means[k]), grad
     values = trace.sample(sigma_n, per_edge=16)[1]
     k = int(np.argmax(values))

@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .cohesive import _window_means, _window_starts
+from .cohesive import window_means, window_starts
 from .model import ContinuumModel, ContinuumSetup
 
 #: window positions of the averaged measure (as :func:`fem.continuum.cohesive.window_peak`)
@@ -113,23 +113,16 @@ def linear_pad(setup: ContinuumSetup, linear_solver: str | None = None) -> Linea
 
     t0 = time.perf_counter()
     model = ContinuumModel(dataclasses.replace(setup, root="free"), linear_solver)
-    z = np.zeros(model.nz)
-    _, cache = model._reduced_residual(z, (0.0, 0.0))
-    if not model._factor.factorise(model._reduced_tangent(cache)):
-        from .errors import ConvergenceError
-
-        raise ConvergenceError("the tangent stiffness of the unloaded seta on its pad is singular",
-                               load_reached=(0.0, 0.0))
     geo = model.geometry
     c0 = np.asarray(geo.root_centre, float)
     L0 = float(np.hypot(*c0))
     cos_t, sin_t = -c0[0] / L0, c0[1] / L0
     rhs = np.zeros((3, model.nz))
-    rhs[0] = model._load_vector((1.0, 0.0))
-    rhs[1] = model._load_vector((0.0, 1.0))
-    rhs[2, -1] = model.force_unit * L0  # a unit dimensionless counter-clockwise root moment
-    dz = np.array([model._factor.solve(r) for r in rhs])
-    sigma_r, tau_r = model._pad_tractions(dz)  # per unit (f_t, f_n, m_r)
+    rhs[0] = model.load_vector((1.0, 0.0))
+    rhs[1] = model.load_vector((0.0, 1.0))
+    rhs[2, model.n_free + 2] = model.force_unit * L0  # a unit dimensionless counter-clockwise root moment
+    dz = model.zero_load_solves(rhs)
+    sigma_r, tau_r = model.pad_tractions(dz)  # per unit (f_t, f_n, m_r)
     # junction loads q = (f_t, f_n, m_c), m_c = f_n cos - f_t sin - m_r: the root loads p = B q
     B = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [-sin_t, cos_t, -1.0]])
     sigma, tau = B.T @ sigma_r, B.T @ tau_r
@@ -141,8 +134,8 @@ def linear_pad(setup: ContinuumSetup, linear_solver: str | None = None) -> Linea
     compliance = S[:2, :2] + np.outer(S[:2, 2], m_r)
     moment_gain = np.array([-sin_t, cos_t]) - m_r
     trace, ell, sad = model.trace, setup.ell, setup.contact.sigma_ad
-    starts = _window_starts(trace, ell, WINDOWS)
-    means = np.array([_window_means(trace, s, starts, ell) for s in sigma]) / sad
+    starts = window_starts(trace, ell, WINDOWS)
+    means = np.array([window_means(trace, s, starts, ell) for s in sigma]) / sad
     points = trace.sample(sigma[0], per_edge=PEAK_POINTS)[0]
     peaks = np.array([trace.sample(s, per_edge=PEAK_POINTS)[1] for s in sigma]) / sad
     return LinearPad(x=trace.x.copy(), sigma=sigma, tau=tau, starts=starts, means=means, points=points, peaks=peaks,

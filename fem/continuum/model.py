@@ -384,15 +384,30 @@ class ContinuumModel:
 
     def _dz_df(self):
         """``dz/d(f_t, f_n)`` from the model's current factor, shape (2, nz)."""
-        return np.array([self._factor.solve(self._load_vector((1.0, 0.0))),
-                         self._factor.solve(self._load_vector((0.0, 1.0)))])
+        return np.array([self._factor.solve(self.load_vector((1.0, 0.0))),
+                         self._factor.solve(self.load_vector((0.0, 1.0)))])
 
-    def _load_vector(self, delta):
+    def load_vector(self, delta):
         """Reduced external force of the dimensionless load change ``delta = (df_t, df_n)``, shape (nz,)."""
         f = np.zeros(self.nz)
         f[self.n_free] = -delta[0] * self.force_unit
         f[self.n_free + 1] = delta[1] * self.force_unit
         return f
+
+    def zero_load_solves(self, rhs) -> np.ndarray:
+        """Solves of the unloaded tangent: ``dz`` (k, nz) for the reduced external forces ``rhs`` (k, nz), e.g.
+        :meth:`load_vector` (the linear response, :func:`fem.continuum.influence.linear_pad`).
+
+        Raises
+        ------
+        fem.continuum.ConvergenceError
+            The unloaded tangent is singular.
+        """
+        _, cache = self._reduced_residual(np.zeros(self.nz), (0.0, 0.0))
+        if not self._factor.factorise(self._reduced_tangent(cache)):
+            raise ConvergenceError("the tangent stiffness of the unloaded seta on its pad is singular",
+                                   load_reached=(0.0, 0.0))
+        return np.array([self._factor.solve(r) for r in np.atleast_2d(np.asarray(rhs, dtype=float))])
 
     # ------------------------------------------------------------------ states
     def zero_state(self) -> Equilibrium:
@@ -405,7 +420,7 @@ class ContinuumModel:
             self._zero_dz_df = self._dz_df()
         return self._state(z, (0.0, 0.0), 0, self._zero_dz_df)
 
-    def _pad_tractions(self, values):
+    def pad_tractions(self, values):
         """Nodal normal and shear tractions ``(k_n v_y, k_s v_x)`` at the pad-bottom nodes of the displacement-like
         ``values`` (full nodal vector (2 N,), or reduced rates (k, nz) -- the pad-bottom dofs are free)."""
         k = self.setup.interface
@@ -424,7 +439,7 @@ class ContinuumModel:
 
     def _state(self, z, load, iterations, dz_df=None) -> Equilibrium:
         u = self.displacement(z)
-        sigma, tau = self._pad_tractions(u)
+        sigma, tau = self.pad_tractions(u)
         sad = self.setup.contact.sigma_ad
         measure = self.setup.measure
         grad = None
@@ -433,13 +448,13 @@ class ContinuumModel:
             crit /= sad
             if dz_df is not None and M != 0:
                 w = self.setup.contact.pad_width
-                ds, dt = self._pad_tractions(dz_df)
+                ds, dt = self.pad_tractions(dz_df)
                 grad = np.array([(self._eq2(a, b)[1] / w + 6.0 * np.sign(M) * self._eq2(a, b)[2] / w**2) / sad
                                  for a, b in zip(ds, dt)])
         elif dz_df is not None and np.any(sigma != 0):
             # the pad-bottom nodes are free dofs: their displacement is linear in z (at zero load the
             # measure, a maximum of zeros, has one-sided rates only: criterion_rate_at_zero)
-            crit, grad = measure_with_gradient(self.trace, sigma, self._pad_tractions(dz_df)[0], measure,
+            crit, grad = measure_with_gradient(self.trace, sigma, self.pad_tractions(dz_df)[0], measure,
                                                self.setup.ell)
             crit, grad = crit / sad, grad / sad
         elif measure == "averaged":
@@ -458,7 +473,7 @@ class ContinuumModel:
         ``t sigma_d`` is ``t`` times that of ``sigma_d``.
         """
         d = np.asarray(direction, dtype=float).reshape(2)
-        rate, rate_tau = self._pad_tractions((d @ self.zero_state().dz_df)[None, :])
+        rate, rate_tau = self.pad_tractions((d @ self.zero_state().dz_df)[None, :])
         sad = self.setup.contact.sigma_ad
         if self.setup.measure == "eq2":
             return self._eq2(rate[0], rate_tau[0])[0] / sad
@@ -474,7 +489,7 @@ class ContinuumModel:
         tip), in the sign of :meth:`interface_resultants` (which takes moments about the pad's underside).
         """
         b = self.geometry.pad_depth
-        _, F, M = self._eq2(*self._pad_tractions(state.u))
+        _, F, M = self._eq2(*self.pad_tractions(state.u))
         return F * b, M * b
 
     def solve(self, f_t: float, f_n: float, steps: int = 1, start: Equilibrium | None = None,
