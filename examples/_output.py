@@ -9,9 +9,32 @@ import time
 from pathlib import Path
 
 
+class Parser(argparse.ArgumentParser):
+    """An example's command line: a bad argument is one line on stderr (``examples/NAME.py: error: ...``) and exit
+    code 2, without the usage block."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def count(minimum: int = 1):
+    """An argparse ``type``: an integer >= ``minimum`` (the message names what is allowed and what was given)."""
+
+    def convert(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            value = None
+        if value is None or value < minimum:
+            raise argparse.ArgumentTypeError(f"expected an integer >= {minimum}, got {text!r}")
+        return value
+
+    return convert
+
+
 def parser(name: str, description: str) -> argparse.ArgumentParser:
-    """An example's command line with ``--out`` (default ``./seta-out/NAME``)."""
-    p = argparse.ArgumentParser(prog=f"examples/{name}.py", description=description)
+    """An example's command line (:class:`Parser`) with ``--out`` (default ``./seta-out/NAME``)."""
+    p = Parser(prog=f"examples/{name}.py", description=description)
     p.add_argument("--out", type=Path, default=Path("seta-out") / name,
                    help=f"output folder (default ./seta-out/{name})")
     return p

@@ -53,12 +53,12 @@ def table(rows) -> str:
 
 
 if __name__ == "__main__":
-    from _output import parser
+    from _output import count, parser
 
     from common.io import write_text
 
     p = parser("array_roughness", __doc__.splitlines()[0])
-    p.add_argument("--setae", type=int, default=400)
+    p.add_argument("--setae", type=count(1), default=400)
     args = p.parse_args()
     text = table(study(setae=args.setae))
     print(text, end="")
