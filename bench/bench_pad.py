@@ -41,7 +41,8 @@ def main(argv=None) -> dict:
 
     from calibration.cache import Cache, cached
     from calibration.coupled import CoupledSettings, calibrate_coupled
-    from calibration.pad import junction_seta, linear_pad_response, matched_padded_seta, pad_geometry, padded_seta
+    from calibration.pad import (JUNCTION_ELEMENTS, junction_seta, linear_pad_response, matched_padded_seta,
+                                 pad_geometry, padded_seta)
     from fem import Contact, Seta
     from fem.continuum import ContinuumSetup, MeshSpec, MicroSeta, micro_contact
     from fem.continuum.influence import linear_pad
@@ -52,14 +53,15 @@ def main(argv=None) -> dict:
     seta, contact = Seta(section="rectangle", depth=4.2e-6, height=4.2e-6), Contact()
     settings = CoupledSettings()
 
-    def coupled(s):
+    def coupled(s, settings=settings):
         return cached(cache, "coupled", CoupledSeta, lambda: calibrate_coupled(s, contact, settings),
                       decode=CoupledSeta.from_dict, encode=lambda m: m.as_dict(), seta=s, contact=contact,
                       settings=settings)
 
     geo = pad_geometry(seta, contact)
     lp = linear_pad_response(seta, contact, tuple(args.mesh), cache=cache)
-    plain, soft = coupled(seta), coupled(junction_seta(seta, contact, lp))
+    plain = coupled(seta)
+    soft = coupled(junction_seta(seta, contact, lp), CoupledSettings(n_elements=JUNCTION_ELEMENTS))
     setup = ContinuumSetup(MicroSeta(seta), micro_contact(contact), mesh=MeshSpec(*args.mesh))
 
     def fresh(model):

@@ -541,6 +541,7 @@ def calibrate_coupled(seta, contact, settings: CoupledSettings = CoupledSettings
     from reduced.coupled import CoupledSeta
 
     t0 = time.perf_counter()
+    soft_tip = _soft_tip(seta, settings)
     L0, Fu = seta.chord_length, contact.force_scale
     lam = L0 / contact.pad_width
     st = stiffness(seta, order=max(settings.order, 2), n_elements=settings.n_elements)
@@ -602,7 +603,27 @@ def calibrate_coupled(seta, contact, settings: CoupledSettings = CoupledSettings
     n_fe += 2
     source = {"f_n_min": settings.f_n_min, "rays": len(rays), "fe_rays": n_fe, "steps": settings.steps,
               "order": settings.order, "n_elements": settings.n_elements, "seconds": time.perf_counter() - t0}
+    if soft_tip is not None:
+        source["soft_tip"] = soft_tip
     return CoupledSeta(seta.theta0, lam, C, a, table, source)
+
+
+def _soft_tip(seta, settings) -> dict | None:
+    """What the table records of a seta with a soft tip (:class:`calibration.pad.SoftTip`: the junction's rotational
+    compliance it carries), None for any other seta; a soft tip that the calibration mesh does not resolve (no node
+    at its start) is refused in one line."""
+    from .pad import SoftTip
+
+    tip = getattr(seta, "modulus", None)
+    if not isinstance(tip, SoftTip):
+        return None
+    from fem.clamped import default_elements
+
+    n = default_elements(settings.order) if settings.n_elements is None else settings.n_elements
+    if not tip.resolved_on(n):
+        raise ValueError(f"settings.n_elements: expected a multiple of {tip.elements()} for this seta's soft tip "
+                         f"(over 1/{tip.elements()} of its length, calibration.pad.junction_seta), got {n}")
+    return tip.as_dict()
 
 
 def _discretisation_error(rays: list, memo: dict, seta, contact, settings, lam, a) -> dict:

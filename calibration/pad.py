@@ -152,15 +152,19 @@ def linear_pad_response(seta, contact, mesh=(60, 6, 6), interface=None, pad_thic
 @dataclass(frozen=True)
 class SoftTip:
     """A modulus profile (a callable of ``s``, m -> Pa): ``base`` (a number, ``(root, tip)`` or a callable, as
-    :class:`fem.Seta` takes it) softened over the last ``delta`` of the arc length ``length``,
-    ``E(s) / (1 + kappa x^2)`` with ``x = (s - (length - delta)) / delta`` in ``[0, 1]``: the junction's rotational
-    compliance carried by the seta's own beam next to its tip (:func:`junction_seta`). A frozen dataclass, so that
-    a seta with it is keyed by the cache and pickled to workers."""
+    :class:`fem.Seta` takes it) divided by ``1 + kappa`` over the last ``delta`` of the arc length ``length``: the
+    junction's rotational compliance ``rotational_compliance`` (rad per unit dimensionless moment, the 2-D level's
+    ``c_r``) carried by the seta's own beam next to its tip (:func:`junction_seta`). The softening is constant and
+    ``delta`` a whole number of the calibration mesh's elements, so that a mesh with a node at ``length - delta``
+    carries it exactly (the bending compliance of a uniform element is its length over ``EI``) and every finer mesh
+    of that family resolves the same seta. A frozen dataclass, so that a seta with it is keyed by the cache and
+    pickled to workers."""
 
     base: object
     length: float
     delta: float
     kappa: float
+    rotational_compliance: float = math.nan
 
     def __call__(self, s):
         s = np.asarray(s, dtype=float)
@@ -171,37 +175,67 @@ class SoftTip:
             E = b[0] + (b[1] - b[0]) * (s / self.length)
         else:
             E = np.full(s.shape, float(b))
-        x = np.clip((s - (self.length - self.delta)) / self.delta, 0.0, 1.0)
-        return E / (1.0 + self.kappa * x * x)
+        return np.where(s > self.length - self.delta, E / (1.0 + self.kappa), E)
+
+    def elements(self) -> int:
+        """The fewest uniform elements that carry the soft tip (``delta / length = k / n`` in lowest terms: ``n``);
+        the meshes that do are its multiples (:meth:`resolved_on`)."""
+        from fractions import Fraction
+
+        return Fraction(self.delta / self.length).limit_denominator(1 << 16).denominator
+
+    def resolved_on(self, n_elements: int) -> bool:
+        """Whether ``n_elements`` uniform elements have a node at ``length - delta`` (to 1e-9 of an element)."""
+        k = n_elements * self.delta / self.length
+        return abs(k - round(k)) <= 1e-9 and round(k) >= 1
+
+    def as_dict(self) -> dict:
+        """What a calibration records of the soft tip (``delta`` over the length)."""
+        return {"delta": self.delta / self.length, "kappa": self.kappa,
+                "rotational_compliance": self.rotational_compliance}
 
 
-#: the soft tip's length over the seta's (:func:`junction_seta`; docs/reduced.md, "The pad correction")
-SOFT_TIP = 0.05
+#: uniform P3 elements of the soft tip's seta and its calibration (:func:`junction_seta`, ``delta`` one of them):
+#: the soft tip's length is the only thing this choice sets (the mesh resolves every length of whole elements
+#: exactly); docs/reduced.md, "The pad correction", measures the region from 8 to 128 elements
+JUNCTION_ELEMENTS = 64
 
 
-def junction_seta(seta, contact, linear, delta: float = SOFT_TIP, n_elements: int = 8):
-    """``seta`` (``fem.Seta``) with a soft tip (:class:`SoftTip` over ``delta`` of its length) whose rotational
-    compliance under a tip moment (``fem.stiffness`` on ``n_elements`` P3 elements, the coupled seta's calibration
-    mesh) is the 2-D level's ``linear.rotational_compliance``: the junction's compliance in series with the seta at
-    its tip, so that the guided beam's large-rotation response, tabulated on this seta
-    (:func:`calibration.coupled.calibrate_coupled`), carries the junction's rotation (the tip's moment shed to it
-    changes with the load as the seta's tangent stiffness does). ``kappa`` is solved exactly: the compliance is
-    linear in it."""
+def junction_seta(seta, contact, linear, delta: float | None = None, n_elements: int = JUNCTION_ELEMENTS):
+    """``seta`` (``fem.Seta``) with a soft tip (:class:`SoftTip` over ``delta`` of its length, default one element
+    of ``n_elements``) whose rotational compliance under a tip moment (``fem.stiffness`` on ``n_elements`` uniform
+    P3 elements, the coupled seta's calibration mesh) is the 2-D level's ``linear.rotational_compliance``: the
+    junction's compliance in series with the seta at its tip, so that the guided beam's large-rotation response,
+    tabulated on this seta (:func:`calibration.coupled.calibrate_coupled`, on ``n_elements`` or a multiple), carries
+    the junction's rotation (the tip's moment shed to it changes with the load as the seta's tangent stiffness
+    does). ``delta`` must be a whole number of elements (``k / n_elements``, ``k >= 1``, at most half the length):
+    the soft tip is then resolved exactly, and ``kappa`` is solved exactly (the compliance is linear in it).
+    docs/reduced.md, "The pad correction", gives its convergence in elements and in ``delta``."""
     import dataclasses
 
     from common import validate
     from fem import stiffness
 
-    d = validate.number("delta", delta, 0.0, 0.5, lo_open=True)
-    L0, Fu = float(seta.chord_length), float(contact.force_scale)
-    target = float(linear.rotational_compliance) / (L0 * Fu)
+    from fem.continuum.influence import LinearPad
+
+    n = validate.count("n_elements", n_elements, 1)
+    if not isinstance(linear, LinearPad):
+        raise validate.expected("linear", "a fem.continuum.influence.LinearPad (linear_pad_response)",
+                                type(linear).__name__)
+    d = 1.0 / n if delta is None else validate.number("delta", delta, 0.0, 0.5, lo_open=True)
+    k = d * n
+    if abs(k - round(k)) > 1e-9 or round(k) < 1:
+        raise validate.expected("delta", f"a whole number of the n_elements = {n} elements (k / {n}, k = 1.."
+                                f"{max(n // 2, 1)})", delta)
+    L0, Fu, L = float(seta.chord_length), float(contact.force_scale), float(seta.length)
+    c_r = float(linear.rotational_compliance)
+    target = c_r / (L0 * Fu)
 
     def soft(kappa):
-        return dataclasses.replace(seta, modulus=SoftTip(seta.modulus, float(seta.length), d * float(seta.length),
-                                                         float(kappa)))
+        return dataclasses.replace(seta, modulus=SoftTip(seta.modulus, L, round(k) * L / n, float(kappa), c_r))
 
-    c0 = float(stiffness(seta, order=3, n_elements=n_elements).compliance[2, 2])
-    c1 = float(stiffness(soft(1.0), order=3, n_elements=n_elements).compliance[2, 2])
+    c0 = float(stiffness(seta, order=3, n_elements=n).compliance[2, 2])
+    c1 = float(stiffness(soft(1.0), order=3, n_elements=n).compliance[2, 2])
     kappa = (target - c0) / (c1 - c0)
     if not kappa > -1.0:
         raise validate.expected("linear.rotational_compliance", f"a junction that a soft tip can carry (kappa > -1; "
@@ -220,14 +254,17 @@ def matched_padded_seta(coupled, geometry: PadGeometry, linear, measure: str = "
     linear : fem.continuum.influence.LinearPad (:func:`linear_pad_response`)
     measure : "averaged" (the 2-D level's default), "peak", or "eq2" (Eq. 2 about the tip of the pad moment)
     scale_remainder : see :class:`reduced.padded.PaddedSeta`
-    soft_tip : ``coupled`` is calibrated on :func:`junction_seta` (its tip already carries the junction's
-        rotational compliance): ``rho = 1``, the remainder is that seta's as tabulated
+    soft_tip : ``coupled`` is calibrated on :func:`junction_seta` of this ``linear`` (its tip already carries the
+        junction's rotational compliance): ``rho = 1``, the remainder is that seta's as tabulated. The table records
+        the compliance its soft tip carries (``coupled.source["soft_tip"]``); a flag that does not match the table
+        (a soft tip of another junction, or none) is refused
     tol : the criterion's forms kept to this relative error (:class:`reduced.pad.InfluenceCriterion`; 0: exact)
 
     In the linear limit its pad moment, root compliance and criterion are the 2-D model's (to round-off, and ``tol``
     in the criterion); the large-rotation remainder is the coupled seta's.
     """
     from common import validate
+    from reduced import CoupledSeta
     from reduced.pad import InfluenceCriterion
     from reduced.padded import Junction, PaddedSeta
 
@@ -238,6 +275,20 @@ def matched_padded_seta(coupled, geometry: PadGeometry, linear, measure: str = "
     if not isinstance(linear, LinearPad):
         raise validate.expected("linear", "a fem.continuum.influence.LinearPad (linear_pad_response)",
                                 type(linear).__name__)
+    if not isinstance(coupled, CoupledSeta):
+        raise validate.expected("coupled", "a reduced.CoupledSeta", type(coupled).__name__)
+    tip = coupled.source.get("soft_tip")
+    if soft_tip and tip is None:
+        raise validate.expected("soft_tip", "False for a coupled seta calibrated without a soft tip (True needs one "
+                                "calibrated on junction_seta)", soft_tip)
+    if not soft_tip and tip is not None:
+        raise validate.expected("soft_tip", "True for a coupled seta calibrated on junction_seta (its tip already "
+                                "carries the junction)", soft_tip)
+    if tip is not None and not math.isclose(tip["rotational_compliance"], linear.rotational_compliance,
+                                            rel_tol=1e-9):
+        raise validate.expected("linear.rotational_compliance", f"the {tip['rotational_compliance']:.10g} the "
+                                "coupled seta's soft tip carries (a junction of the same seta, mesh and pad)",
+                                linear.rotational_compliance)
     law = None if measure == "eq2" else InfluenceCriterion(
         linear.means if measure == "averaged" else linear.peaks, tol)
     junction = Junction(linear.moment_gain, linear.compliance, linear.rotational_compliance)

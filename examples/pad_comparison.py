@@ -103,15 +103,15 @@ def fe_region(seta, contact, measure: str, mesh=(60, 6, 6), cache: Path | None =
     return out
 
 
-def coupled(seta, contact, cache: Path | None = None, margin: float = 1.6):
-    """The coupled reduced seta calibrated from the guided beam (:func:`calibration.coupled.calibrate_coupled`),
-    each ray kept to ``margin`` times its detachment load (the pad criterion can let go later than Eq. 2); read from
-    / written to ``cache`` when given."""
+def coupled(seta, contact, cache: Path | None = None, margin: float = 1.6, n_elements: int = 8):
+    """The coupled reduced seta calibrated from the guided beam (:func:`calibration.coupled.calibrate_coupled`) on
+    ``n_elements`` P3 elements, each ray kept to ``margin`` times its detachment load (the pad criterion can let go
+    later than Eq. 2); read from / written to ``cache`` when given."""
     from calibration.coupled import CoupledSettings, calibrate_coupled
     from common.io import json_text, write_text
     from reduced import CoupledSeta
 
-    settings = CoupledSettings(margin=margin)
+    settings = CoupledSettings(margin=margin, n_elements=n_elements)
     text = json.dumps({"seta": repr(seta), "contact": repr(contact), "settings": repr(settings)}, sort_keys=True)
     path = None if cache is None else Path(cache) / f"coupled_{hashlib.sha256(text.encode()).hexdigest()[:24]}.json"
     if path is not None and path.exists():
@@ -165,8 +165,8 @@ def compare(seta_name: str, cache: Path, mesh=(60, 6, 6), joint_height: float = 
     """Every level's region against the 2-D averaged and ``eq2`` regions of one seta: ``{"rows": [...], ...}``."""
     from calibration.model_error import reduced_models
     from calibration.cache import Cache
-    from calibration.pad import (junction_seta, linear_pad_response, matched_padded_seta, pad_geometry, padded_seta,
-                                 tip_stiffness, winkler_pad)
+    from calibration.pad import (JUNCTION_ELEMENTS, junction_seta, linear_pad_response, matched_padded_seta,
+                                 pad_geometry, padded_seta, tip_stiffness, winkler_pad)
     from reduced.metrics import compare_regions, reduced_polygon
     from reduced.pad import HetenyiPad
 
@@ -182,7 +182,7 @@ def compare(seta_name: str, cache: Path, mesh=(60, 6, 6), joint_height: float = 
     lin_seconds = time.perf_counter() - t0
     t0 = time.perf_counter()
     soft = junction_seta(seta, contact, lin_pad)
-    cs_soft = coupled(soft, contact, cache)
+    cs_soft = coupled(soft, contact, cache, n_elements=JUNCTION_ELEMENTS)
     soft_seconds = time.perf_counter() - t0
     junction_models = {m: matched_padded_seta(cs_soft, geo, lin_pad, m, soft_tip=True) for m in ("averaged", "eq2")}
     scaled = {m: matched_padded_seta(cs, geo, lin_pad, m) for m in ("averaged", "eq2")}
@@ -205,7 +205,7 @@ def compare(seta_name: str, cache: Path, mesh=(60, 6, 6), joint_height: float = 
     rows = []
     for name, (model, matched) in reduced.items():
         own = reduced_polygon(model.adhesion_region(n=400))
-        row = {"model": name, "criterion": matched, "rho": model.rho}
+        row = {"model": name, "criterion": matched, "rho": model.rho, "beam_error": beam_error(model.seta)}
         for m in ("averaged", "eq2"):
             row[m] = {k: float(v) for k, v in compare_regions(_on_rays(model, ref[m]), ref_poly[m]).items()}
             row[m + "_own_rays"] = {k: float(v) for k, v in compare_regions(own, ref_poly[m]).items()}
@@ -247,8 +247,9 @@ def compare(seta_name: str, cache: Path, mesh=(60, 6, 6), joint_height: float = 
            "coupled": {k: cs.source[k] for k in ("rays", "fe_rays")}, "rows": rows, "joint_height_study": sens,
            "remainder_scaling_iou": remainder, "tip_stiffness": tip_stiffness(geo, pad),
            "soft_tip": {"delta": soft.modulus.delta / soft.length, "kappa": soft.modulus.kappa,
-                        "seconds": soft_seconds, "rays": cs_soft.source.get("rays"),
-                        "iou_by_delta": soft_tip_study(seta, contact, lin_pad, cache, ref, ref_poly)},
+                        "elements": JUNCTION_ELEMENTS, "seconds": soft_seconds, "rays": cs_soft.source.get("rays"),
+                        "calibration_seconds": cs_soft.source.get("seconds"), **beam_error(cs_soft),
+                        "by_elements": soft_tip_study(seta, contact, lin_pad, cache, ref, ref_poly)},
            "linear_junction": {"rho": scaled["averaged"].rho, "moment_gain": lin_pad.moment_gain.tolist(),
                                "coupled_moment_gain": cs.moment_gain.tolist(),
                                "rotational_compliance": lin_pad.rotational_compliance,
@@ -287,20 +288,48 @@ def compare(seta_name: str, cache: Path, mesh=(60, 6, 6), joint_height: float = 
     return out
 
 
-def soft_tip_study(seta, contact, lin_pad, cache, ref, ref_poly, deltas=(0.025, 0.05, 0.1)) -> list:
-    """IoU of the soft-tip padded seta against both 2-D regions for soft tips of ``deltas`` of the seta's length."""
+def beam_error(model) -> dict:
+    """A calibrated coupled seta's own errors: the beam's discretisation error (``fe_criterion``, ``fe_u``: two rays
+    again on twice the elements) and the table's largest held-out criterion error."""
+    e = model.table.error
+    return {"fe_criterion": e["fe_criterion"], "fe_u": e["fe_u"], "fe_elements": e.get("fe_elements"),
+            "held_out_criterion": e["criterion"]}
+
+
+def soft_tip_study(seta, contact, lin_pad, cache, ref, ref_poly, elements=(8, 16, 32, 64, 128)) -> list:
+    """The soft tip (one element of ``n``, delta = 1/n of the length) on ``n`` uniform elements for each of
+    ``elements``: the padded seta's IoU against both 2-D regions and against the previous soft tip's region (on the
+    2-D rays), the beam's error on twice the elements, and the tip compliance on 2n and 4n elements against the
+    2-D junction's c_r; then the first soft tip (1/8) on 16 elements (the same seta on a finer mesh)."""
     from calibration.pad import junction_seta, matched_padded_seta, pad_geometry
+    from fem import stiffness
     from reduced.metrics import compare_regions
 
     geo = pad_geometry(seta, contact)
-    out = []
-    for d in deltas:
-        cs = coupled(junction_seta(seta, contact, lin_pad, d), contact, cache)
-        row = {"delta": d}
-        for m in ("averaged", "eq2"):
-            p = matched_padded_seta(cs, geo, lin_pad, m, soft_tip=True)
-            row[m] = compare_regions(_on_rays(p, ref[m]), ref_poly[m])["iou"]
+    L0, Fu = seta.chord_length, contact.force_scale
+    out, prev = [], None
+
+    def regions(cs):
+        return {m: _on_rays(matched_padded_seta(cs, geo, lin_pad, m, soft_tip=True), ref[m]) for m in ref}
+
+    for n in elements:
+        soft = junction_seta(seta, contact, lin_pad, n_elements=n)
+        cs = coupled(soft, contact, cache, n_elements=n)
+        regs = regions(cs)
+        row = {"elements": n, "delta": 1.0 / n, "kappa": soft.modulus.kappa, "rays": cs.source.get("rays"),
+               "seconds": cs.source.get("seconds"), **beam_error(cs),
+               "tip_compliance_error": [float(stiffness(soft, order=3, n_elements=k * n).compliance[2, 2] * L0 * Fu
+                                              / lin_pad.rotational_compliance - 1) for k in (2, 4)]}
+        for m in ref:
+            row[m] = compare_regions(regs[m], ref_poly[m])["iou"]
+            row[m + "_vs_previous"] = None if prev is None else compare_regions(regs[m], prev[m])["iou"]
         out.append(row)
+        if n == elements[0]:
+            first = regs
+            fine = regions(coupled(soft, contact, cache, n_elements=2 * n))
+            mesh_iou = {m: compare_regions(fine[m], first[m])["iou"] for m in ref}
+        prev = regs
+    out[0]["mesh_iou"] = mesh_iou
     return out
 
 
@@ -318,9 +347,11 @@ def table(results: list) -> list:
                          f"{100 * ref['iou_change']:.2f} % | {mesh_err} |")
     lines += ["", "IoU, area ratio and largest boundary distance in the window `-0.5 <= f_n <= 1`; reduced models on "
               "the 2-D region's own rays (in brackets: the model's own 848 rays against the 2-D polygon); "
-              "**bold**: the criterion-matched pair.", "",
-              "| seta | model | rho | vs 2-D averaged: IoU | area ratio | distance | vs 2-D eq2: IoU | area ratio | "
-              "distance |", "|---|---|---:|---:|---:|---:|---:|---:|---:|"]
+              "**bold**: the criterion-matched pair; beam error: the largest difference of the criterion "
+              "`6 lam |m_c|` between the coupled seta's beam on its n elements and on 2n (`table.error"
+              "['fe_criterion']`, two rays) — the soft tip's table on n = 64, the others on 8.", "",
+              "| seta | model | rho | beam error | vs 2-D averaged: IoU | area ratio | distance | vs 2-D eq2: IoU | "
+              "area ratio | distance |", "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in results:
         for row in r["rows"]:
             cells = []
@@ -332,7 +363,8 @@ def table(results: list) -> list:
                     iou = f"**{iou}**"
                 cells += [iou, f"{x['area_ratio']:.3f}", f"{x['max_distance']:.3f}"]
             rho = f"{row['rho']:.3f}" if "rho" in row else ""
-            lines.append(f"| {r['seta']} | {row['model']} | {rho} | " + " | ".join(cells) + " |")
+            fe = f"{row['beam_error']['fe_criterion']:.1e}" if "beam_error" in row else ""
+            lines.append(f"| {r['seta']} | {row['model']} | {rho} | {fe} | " + " | ".join(cells) + " |")
     lines += ["", "Joint height `H / h` of the strip's end (IoU of the padded seta on the 2-D rays; 0: the strip's "
               "plane section bonded to the pad, a rigid footprint):", "", "| seta | H / h | rho | IoU vs 2-D averaged | IoU vs 2-D eq2 |",
               "|---|---:|---:|---:|---:|"]
@@ -356,15 +388,25 @@ def table(results: list) -> list:
     for r in results:
         a, e = (r["ray_ratio"][m]["percentiles_5_50_95"] for m in ("averaged", "eq2"))
         lines.append(f"| {r['seta']} | {a[0]:.3f} / {a[1]:.3f} / {a[2]:.3f} | {e[0]:.3f} / {e[1]:.3f} / {e[2]:.3f} |")
-    lines += ["", "The soft tip's length (over the seta's) that carries the junction's rotational compliance: IoU of the "
-              "padded seta against the 2-D averaged / eq2 regions (the default 0.05):", "",
-              "| seta | " + " | ".join(f"delta = {x['delta']:g}" for x in results[0]["soft_tip"]["iou_by_delta"]) +
-              " | kappa (0.05) | table rays (0.05) |", "|---|" + "---:|" * (len(results[0]["soft_tip"]["iou_by_delta"]) + 2)]
+    lines += ["", "The soft tip that carries the junction's rotational compliance (one element of n, delta = 1/n of the "
+              "seta's length, on n uniform P3 elements; the default n = "
+              f"{results[0]['soft_tip']['elements']}): IoU of the padded seta against the 2-D averaged / eq2 regions "
+              "and against the previous n's (on the 2-D rays), the beam's discretisation error of its table "
+              "(`fe_criterion`, n against 2n elements) and the table's largest held-out criterion error, the tip "
+              "compliance on 2n and 4n elements against c_r (kappa solved on n):", "",
+              "| seta | n | IoU vs 2-D | IoU vs previous n | fe_criterion | held-out criterion | S_aa / c_r - 1 "
+              "(2n, 4n) | kappa | table rays | calibration (s) |", "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in results:
-        x = r["soft_tip"]
-        lines.append(f"| {r['seta']} | " + " | ".join(f"{y['averaged']:.4f} / {y['eq2']:.4f}"
-                                                       for y in x["iou_by_delta"]) +
-                     f" | {x['kappa']:.3f} | {x['rays']} |")
+        for y in r["soft_tip"]["by_elements"]:
+            vs = ("" if y["averaged_vs_previous"] is None
+                  else f"{y['averaged_vs_previous']:.4f} / {y['eq2_vs_previous']:.4f}")
+            e2, e4 = y["tip_compliance_error"]
+            lines.append(f"| {r['seta']} | {y['elements']} | {y['averaged']:.4f} / {y['eq2']:.4f} | {vs} | "
+                         f"{y['fe_criterion']:.1e} | {y['held_out_criterion']:.1e} | {e2:.1e}, {e4:.1e} | "
+                         f"{y['kappa']:.3f} | {y['rays']} | {y['seconds']:.0f} |")
+    lines += ["", "The same soft tip (n = 8) on 16 elements: IoU against its region on 8 (averaged / eq2): " +
+              "; ".join(f"{r['seta']} {r['soft_tip']['by_elements'][0]['mesh_iou']['averaged']:.5f} / "
+                        f"{r['soft_tip']['by_elements'][0]['mesh_iou']['eq2']:.5f}" for r in results) + "."]
     lines += ["", "The 2-D linear junction (mesh of the 2-D regions): rho = S_aa / c_r, its moment gain against the guided "
               "beam's, the linear forms kept of the windows, the time of its solves (with the model's build; cached "
               "after) and of the padded seta's region of 2000 samples on 848 rays:", "",
@@ -497,20 +539,45 @@ def traction_figure(names, path: Path, mesh=(60, 6, 6), joint_height: float = 0.
     return out
 
 
-def main(argv=None) -> list:
+def _parser(name: str, description: str):
+    """The example's command line (one-line errors, exit code 2: ``examples/_output.py``) with ``--cache``,
+    ``--mesh`` and ``--setae`` checked."""
+    import sys
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from _output import Parser, count
+
+    ap = Parser(prog=f"examples/pad_comparison.py{name}", description=description)
+    ap.add_argument("--cache", type=Path, default=Path("/tmp/seta-pad-cache"))
+    ap.add_argument("--mesh", type=count(1), nargs=3, default=(60, 6, 6), metavar=("N_ALONG", "N_ACROSS", "N_PAD"))
+    ap.add_argument("--setae", nargs="*", default=list(SETAE), choices=SETAE, metavar="NAME",
+                    help="setae to compare (default all): " + "; ".join(f"'{n}'" for n in SETAE))
+    return ap
+
+
+def _non_negative(text: str) -> float:
     import argparse
 
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not value >= 0 or not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"expected a finite number >= 0, got {text!r}")
+    return value
+
+
+def main(argv=None) -> list:
     from common.io import json_text, write_text
 
-    ap = argparse.ArgumentParser(prog="examples/pad_comparison.py", description=__doc__.splitlines()[0])
+    ap = _parser("", __doc__.splitlines()[0])
+    from _output import count  # on the path through _parser
+
     ap.add_argument("--out", type=Path, default=Path("seta-out") / "pad_comparison")
-    ap.add_argument("--cache", type=Path, default=Path("/tmp/seta-pad-cache"))
-    ap.add_argument("--mesh", type=int, nargs=3, default=(60, 6, 6))
-    ap.add_argument("--fine-mesh", type=int, nargs=3, default=None,
+    ap.add_argument("--fine-mesh", type=count(1), nargs=3, default=None,
                     help="compare the 2-D regions with those on this mesh where they are in the cache")
     ap.add_argument("--compute-fine", action="store_true", help="compute the --fine-mesh regions that are not cached")
-    ap.add_argument("--joint-height", type=float, default=0.5)
-    ap.add_argument("--setae", nargs="*", default=list(SETAE))
+    ap.add_argument("--joint-height", type=_non_negative, default=0.5)
     args = ap.parse_args(argv)
     results = []
     for name in args.setae:
@@ -541,13 +608,8 @@ def main(argv=None) -> list:
 
 def _cli_fe(argv=None):
     """``python examples/pad_comparison.py fe [--setae ...]``: only the 2-D regions, into the cache."""
-    import argparse
-
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--cache", type=Path, default=Path("/tmp/seta-pad-cache"))
-    ap.add_argument("--mesh", type=int, nargs=3, default=(60, 6, 6))
-    ap.add_argument("--setae", nargs="*", default=list(SETAE))
-    ap.add_argument("--measures", nargs="*", default=["averaged", "eq2"])
+    ap = _parser(" fe", "only the 2-D regions, into the cache")
+    ap.add_argument("--measures", nargs="*", default=["averaged", "eq2"], choices=("averaged", "eq2"))
     args = ap.parse_args(argv)
     for name in args.setae:
         s, c = seta_contact(name)
@@ -565,8 +627,12 @@ if __name__ == "__main__":
         main()
     elif sys.argv[1] == "fe":
         _cli_fe(sys.argv[2:])
-    elif len(sys.argv) > 1 and sys.argv[1] == "coupled":
+    elif sys.argv[1] == "coupled" and len(sys.argv) == 2:
         for name in SETAE:
             t0 = time.perf_counter()
             m = coupled(*seta_contact(name), Path("/tmp/seta-pad-cache"))
             print(name, m.source, f"{time.perf_counter() - t0:.0f} s", flush=True)
+    else:
+        print(f"examples/pad_comparison.py: error: expected options, 'fe [options]' or 'coupled', got "
+              f"{' '.join(sys.argv[1:])!r}", file=sys.stderr)
+        sys.exit(2)

@@ -35,7 +35,7 @@ def test_the_free_root_solves_recombine_into_the_fixed_root_models_own_linear_re
     lp = linear_pad(_setup(seta, contact))
     model = ContinuumModel(_setup(seta, contact))
     dz = model.zero_state().dz_df
-    sigma_fixed, _ = model._pad_tractions(dz)
+    sigma_fixed, _ = model.pad_tractions(dz)
     q = np.column_stack([np.eye(2), lp.moment_gain])  # junction loads (f_t, f_n, m_c) per unit f_t, f_n
     sigma = q @ lp.sigma
     np.testing.assert_allclose(sigma, sigma_fixed, atol=1e-8 * np.abs(sigma_fixed).max())
@@ -78,7 +78,7 @@ def test_the_influence_functions_converge_with_the_mesh():
     """The criterion's rate over 32 directions, the moment gain and the rotational compliance on the graded meshes
     10f x f + f, f = 2, 4, 8: the changes shrink at an order above 1.2 (measured 1.5-2 for the rate on the
     default strip, 2.1 for the compliance; docs/detachment.md §2 gives 2.1 for the detachment load) and f = 8
-    is within 0.5 % of f = 4 in the rate."""
+    is within 1 % of f = 4 in the rate (0.69 % measured)."""
     seta, contact = _strip(4.2e-6)
     d = _directions(32)
     out = []
@@ -89,7 +89,7 @@ def test_the_influence_functions_converge_with_the_mesh():
         a, b, c = (np.atleast_1d(o[k]) for o in out)
         d1, d2 = np.max(np.abs(b - a)) / np.abs(c).max(), np.max(np.abs(c - b)) / np.abs(c).max()
         assert math.log2(d1 / d2) > 1.2, (k, d1, d2)
-    assert np.max(np.abs(out[2][0] - out[1][0])) / out[2][0].max() < 0.015
+    assert np.max(np.abs(out[2][0] - out[1][0])) / out[2][0].max() < 0.01
 
 
 @pytest.fixture(scope="module")
@@ -175,36 +175,89 @@ def test_bad_input_is_refused_in_one_line(linear_setae):
         PaddedSeta(lin, None, tip_compliance=1.0, junction={})
 
 
+def _tip_compliance_closed_form(seta):
+    """The rotational compliance of the root-clamped seta under a tip moment, ``int_0^L ds / EI(s)`` (rad / (N m)):
+    the moment is the same at every section and there is no force, so each section turns by ``M ds / EI``
+    (Timoshenko & Gere, *Mechanics of Materials*: the moment-area theorem), whatever the arc's shape. Integrated by
+    scipy's quad with the soft tip's start as a break point."""
+    from scipy.integrate import quad
+
+    L = float(seta.length)
+    tip = seta.modulus
+    points = [L - tip.delta] if hasattr(tip, "delta") else None
+    value, _ = quad(lambda s: 1.0 / float(seta.EI(np.array([s]))[0]), 0.0, L, points=points, epsabs=0.0,
+                    epsrel=1e-13, limit=200)
+    return value
+
+
 def test_the_soft_tip_carries_the_junctions_rotational_compliance(linear_setae):
-    """calibration.pad.junction_seta: the seta with a soft tip whose rotational compliance (fem.stiffness on the
-    coupled calibration's 8 P3 elements) is the 2-D level's c_r to 1e-10 (kappa solved exactly: the compliance is
-    linear in it), the rest of the seta untouched; the padded seta on its linear coupled seta is the 2-D model in the
-    linear limit (criterion and root displacement to 1e-8), as on the plain seta."""
+    """calibration.pad.junction_seta: the seta with a soft tip (its last element of 8, modulus over 1 + kappa) whose
+    rotational compliance is the 2-D level's c_r. Checked against the closed form int ds / EI (independent of the
+    beam's mesh, to 1e-9: the uniform strips' beam is exact on every mesh of whole elements; a soft tip that the
+    mesh does not resolve misses it by 0.4-4.6 %) and on 16 and 32 elements (1e-9); the rest of the seta
+    untouched; the padded seta on its linear coupled seta is the 2-D model in the linear limit (criterion to 1e-8),
+    as on the plain seta."""
     from calibration.coupled import linear_guided
-    from calibration.pad import SOFT_TIP, junction_seta, matched_padded_seta
+    from calibration.pad import junction_seta, matched_padded_seta
     from fem import stiffness
     from reduced import CoupledSeta
 
     d = _directions()
     t = 1e-7
     for seta, contact, _, geo, lp in linear_setae[:2]:
-        soft = junction_seta(seta, contact, lp)
-        S = stiffness(soft, order=3, n_elements=8).compliance
+        soft = junction_seta(seta, contact, lp, n_elements=8)
         L0, Fu = seta.chord_length, contact.force_scale
-        assert S[2, 2] * L0 * Fu == pytest.approx(lp.rotational_compliance, rel=1e-10)
-        s = np.linspace(0, seta.length * (1 - SOFT_TIP), 50)
+        assert soft.modulus.delta == pytest.approx(seta.length / 8, rel=1e-15)
+        assert _tip_compliance_closed_form(soft) * L0 * Fu == pytest.approx(lp.rotational_compliance, rel=1e-9)
+        for n in (16, 32):
+            S = stiffness(soft, order=3, n_elements=n).compliance
+            assert S[2, 2] * L0 * Fu == pytest.approx(lp.rotational_compliance, rel=1e-9)
+        s = np.linspace(0, seta.length * (1 - 1 / 8) * (1 - 1e-12), 50)
         np.testing.assert_allclose(soft.modulus_at(s), seta.modulus_at(s), rtol=1e-15)
         assert soft.modulus_at(seta.length) < seta.modulus_at(seta.length)
-        C, a = linear_guided(S, seta.theta0, L0, Fu)
-        padded = matched_padded_seta(CoupledSeta(seta.theta0, seta.chord_length / contact.pad_width, C, a), geo, lp,
-                                     soft_tip=True, tol=0.0)
+        C, a = linear_guided(stiffness(soft, order=3, n_elements=8).compliance, seta.theta0, L0, Fu)
+        lin = CoupledSeta(seta.theta0, seta.chord_length / contact.pad_width, C, a,
+                          source={"soft_tip": soft.modulus.as_dict()})
+        padded = matched_padded_seta(lin, geo, lp, soft_tip=True, tol=0.0)
         assert padded.rho == pytest.approx(1.0, rel=1e-10)
         model = ContinuumModel(_setup(seta, contact))
         ref = np.array([model.criterion_rate_at_zero(x) for x in d])
         np.testing.assert_allclose(padded.criterion(t * d[:, 0], t * d[:, 1]) / t, ref, rtol=1e-8,
                                    atol=1e-8 * ref.max())
-    with pytest.raises(ValueError, match=r"^delta: expected a finite number in \(0, 0.5\], got 0.7"):
+def test_a_soft_tip_that_does_not_match_is_refused_in_one_line(linear_setae):
+    """junction_seta's mesh and length, a calibration mesh that does not resolve the soft tip, and a soft_tip flag
+    (or a junction) that does not match what the coupled seta's table records."""
+    from calibration.coupled import CoupledSettings, calibrate_coupled
+    from calibration.pad import junction_seta, matched_padded_seta
+    from reduced import CoupledSeta
+
+    (seta, contact, lin, geo, lp), (_, _, _, _, other) = linear_setae[:2]
+    with pytest.raises(ValueError, match=r"^n_elements: expected an integer >= 1, got 2.5$"):
+        junction_seta(seta, contact, lp, n_elements=2.5)
+    with pytest.raises(ValueError, match=r"^delta: expected a finite number in \(0, 0.5\], got 0.7$"):
         junction_seta(seta, contact, lp, 0.7)
+    with pytest.raises(ValueError, match=r"^delta: expected a whole number of the n_elements = 8 elements \(k / 8, "
+                                         r"k = 1..4\), got 0.05$"):
+        junction_seta(seta, contact, lp, 0.05, n_elements=8)
+    with pytest.raises(ValueError, match=r"^linear: expected a fem.continuum.influence.LinearPad"):
+        junction_seta(seta, contact, None)
+    soft = junction_seta(seta, contact, lp, 2 / 16, n_elements=16)
+    assert soft.modulus.elements() == 8 and soft.modulus.resolved_on(24) and not soft.modulus.resolved_on(12)
+    with pytest.raises(ValueError, match=r"^settings.n_elements: expected a multiple of 8 for this seta's soft tip "
+                                         r"\(over 1/8 of its length, calibration.pad.junction_seta\), got 12$"):
+        calibrate_coupled(soft, contact, CoupledSettings(n_elements=12))
+    tipped = CoupledSeta(lin.theta0, lin.lam, lin.compliance, lin.moment_gain,
+                         source={"soft_tip": soft.modulus.as_dict()})
+    with pytest.raises(ValueError, match=r"^soft_tip: expected False for a coupled seta calibrated without a soft "
+                                         r"tip .*, got True$"):
+        matched_padded_seta(lin, geo, lp, soft_tip=True)
+    with pytest.raises(ValueError, match=r"^soft_tip: expected True for a coupled seta calibrated on junction_seta"):
+        matched_padded_seta(tipped, geo, lp)
+    with pytest.raises(ValueError, match=r"^linear.rotational_compliance: expected the .* the coupled seta's soft "
+                                         r"tip carries"):
+        matched_padded_seta(tipped, geo, other, soft_tip=True)
+    with pytest.raises(ValueError, match=r"^coupled: expected a reduced.CoupledSeta, got 'NoneType'$"):
+        matched_padded_seta(None, geo, lp)
 
 
 def test_the_matched_padded_seta_keeps_work_equal_to_stored_energy(linear_setae):

@@ -1,6 +1,7 @@
 """The pad on its Winkler layer (reduced/pad.py, reduced/padded.py, calibration/pad.py): closed forms, limits,
 equilibrium, and the padded reduced seta against the 2-D contact-stress model on a coarse mesh."""
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -181,16 +182,18 @@ def test_padded_region_scans_and_bad_input_is_refused(default_strip):
 
 def test_padded_region_against_a_coarse_2d_region():
     """Detachment loads of the padded coupled seta against the 2-D model's default (averaged) criterion on 12 rays of
-    a coarse mesh (20 x 2 + 2, 1-5 s), slender strip (h = 2.1 µm); the coupled setae calibrated from the beam on
-    12-48 rays (5-10 s each; the 12 directions need no more).
+    a coarse mesh (20 x 2 + 2), slender strip (h = 2.1 µm); the coupled setae calibrated from the beam on the same 12
+    directions (the table's rays: no interpolation in angle, so no refinement is needed; 48 rays give the same
+    errors to 1e-4), 2-6 s each.
 
     * On the 2-D level's own linear junction solved on the same mesh, with the junction's rotational compliance
-      carried by a soft tip of the seta (calibration.pad.junction_seta: the default), the linear limit is the 2-D
-      model's and the large-rotation response the beam's with the junction in series: largest relative difference
-      below 0.025 and mean below 0.01 (measured 0.0128 and 0.0044; on the default strip 0.0042 and 0.0019).
-    * The same junction with the guided seta's remainder scaled by rho instead (measured 0.041 and 0.016) fails
-      that bound and passes 0.06 / 0.022; with the linear seta (no remainder) it is off by up to a factor of 2.8.
-    * The closed-form Winkler pad: largest 0.15 and mean 0.06 (measured 0.097 and 0.033; the coarse mesh is 4-7 %
+      carried by a soft tip of the seta (calibration.pad.junction_seta, one element of 16), the linear limit is the
+      2-D model's and the large-rotation response the beam's with the junction in series: largest relative
+      difference below 0.03 and mean below 0.008 (measured 0.0251 and 0.0058); the soft tip of one element of 8 is
+      farther (0.0334 and 0.0076; 32 and 64 elements: 0.018 and 0.0135 largest, the concentrated junction's limit).
+    * The same junction with the guided seta's remainder scaled by rho instead (measured 0.039 and 0.017) fails
+      that bound and passes 0.06 / 0.022; with the linear seta (no remainder) it is off by up to a factor of 6.
+    * The closed-form Winkler pad: largest 0.15 and mean 0.06 (measured 0.120 and 0.034; the coarse mesh is 4-7 %
       from its limit in IoU, docs/detachment.md §6). The rigid pad (Eq. 2, the coupled seta alone) is off by a
       factor of about 2 on this seta: the test fails on it."""
     from calibration.coupled import CoupledSettings, calibrate_coupled
@@ -201,12 +204,12 @@ def test_padded_region_against_a_coarse_2d_region():
     from fem.continuum.influence import linear_pad
 
     seta, contact = Seta(section="rectangle", depth=4.2e-6, height=2.1e-6), Contact()
-    th = np.linspace(-math.pi, math.pi, 12, endpoint=False) + 0.1
+    settings = CoupledSettings(rays=12, max_rays=12)
+    th = np.linspace(-math.pi, math.pi, settings.rays, endpoint=False)  # calibrate_coupled's first rays
     setup = ContinuumSetup(MicroSeta(seta), micro_contact(contact), mesh=MeshSpec(20, 2, 2))
     fe = adhesion_region(setup, np.column_stack([np.cos(th), np.sin(th)]), workers=1)
     assert all(r.status == "detached" for r in fe.rays)
     ref = np.array([r.t for r in fe.rays])
-    settings = CoupledSettings(rays=12, max_rays=48)
     coupled = calibrate_coupled(seta, contact, settings)
     geo = pad_geometry(seta, contact)
     lp = linear_pad(setup)
@@ -216,11 +219,16 @@ def test_padded_region_against_a_coarse_2d_region():
         assert np.all(status == "detached")
         return np.abs(r / ref - 1)
 
-    soft = calibrate_coupled(junction_seta(seta, contact, lp), contact, settings)
-    err = error(matched_padded_seta(soft, geo, lp, "averaged", soft_tip=True))
-    assert err.max() < 0.025 and err.mean() < 0.01, err
+    def soft_tip(n):
+        soft = calibrate_coupled(junction_seta(seta, contact, lp, n_elements=n), contact,
+                                 replace(settings, n_elements=n))
+        return error(matched_padded_seta(soft, geo, lp, "averaged", soft_tip=True))
+
+    err, coarser = soft_tip(16), soft_tip(8)
+    assert err.max() < 0.03 and err.mean() < 0.008, err
+    assert coarser.max() > err.max() and coarser.mean() > err.mean(), (coarser, err)
     err = error(matched_padded_seta(coupled, geo, lp, "averaged"))
-    assert err.max() > 0.025 and err.max() < 0.06 and err.mean() < 0.022, err
+    assert err.max() > 0.03 and err.max() < 0.06 and err.mean() < 0.022, err
     assert error(matched_padded_seta(coupled.linear, geo, lp, "averaged")).max() > 0.5
     err = error(padded_seta(coupled, geo, "averaged"))
     assert err.max() < 0.15 and err.mean() < 0.06, err
