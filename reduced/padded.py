@@ -109,7 +109,9 @@ class PaddedSeta:
     scale_remainder : the table's large-deflection remainder of the pad moment is scaled by ``rho`` as the linear
         part is (default); False leaves it as the guided beam's (a bound on what this choice costs)
     junction : :class:`Junction` or None: the linear response on the pad as the 2-D level solves it, in place of the
-        tip spring (``tip_stiffness`` must then be ``inf``; ``tip_compliance`` is the seta's own ``S_aa``)
+        tip spring (``tip_stiffness`` must then be ``inf``; ``tip_compliance`` is the tip compliance of the seta the
+        table was calibrated on: its own ``S_aa``, or the junction's ``c_r`` when that seta's tip already carries
+        the junction — a soft tip, ``rho = 1``)
     """
 
     seta: CoupledSeta
@@ -131,7 +133,9 @@ class PaddedSeta:
             raise _validate.expected("criterion_law", "a callable (f_t, f_n, m_c) -> criterion, or None",
                                      type(self.criterion_law).__name__)
         k = _validate.positive("tip_stiffness", self.tip_stiffness, allow_inf=True)
-        s = _validate.number("tip_compliance", self.tip_compliance, 0.0)
+        s = _validate.real("tip_compliance", self.tip_compliance)
+        if s < 0:
+            raise _validate.expected("tip_compliance", "a finite number >= 0", self.tip_compliance)
         if math.isfinite(k) and s == 0.0:
             raise _validate.expected("tip_compliance", "a number > 0 with a finite tip_stiffness (the seta's own "
                                      "tip compliance S_aa L0 sigma_ad w b)", self.tip_compliance)
