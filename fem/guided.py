@@ -5,6 +5,11 @@ The root is clamped and the tip guided (its rotation held, the pad parallel to t
 proportionally from zero by the load control of :mod:`fem.path`. Each converged state records what the reduced
 models are built from: the pad moment (the reaction at the held tip rotation, from the residual — nodally exact,
 unlike the bending moment of the field at the tip) and the tip displacement.
+
+``tip_spring`` (N m/rad) joins the tip to the pad by a rotational spring instead (a junction of finite rotational
+stiffness, e.g. a compliant pad): the tip rotation is free, the spring's energy ``k phi_tip^2 / 2`` is added to the
+beam's, and the pad moment is the spring's, ``-k phi_tip``. The spring has no length, so the beam is not changed:
+its linear guided compliance is the beam's with ``1/k`` added in series to the tip rotation (``S_aa + 1/k``).
 """
 from __future__ import annotations
 
@@ -19,11 +24,70 @@ from .errors import ConvergenceError
 from .path import CONTRACTION, JUMP, RELAX_ABOVE, PathResult, Problem, Settings, StepRecord, follow, follow_load
 
 
+class SprungModel:
+    """A :class:`fem.beam.BeamModel` with a linear spring on one dof: energy ``k U[dof]^2 / 2`` (internal units)
+    added to the beam's. Everything else is the beam's (attributes are looked up on ``model``)."""
+
+    def __init__(self, model, dof: int, k: float):
+        self.model, self.dof, self.k = model, int(dof), float(k)
+        self._diag = int(model.band_flat_index(np.array(self.dof), np.array(self.dof)))
+
+    def __getattr__(self, name):
+        return getattr(self.model, name)
+
+    def energy(self, U):
+        return self.model.energy(U) + 0.5 * self.k * float(U[self.dof]) ** 2
+
+    def assemble(self, U, tangent: bool = True):
+        r, ab = self.model.assemble(U, tangent)
+        r[self.dof] += self.k * U[self.dof]
+        if ab is not None:
+            ab[self.model.kl + self.model.ku, self.dof] += self.k
+        return r, ab
+
+    def internal_force(self, U):
+        return self.assemble(U, tangent=False)[0]
+
+    def assemble_many(self, U):
+        r, ab = self.model.assemble_many(U)
+        r[:, self.dof] += self.k * U[:, self.dof]
+        ab[:, self._diag] += self.k
+        return r, ab
+
+
+def _check_tip_spring(tip_spring):
+    if tip_spring is None:
+        return None
+    k = tip_spring
+    if isinstance(k, bool) or not isinstance(k, (int, float, np.floating, np.integer)) or not (np.isfinite(k) and k > 0):
+        raise ValueError(f"tip_spring = {tip_spring!r}: expected None (the tip rotation held) or a rotational "
+                         "stiffness in N m/rad, finite and > 0")
+    return float(k)
+
+
 @lru_cache(maxsize=8)
-def _model(seta, order: int, n_elements: int | None):
+def _model(seta, order: int, n_elements: int | None, tip_spring: float | None = None):
     """The beam model of a seta, built once for the many paths a calibration follows (bases and index maps are the
-    cost of a model; a path only reads it)."""
-    return make_model(seta, order, n_elements)
+    cost of a model; a path only reads it); with the tip spring (N m/rad) on the tip rotation where given."""
+    model = make_model(seta, order, n_elements)
+    if tip_spring is None:
+        return model
+    return SprungModel(model, model.vertex_dofs(seta.length)[2], tip_spring / model.M0)
+
+
+def _held(model, seta) -> np.ndarray:
+    """The constrained dofs: the root's three, and the tip rotation unless a spring carries it."""
+    tipd = model.vertex_dofs(seta.length)
+    return root_dofs(model) if isinstance(model, SprungModel) else np.concatenate([root_dofs(model), tipd[2:]])
+
+
+def _pad_moments(model, seta, U, fint, lamF):
+    """The support's moment on the tip (internal units), counter-clockwise, for states ``U`` (..., n): the reaction
+    at the held tip rotation, or the spring's moment ``-k phi_tip``."""
+    t = model.vertex_dofs(seta.length)[2]
+    if isinstance(model, SprungModel):
+        return -model.k * U[..., t]
+    return fint[..., t] - lamF[..., t]
 
 
 @dataclass(frozen=True)
@@ -44,22 +108,24 @@ class GuidedPath:
 
 
 def guided_path(seta, tension: float, shear: float, *, steps: int = 20, order: int = 3,
-                n_elements: int | None = None, settings: Settings = Settings()) -> GuidedPath:
+                n_elements: int | None = None, settings: Settings = Settings(),
+                tip_spring: float | None = None) -> GuidedPath:
     """Follow the guided seta from zero to the tip loads ``tension`` (N, along the chord) and ``shear`` (N, raising
-    the seta) in ``steps`` load steps (halved by the path control where needed).
+    the seta) in ``steps`` load steps (halved by the path control where needed). ``tip_spring`` (N m/rad): the
+    tip joined to the pad by a rotational spring (module docstring) instead of its rotation held.
 
     Raises
     ------
     fem.ConvergenceError
         The path could not be followed to the full load (carries the load factor reached).
     """
-    model = _model(seta, order, n_elements)
+    model = _model(seta, order, n_elements, _check_tip_spring(tip_spring))
     tipd = model.vertex_dofs(seta.length)
-    problem = Problem(model, np.concatenate([root_dofs(model), tipd[2:]]),
-                      tip_load_vector(model, seta, tension, shear, 0.0), settings=settings)
+    problem = Problem(model, _held(model, seta), tip_load_vector(model, seta, tension, shear, 0.0), settings=settings)
     path = follow(problem, 1.0, steps=steps, method="load")
     lam = np.array(path.lam, dtype=float)
-    moment = np.array([(model.internal_force(U) - s * problem.F)[tipd[2]] for U, s in zip(path.U, lam)]) * model.M0
+    moment = np.array([_pad_moments(model, seta, U, model.internal_force(U), s * problem.F)
+                       for U, s in zip(path.U, lam)]) * model.M0
     disp = np.array([[U[tipd[0]], U[tipd[1]]] for U in path.U]) * model.L
     signs = np.array([r.det_sign for r in path.log], dtype=int)
     return GuidedPath(lam, moment, disp, signs, tuple(path.events))
@@ -98,7 +164,7 @@ class FanRay:
 
 
 def guided_fan(seta, tension, shear, load_factors, *, order: int = 3, n_elements: int | None = None,
-               stop=None, start=None, settings: Settings = Settings()) -> list:
+               stop=None, start=None, settings: Settings = Settings(), tip_spring: float | None = None) -> list:
     """Many proportional load rays of the guided seta at once, each on its own load-factor grid.
 
     The load-control steps of :func:`fem.path.follow` — a predictor (the tangent, quadratic with the state before),
@@ -121,6 +187,8 @@ def guided_fan(seta, tension, shear, load_factors, *, order: int = 3, n_elements
     start : list of (FanState or None), or None
         Rays to continue from where an earlier fan on the same seta and loads stopped (their ``load_factors``
         are the ones after it); the others start from zero load.
+    tip_spring : float or None
+        N m/rad: the tip joined to the pad by a rotational spring (module docstring); None holds its rotation.
 
     Returns
     -------
@@ -135,9 +203,9 @@ def guided_fan(seta, tension, shear, load_factors, *, order: int = 3, n_elements
     if T.shape != (B,) or P.shape != (B,):
         raise ValueError(f"tension, shear: expected one value per row of load_factors ({B}), got {T.size} and "
                          f"{P.size}")
-    model = _model(seta, order, n_elements)
+    model = _model(seta, order, n_elements, _check_tip_spring(tip_spring))
     n, tipd = model.n, model.vertex_dofs(seta.length)
-    fixed = np.concatenate([root_dofs(model), tipd[2:]])
+    fixed = _held(model, seta)
     cons = Constraints(model, fixed)
     uv = Constraints(model, np.concatenate([fixed, np.arange(2, n, 3)]))
     free = cons.free
@@ -266,7 +334,7 @@ def guided_fan(seta, tension, shear, load_factors, *, order: int = 3, n_elements
                 V[b] = facs[i].solve(np.where(free, F[b], 0.0))
         U1[rows], lam1[rows], has1[rows] = U[rows], lam[rows], True
         U[rows], lam[rows] = Un, lam_n
-        moment = (fint[:, tipd[2]] - lam_n * F[rows, tipd[2]]) * model.M0
+        moment = _pad_moments(model, seta, Un, fint, lam_n[:, None] * F[rows]) * model.M0
         disp = Un[:, tipd[:2]] * model.L
         for j, b in enumerate(rows):
             out["lam"][b].append(float(lam_n[j]))
