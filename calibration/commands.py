@@ -135,7 +135,24 @@ def result_lines(res) -> list:
         lines.append(f"  region {name:9s}: area {r.area:.4g}{rob}")
     if res.model_error is not None:
         lines += model_error_lines(res.model_error)
+    main = run_main_region(res)
+    if main is not None:
+        how = (f"closest to {main['against']} in this run, IoU {main['iou']:.3f}" if "iou" in main else main["basis"])
+        lines.append(f"  main region: {main['model']} ({how})")
     return lines
+
+
+def run_main_region(res):
+    """:func:`calibration.report.main_region` of a run's results (``None`` without a calibrated region)."""
+    from .report import main_region
+
+    fd = None
+    if res.model_error is not None:
+        me = res.model_error
+        fd = {"reference": me.rows[-1].name, "rays": me.info.get("n_rays"),
+              "models": {r.name: {"iou": r.metrics.get("iou")} for r in me.rows}}
+    regions = {k: r for k, r in res.regions.items() if k in res.scene.calibrated}
+    return main_region(regions, fd)
 
 
 def model_error_lines(me) -> list:

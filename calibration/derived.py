@@ -1,5 +1,6 @@
 """What a run derives from its FE results with the reduced models — the adhesion regions (with their robustness
 and largest chord strain), the energy map, the two springs' distance from the coupled seta — through the cache.
+The padded seta's region is keyed like the coupled seta's (:func:`model_key`).
 
 Each costs milliseconds to a few tenths of a second, but together they were most of a cached ``seta run`` (the
 FE results and the figures come from the cache): a second run of the same scene recomputed every region. They
@@ -68,7 +69,18 @@ def table_digest(model) -> str:
 
 def model_key(model):
     """What identifies a reduced model in a key: its class and parameters, or its class and the digest of its
-    table (:func:`table_digest`) for a tabulated model, whose arrays cannot be keyed one by one."""
+    table (:func:`table_digest`) for a tabulated model, whose arrays cannot be keyed one by one; a padded seta
+    (:class:`reduced.padded.PaddedSeta`) by its coupled seta's table and its pad's parts
+    (:func:`calibration.padded_codec.key`)."""
+    from reduced.padded import PaddedSeta
+
+    if isinstance(model, PaddedSeta):
+        from .padded_codec import key
+
+        try:
+            return key(model)
+        except TypeError:  # a closed-form pad's criterion: its region is not cached (cache_key gives None)
+            return {"class": type(model).__name__, "parameters": model}
     if hasattr(model, "as_dict"):
         return {"class": type(model).__name__, "digest": table_digest(model)}
     return {"class": type(model).__name__, "parameters": model}

@@ -23,8 +23,9 @@ from .calibrate import Calibration, Eq5Fit, calibrate, fit_from_path, fit_levels
 class Results:
     """What :func:`compute` produced (``None`` where the scene did not need it).
 
-    ``regions``: name -> :class:`reduced.AdhesionRegion` for "gecko", "spring", "spring_nl" (calibrated) and
-    "thesis"; ``models``: name -> the reduced model; ``solution``: the guided-tip FE solve (deformed shapes);
+    ``regions``: name -> :class:`reduced.AdhesionRegion` for "gecko", "spring", "spring_nl", "coupled", "padded"
+    (calibrated, those the scene asks for) and "thesis"; ``models``: name -> the reduced model; ``padded``: the
+    :class:`Padded` build where the scene calibrates the padded seta; ``solution``: the guided-tip FE solve (deformed shapes);
     ``vtk_load``: its root load ``(f_t, f_n)`` (``solution`` is a :class:`Shapes`); ``model_error``: a
     :class:`ModelError` (the reduced model against the 1-D beam + pad and the 2-D continuum); ``computed``: the steps run, in order;
     ``fe_calls``: FE computations actually run (cache misses); ``cache_hits``: FE results taken from the cache, by
@@ -39,6 +40,7 @@ class Results:
     models: dict = field(default_factory=dict)
     regions: dict = field(default_factory=dict)
     energy: object = None
+    padded: object = None
     model_error: object = None
     solution: object = None
     vtk_files: dict | None = None
@@ -163,15 +165,20 @@ class ModelError:
     cached: bool = False
 
 
-def fe_model_error(scene, cache: Cache, counter: dict | None = None, coupled=None, progress=None) -> ModelError:
+def fe_model_error(scene, cache: Cache, counter: dict | None = None, coupled=None, padded=None,
+                   progress=None) -> ModelError:
     """The model-error study of the scene's seta, through the cache: the reduced models (with the calibrated
-    ``coupled`` seta where given) against the 1-D beam + pad and the 2-D continuum (a circle section through its
-    equivalent strip), every level on the same rays, each FE level's error estimated from a coarser one.
+    ``coupled`` seta and the ``padded`` seta where given) against the 1-D beam + pad and the 2-D continuum (a circle
+    section through its equivalent strip), every level on the same rays, each FE level's error estimated from a
+    coarser one. The padded seta is criterion-matched with the 2-D level (its criterion is that level's averaged
+    measure, its junction solved on the reference mesh: :func:`fe_padded`).
     ``progress(stage, done, total)`` is called after each batch of rays."""
     from .model_error import HierarchyRow
 
     me = scene.model_error
     extra = {"coupled seta": coupled} if coupled is not None else {}
+    if padded is not None:
+        extra["padded seta"] = padded
 
     def decode(doc):
         rows = tuple(HierarchyRow(str(r["name"]), np.asarray(r["polygon"], float).reshape(-1, 2), float(r["seconds"]),
@@ -198,15 +205,18 @@ def fe_model_error(scene, cache: Cache, counter: dict | None = None, coupled=Non
             counter["model_error"] = counter.get("model_error", 0) + 1
         rows, info = hierarchy(scene.seta, scene.contact, [MeshSpec(*m) for m in me.meshes], n_rays=me.rays,
                                f_n_min=scene.f_n_min, workers=me.workers, with_beam=me.beam, order=scene.fe.order,
-                               n_elements=scene.fe.elements, extra=extra, aim="coupled seta" if extra else None,
+                               n_elements=scene.fe.elements, extra=extra,
+                               aim="coupled seta" if coupled is not None else None,
                                same_rays=True, beam_check=me.beam, progress=progress)
         return ModelError(tuple(rows), info)
 
     # the coupled seta enters by its content (its table), so a recalibrated one is never served a stale study
     digest = derived.table_digest(coupled) if coupled is not None else None
+    # and the padded seta by its parts (keyed only when there is one: the keys of the studies without it are kept)
+    with_padded = {"padded": derived.model_key(padded)} if padded is not None else {}
     return cached(cache, "model_error", ModelError, compute, decode=decode, encode=encode, seta=scene.seta,
                   contact=scene.contact, meshes=me.meshes, rays=me.rays, beam=me.beam, f_n_min=scene.f_n_min,
-                  order=scene.fe.order, elements=scene.fe.elements, coupled=digest, layout=2)
+                  order=scene.fe.order, elements=scene.fe.elements, coupled=digest, layout=2, **with_padded)
 
 
 def fe_coupled(scene, cache: Cache, counter: dict | None = None):
@@ -225,6 +235,92 @@ def fe_coupled(scene, cache: Cache, counter: dict | None = None):
 
     return cached(cache, "coupled", CoupledSeta, compute, decode=CoupledSeta.from_dict,
                   encode=lambda model: model.as_dict(), seta=scene.seta, contact=scene.contact, settings=settings)
+
+
+@dataclass(frozen=True)
+class Padded:
+    """The padded seta the main job builds (:func:`fe_padded`) and how it was built.
+
+    ``model``: the :class:`reduced.padded.PaddedSeta`; ``mesh``: the 2-D mesh ``(n_along, n_across, n_pad)`` of its
+    junction (the model error's reference mesh); ``rho``: the seta's own tip compliance over the junction's
+    rotational compliance; ``kappa``, ``delta``: the soft tip (:class:`calibration.pad.SoftTip`);
+    ``junction_seconds``: the 2-D linear solves; ``seconds``: the whole build (of the run that computed it)."""
+
+    model: object
+    mesh: tuple
+    rho: float
+    kappa: float
+    delta: float
+    junction_seconds: float
+    seconds: float
+
+    def info(self) -> dict:
+        """JSON-ready: everything but the model."""
+        return {"mesh": list(self.mesh), "rho": self.rho, "kappa": self.kappa, "delta": self.delta,
+                "junction_seconds": self.junction_seconds, "seconds": self.seconds}
+
+
+#: the soft-tip coupled seta keeps each ray to this times its detachment load (the pad's criterion can let go later
+#: than Eq. 2; the setting of the comparison with the 2-D level, examples/pad_comparison.py)
+PADDED_MARGIN = 1.6
+
+
+def _sources_digest(*names) -> str:
+    """SHA-256 of calibration modules' sources (the padded seta's build is calibration code: an edited build is
+    never served from the cache)."""
+    import hashlib
+    from pathlib import Path
+
+    h = hashlib.sha256()
+    for name in names:
+        h.update((Path(__file__).parent / f"{name}.py").read_bytes())
+    return h.hexdigest()[:16]
+
+
+def fe_padded(scene, cache: Cache, counter: dict | None = None) -> Padded:
+    """The padded seta of the scene's seta (docs/detachment.md §6.2), through the cache: the 2-D model's linear
+    junction on the model error's reference mesh (:func:`calibration.pad.linear_pad_response`, cached as FE work
+    of its own), the coupled seta calibrated on the seta with the junction's rotational compliance at its tip
+    (:func:`calibration.pad.junction_seta`), and the 2-D level's averaged criterion on its influence functions
+    (:func:`calibration.pad.matched_padded_seta`). Stored by :mod:`calibration.padded_codec`, so that a cached run
+    reads it without the 2-D model. A seta on which it cannot be built is refused in one line."""
+    from .padded_codec import as_dict, from_dict
+
+    mesh = tuple(int(v) for v in scene.model_error.meshes[-1])
+    settings_margin = PADDED_MARGIN
+    f_n_min = min(scene.f_n_min, -0.5)
+
+    def compute():
+        from .coupled import CoupledSettings, calibrate_coupled
+        from .pad import SOFT_TIP, junction_seta, linear_pad_response, matched_padded_seta, pad_geometry
+
+        if counter is not None:
+            counter["padded"] = counter.get("padded", 0) + 1
+        t0 = time.perf_counter()
+        try:
+            linear = linear_pad_response(scene.seta, scene.contact, mesh, cache=cache)
+            soft = junction_seta(scene.seta, scene.contact, linear, SOFT_TIP)
+            coupled = calibrate_coupled(soft, scene.contact, CoupledSettings(f_n_min=f_n_min,
+                                                                             margin=settings_margin))
+            model = matched_padded_seta(coupled, pad_geometry(scene.seta, scene.contact), linear, "averaged",
+                                        soft_tip=True)
+        except ValueError as exc:
+            raise ValueError(f"{scene.source}: [models] calibrated = 'padded': cannot build the padded seta on "
+                             f"this seta: {exc}") from exc
+        return Padded(model, mesh, float(model.rho), float(soft.modulus.kappa), float(soft.modulus.delta /
+                      soft.length), float(linear.seconds), time.perf_counter() - t0)
+
+    def encode(p):
+        return {"model": as_dict(p.model), "info": p.info()}
+
+    def decode(doc):
+        i = dict(doc["info"])
+        return Padded(from_dict(doc["model"]), tuple(int(v) for v in i["mesh"]), float(i["rho"]), float(i["kappa"]),
+                      float(i["delta"]), float(i["junction_seconds"]), float(i["seconds"]))
+
+    return cached(cache, "padded", Padded, compute, decode=decode, encode=encode, seta=scene.seta,
+                  contact=scene.contact, mesh=mesh, f_n_min=f_n_min, margin=settings_margin, measure="averaged",
+                  code=_sources_digest("pad", "coupled", "padded_codec"), layout=1)
 
 
 def _vtk_load(region) -> tuple[float, float]:
@@ -285,7 +381,8 @@ def compute(scene, *, cache: Cache | None = None, progress=None, detail=None) ->
             cal = out.get("calibration")
             model = {"gecko": lambda: cal.gecko(), "spring": lambda: cal.spring(),
                      "spring_nl": lambda: out["fit"].spring(cal.lam), "thesis": lambda: scene.thesis.model(),
-                     "coupled": lambda: fe_coupled(scene, cache, counter)}[arg]()
+                     "coupled": lambda: fe_coupled(scene, cache, counter),
+                     "padded": lambda: _padded(out, scene, cache, counter)}[arg]()
             out["models"][arg] = model
             out["regions"][arg] = derived.region(model, scene.region_n, scene.f_n_min, cache,
                                                  with_robustness=want("robustness"))
@@ -304,7 +401,7 @@ def compute(scene, *, cache: Cache | None = None, progress=None, detail=None) ->
             out["vtk_files"] = fe_vtk_files(scene, out["solution"], (f_t, f_n), T, P, cache)
         elif name == "model_error":
             out["model_error"] = fe_model_error(scene, cache, counter, coupled=out["models"].get("coupled"),
-                                                progress=detail)
+                                                padded=out["models"].get("padded"), progress=detail)
         elif name == "robustness":
             for r in out["regions"].values():
                 r.robustness  # noqa: B018 - lazy property: computed here so that its time is counted
@@ -317,6 +414,12 @@ def compute(scene, *, cache: Cache | None = None, progress=None, detail=None) ->
     rejected = {k: v[rejected0.get(k, 0):] for k, v in cache.rejected.items() if v[rejected0.get(k, 0):]}
     return Results(scene=scene, computed=tuple(computed), fe_calls=counter, cache_hits=hits,
                    cache_rejected=rejected, **out)
+
+
+def _padded(out: dict, scene, cache: Cache, counter: dict):
+    """:func:`fe_padded`'s model, its build kept in ``out["padded"]``."""
+    out["padded"] = fe_padded(scene, cache, counter)
+    return out["padded"].model
 
 
 def run(scene, out_dir, *, cache_dir=None, progress=None, detail=None):

@@ -17,6 +17,7 @@ from common.io import json_text, write_bytes, write_text
 
 #: how each reduced model is drawn: (colour, label, line style)
 _STYLE = {
+    "padded": ("tab:orange", "padded seta: the coupled seta on the 2-D level's linear junction and criterion", "-"),
     "coupled": ("black", "coupled seta: the guided beam tabulated (all couplings, large rotation)", "-"),
     "gecko": ("tab:blue", "calibrated two springs (Eq. 6-10)", "-"),
     "spring": ("tab:green", "calibrated single spring k = k_c + k_g", "--"),
@@ -60,6 +61,11 @@ def summary(res, cache=None) -> dict:
             doc["regions"][name] = d
     if "coupled" in res.models:
         doc["trusted_model"] = _trusted(res, cache)
+    if getattr(res, "padded", None) is not None:
+        p = res.padded
+        src = p.model.seta.source
+        doc["padded_seta"] = {**p.info(), "criterion": "the 2-D level's averaged measure (its influence functions)",
+                              "tabulated_rays": int(p.model.table.phi.size), "table_seconds": src.get("seconds")}
     if res.regions and sc.seta is not None and res.stiffness is not None:
         # the chord of a curved seta can lengthen by straightening only up to its arc length (then it stretches
         # axially, ~1e-3): the linear k_t of Eq. 10 is a small-strain stand-in for that
@@ -126,6 +132,7 @@ def scene_inputs(sc) -> dict:
     out["fe"] = {"order": sc.fe.order, "elements": sc.fe.elements, "fit_levels": sc.fe.fit_levels,
                  "fit_max_rotation_deg": sc.fe.fit_max_rotation_deg}
     out["region"] = {"n": sc.region_n, "f_n_min": sc.f_n_min}
+    out["calibrated"] = list(sc.calibrated)
     out["outputs"] = list(sc.outputs)
     return out
 
@@ -152,8 +159,9 @@ def validity_warnings(doc: dict, res) -> list:
     fit = doc.get("fit", {}).get("dtheta_range_deg")
     for name in calibrated:
         r = regions[name]
-        # the coupled seta does not use the Eq. 5 fit (its range is the table's, which its JSON states)
-        if fit and name != "coupled" and (r.get("max_rotation_deg") or 0.0) > max(abs(fit[0]), abs(fit[1])):
+        # the coupled and padded setae do not use the Eq. 5 fit (their range is the table's, which their JSON states)
+        if fit and name not in ("coupled", "padded") and \
+                (r.get("max_rotation_deg") or 0.0) > max(abs(fit[0]), abs(fit[1])):
             out.append(f"{name}: chord rotations reach {r['max_rotation_deg']:.3g} deg on the boundary, beyond the "
                        f"Eq. 5 fit range ({fit[0]:.3g} to {fit[1]:.3g} deg)")
         if r.get("closed") is False:
@@ -212,6 +220,10 @@ def conclusions(doc: dict) -> dict:
         out["trust"] = None
     if me:
         out["fe_distance"] = fe_distance(me)
+        out["most_accurate"] = most_accurate(out["fe_distance"])
+    calibrated = (doc.get("inputs") or {}).get("calibrated")
+    regions = {k: v for k, v in doc.get("regions", {}).items() if calibrated is None or k in calibrated}
+    out["main_region"] = main_region(regions, out.get("fe_distance"))
     if doc.get("trusted_model"):  # the calibrated model the run itself certified (the coupled seta)
         out["trusted_model"] = doc["trusted_model"]
     return out
@@ -232,6 +244,63 @@ def fe_distance(me: dict) -> dict:
                      max_distance_beam=r["max_distance_beam"], max_distance_beam_error=beam_err.get("max_distance"))
         out["models"][r["model"]] = d
     return out
+
+
+#: the model-error study's name of each calibrated model of a scene (``[models] calibrated``) it compares
+ROW_NAMES = {"padded": "padded seta", "coupled": "coupled seta", "gecko": "two-spring + extension"}
+
+#: the calibrated models by their accuracy against the 2-D contact-stress level as measured on the tapered default
+#: seta (docs/detachment.md §6.2: padded 0.977, coupled on the beam's criterion 0.18, two springs 0.17): the main
+#: region of a run that does not measure it
+ACCURACY_ORDER = ("padded", "coupled", "gecko", "spring_nl", "spring")
+
+
+def _fe_levels(fd: dict) -> list:
+    """``[(level name, IoU key, error key)]`` of the FE levels a model-error study compared with."""
+    levels = []
+    if any("iou_beam" in d for d in fd["models"].values()):
+        levels.append(("1-D beam + pad", "iou_beam", "iou_beam_error"))
+    return levels + [(fd["reference"], "iou", "iou_error")]
+
+
+def _is_fe_level(name: str) -> bool:
+    return name == "1-D beam + pad" or name.startswith("2-D ")
+
+
+def most_accurate(fd: dict) -> dict:
+    """Per FE level, the reduced model closest to it (largest IoU) in :func:`fe_distance`'s table: ``{level:
+    {"model", "iou", "iou_error", "rays"}}``; the error bar is the level's own."""
+    out = {}
+    for level, key, err in _fe_levels(fd):
+        rows = [(name, d) for name, d in fd["models"].items() if not _is_fe_level(name) and d.get(key) is not None]
+        if rows:
+            name, d = max(rows, key=lambda x: x[1][key])
+            out[level] = {"model": name, "iou": d[key], "iou_error": d.get(err), "rays": fd.get("rays")}
+    return out
+
+
+def main_region(regions: dict, fd: dict | None) -> dict | None:
+    """The run's main region: of the calibrated regions it wrote, the one whose model is closest to the finest FE
+    level (the 2-D reference) as measured in this run; without that measurement, the first of
+    :data:`ACCURACY_ORDER` (the order measured on the default seta). ``None`` if the run wrote no calibrated region."""
+    names = [n for n in regions if n != "thesis"]
+    if not names:
+        return None
+    measured = {}
+    if fd:
+        for name in names:
+            d = fd["models"].get(ROW_NAMES.get(name, ""))
+            if d is not None and d.get("iou") is not None:
+                measured[name] = d
+    if measured:
+        name = max(measured, key=lambda n: measured[n]["iou"])
+        d = measured[name]
+        return {"model": name, "file": f"region_{name}.csv", "basis": "measured in this run",
+                "against": fd["reference"], "iou": d["iou"], "iou_error": d.get("iou_error"), "rays": fd.get("rays")}
+    name = min(names, key=lambda n: ACCURACY_ORDER.index(n) if n in ACCURACY_ORDER else len(ACCURACY_ORDER))
+    return {"model": name, "file": f"region_{name}.csv",
+            "basis": "not measured in this run: the most accurate against the 2-D level on the default seta "
+                     "(docs/detachment.md §6.2)"}
 
 
 def model_error_figure(me, path: str) -> str:
@@ -591,7 +660,17 @@ def report_markdown(doc: dict, *, embed: bool = False, out_dir: str = ".") -> st
                      f"{_g(r.get('max_strain'), 3)} |")
         L += ["", "Validity: see the summary's warnings. Loads in units of sigma_ad w b; f_t > 0 pulls the root toward the gecko, f_n > 0 off the surface; "
               "stuck iff f_n + 6 lam |m_c| <= 1 (thesis Eq. 2-3). Robustness: radius of the largest circle inside "
-              "the f_n >= 0 part (Fig. 3.2b).", "", img("regions_figure", "adhesion regions")]
+              "the f_n >= 0 part (Fig. 3.2b).", ""]
+        ps = doc.get("padded_seta")
+        if ps and "padded" in doc["regions"]:
+            L += [f"The padded seta lets go by the 2-D level's own criterion instead (the traction under the pad "
+                  f"averaged over w/20, from that level's influence functions of the junction loads): its junction is "
+                  f"the 2-D model's linear response on the mesh {' x '.join(map(str, ps['mesh'][:2]))} + "
+                  f"{ps['mesh'][2]} (rho = {ps['rho']:.4g}), and its coupled seta is tabulated on "
+                  f"{ps['tabulated_rays']} rays of the beam with a soft tip (the last {ps['delta']:.0%} of its "
+                  f"length, kappa = {ps['kappa']:.4g}) carrying the junction's rotational compliance "
+                  f"(docs/detachment.md §6.2; built in {ps['seconds']:.1f} s, cached).", ""]
+        L += [img("regions_figure", "adhesion regions")]
     if "energy_figure" in doc["files"]:
         L += ["## Energy map (calibrated two-spring seta, Fig. 3.7 style)", "", img("energy_figure", "energy map")]
     if "deformed_shapes" in doc:
@@ -670,6 +749,9 @@ def summary_markdown(doc: dict) -> list:
     fd = c.get("fe_distance")
     if fd:
         L += _fe_distance_lines(fd)
+    mr = c.get("main_region")
+    if mr:
+        L.append(_main_region_line(mr, regs))
     t = c.get("trust")
     if t:
         # beside the calibrated model the run certified (the coupled seta), this is the fastest FE-level answer
@@ -696,6 +778,22 @@ def summary_markdown(doc: dict) -> list:
     return L + [""]
 
 
+def _main_region_line(mr: dict, regions: dict) -> str:
+    """Which region the run uses as its main one and why, with the thesis's two springs beside it."""
+    text = f"- **Main region of this run: {mr['model']}** (`{mr['file']}`): "
+    if "iou" in mr:
+        text += (f"the calibrated model closest to {mr['against']} in this run, IoU {_iou(mr['iou'], mr.get('iou_error'))}"
+                 f" on {mr['rays']} rays")
+    else:
+        text += mr["basis"]
+    others = [n for n in ("gecko", "thesis") if n in regions and n != mr["model"]]
+    if others:
+        text += "; beside it " + " and ".join({"gecko": "the calibrated two springs (`region_gecko.csv`)",
+                                               "thesis": "the thesis-parameter region (`region_thesis.csv`)"}[n]
+                                              for n in others)
+    return text + "."
+
+
 def _iou(v, err) -> str:
     return "-" if v is None else (f"{v:.3f}" + (f" ± {err:.2g}" if err is not None else ""))
 
@@ -715,6 +813,11 @@ def _fe_distance_lines(fd: dict) -> list:
         parts.append(f"the reference {ref} itself" if name == ref else
                      f"{_iou(d['iou'], d.get('iou_error'))} against {ref}")
         lines.append(f"  - {name}: " + ", ".join(parts) + f" ({_g(d['seconds'], 2)} s)")
+    best = most_accurate(fd)
+    if best:
+        lines.append("  - **Most accurate reduced model**: " + "; ".join(
+            f"against {level}: the {b['model']} (IoU {_iou(b['iou'], b.get('iou_error'))})" for level, b in best.items())
+            + ".")
     if beam and "1-D beam + pad" in fd["models"] and ref in fd["models"]:
         b = fd["models"]["1-D beam + pad"]
         lines.append(f"  - The two FE levels differ by IoU {_iou(b['iou'], b.get('iou_error'))}: the rigid pad of the "

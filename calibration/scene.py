@@ -6,7 +6,9 @@ name the key and the file)::
     [seta]      # fem.tables: shape, length, arc_angle_deg, chord_angle_deg, section, diameter, modulus, ...
     [contact]   # fem.tables: sigma_ad, pad_width, pad_depth (required when an output needs the calibration);
                 # friction_coefficient, adhesion_load: the sliding limit (default none; docs/model.md)
-    [models]    # calibrated = ["coupled", "gecko", "spring", "spring_nl"] ; thesis = true/false
+    [models]    # calibrated = ["padded", "coupled", "gecko", "spring", "spring_nl"] ; thesis = true/false
+                # ("padded": the coupled seta on the 2-D level's linear junction, built on the last
+                # [model_error] mesh; calibration.pipeline.fe_padded)
     [thesis]    # the thesis-parameter reduced model: theta0_deg, lam, k_c, eta, k_t (docs/model.md, Fig. 3.6)
     [outputs]   # wanted = ["stiffness", "fit", "region", "thesis_region", "energy", "robustness", "vtk", "model_error",
                 #           "report"]
@@ -36,7 +38,7 @@ from fem.tables import contact_from_table, friction_from_table, seta_from_table
 #: outputs a scene can ask for (``[outputs] wanted``)
 OUTPUTS = ("stiffness", "fit", "region", "thesis_region", "energy", "robustness", "vtk", "report", "model_error")
 #: calibrated reduced models (``[models] calibrated``)
-MODELS = ("gecko", "spring", "spring_nl", "coupled")
+MODELS = ("gecko", "spring", "spring_nl", "coupled", "padded")
 
 _TABLES = {"seta", "contact", "models", "thesis", "outputs", "fe", "region", "energy", "sweep", "design",
            "model_error", "array"}
