@@ -306,7 +306,8 @@ def fe_padded(scene, cache: Cache, counter: dict | None = None) -> Padded:
                                         soft_tip=True)
         except ValueError as exc:
             raise ValueError(f"{scene.source}: [models] calibrated = 'padded': cannot build the padded seta on "
-                             f"this seta: {exc}") from exc
+                             f"this seta with its junction on the 2-D mesh {mesh[0]} x {mesh[1]} + {mesh[2]} (the "
+                             f"last of [model_error] meshes): {exc}") from exc
         return Padded(model, mesh, float(model.rho), float(soft.modulus.kappa), float(soft.modulus.delta /
                       soft.length), float(linear.seconds), time.perf_counter() - t0)
 
