@@ -593,8 +593,12 @@ def _trusted(res, cache=None) -> dict:
     return out
 
 
-def _trusted_lines(t: dict) -> list:
-    lines = [f"- **Which model to trust: the coupled seta** (the guided beam's own response, tabulated on "
+def _trusted_lines(t: dict, padded: bool = False) -> list:
+    # with the padded seta in the run, the coupled seta is the one to trust against the 1-D level (the main region
+    # is the padded seta's, closer to the 2-D level: the main-region line says so)
+    what = ("The coupled seta, to trust against the 1-D beam + rigid pad it reduces" if padded
+            else "Which model to trust: the coupled seta")
+    lines = [f"- **{what}** (the guided beam's own response, tabulated on "
              f"{t['tabulated_rays']} load rays of "
              f"the FE beam, {t['calibration_s']:.1f} s, cached): "
              f"on {t['held_out_rays']} held-out beam rays its pad criterion is within {t['criterion_error']:.2g} and "
@@ -745,7 +749,7 @@ def summary_markdown(doc: dict) -> list:
                                                                                    else " (open)"))
         L.append("- **Adhesion regions**: " + "; ".join(parts) + ".")
     if doc.get("trusted_model"):
-        L += _trusted_lines(doc["trusted_model"])
+        L += _trusted_lines(doc["trusted_model"], padded="padded" in doc.get("regions", {}))
     fd = c.get("fe_distance")
     if fd:
         L += _fe_distance_lines(fd)

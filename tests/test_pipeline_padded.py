@@ -166,3 +166,24 @@ def test_a_seta_it_cannot_be_built_on_gets_one_line(tmp_path, capsys):
     assert code == 2 and len(err) == 1, err
     assert "straight.toml: [models] calibrated = 'padded': cannot build the padded seta" in err[0]
     assert "2-D mesh 4 x 1 + 1" in err[0] and "kappa > -1" in err[0]
+
+
+def test_on_the_default_scene_the_headline_names_the_most_accurate_model_per_level(default_results):
+    # the default scene's run (shared with tests/test_report.py): measured 0.976 ± 0.018 for the padded seta against
+    # the 2-D 40 x 4 + 4 reference on 48 rays (docs/detachment.md §6.2: 0.977 on the 2-D level's own adaptive rays),
+    # the coupled seta 0.987 ± 0.004 against the 1-D beam + pad; issue 9 asks IoU >= 0.9 against the 2-D level
+    from calibration.report import report_markdown, summary
+
+    doc = summary(default_results)
+    doc["files"] = {}
+    c = doc["conclusions"]
+    fd = c["fe_distance"]
+    padded = fd["models"]["padded seta"]
+    assert fd["rays"] == 48 and padded["iou"] - padded["iou_error"] >= 0.9
+    best = c["most_accurate"]
+    assert best[fd["reference"]]["model"] == "padded seta" and best["1-D beam + pad"]["model"] == "coupled seta"
+    assert c["main_region"]["model"] == "padded" and c["main_region"]["against"] == fd["reference"]
+    top = report_markdown(doc).split("## Inputs")[0]
+    assert (f"against 1-D beam + pad: the coupled seta (IoU {fd['models']['coupled seta']['iou_beam']:.3f}"
+            in top)
+    assert "thesis-parameter region (`region_thesis.csv`)" in top and "region_gecko.csv" in top
