@@ -286,22 +286,27 @@ def fe_padded(scene, cache: Cache, counter: dict | None = None) -> Padded:
     reads it without the 2-D model. A seta on which it cannot be built is refused in one line."""
     from .padded_codec import as_dict, from_dict
 
+    from . import pad
+    from .coupled import CoupledSettings
+
     mesh = tuple(int(v) for v in scene.model_error.meshes[-1])
-    settings_margin = PADDED_MARGIN
-    f_n_min = min(scene.f_n_min, -0.5)
+    # the soft tip's table on the beam mesh calibration.pad resolves the soft tip on (its JUNCTION_ELEMENTS where it
+    # names one; else the coupled seta's own mesh, which the soft tip's default length is resolved on)
+    elements = getattr(pad, "JUNCTION_ELEMENTS", None)
+    settings = CoupledSettings(f_n_min=min(scene.f_n_min, -0.5), margin=PADDED_MARGIN,
+                               **({} if elements is None else {"n_elements": int(elements)}))
 
     def compute():
-        from .coupled import CoupledSettings, calibrate_coupled
-        from .pad import SOFT_TIP, junction_seta, linear_pad_response, matched_padded_seta, pad_geometry
+        from .coupled import calibrate_coupled
+        from .pad import junction_seta, linear_pad_response, matched_padded_seta, pad_geometry
 
         if counter is not None:
             counter["padded"] = counter.get("padded", 0) + 1
         t0 = time.perf_counter()
         try:
             linear = linear_pad_response(scene.seta, scene.contact, mesh, cache=cache)
-            soft = junction_seta(scene.seta, scene.contact, linear, SOFT_TIP)
-            coupled = calibrate_coupled(soft, scene.contact, CoupledSettings(f_n_min=f_n_min,
-                                                                             margin=settings_margin))
+            soft = junction_seta(scene.seta, scene.contact, linear)
+            coupled = calibrate_coupled(soft, scene.contact, settings)
             model = matched_padded_seta(coupled, pad_geometry(scene.seta, scene.contact), linear, "averaged",
                                         soft_tip=True)
         except ValueError as exc:
@@ -320,7 +325,7 @@ def fe_padded(scene, cache: Cache, counter: dict | None = None) -> Padded:
                       float(i["delta"]), float(i["junction_seconds"]), float(i["seconds"]))
 
     return cached(cache, "padded", Padded, compute, decode=decode, encode=encode, seta=scene.seta,
-                  contact=scene.contact, mesh=mesh, f_n_min=f_n_min, margin=settings_margin, measure="averaged",
+                  contact=scene.contact, mesh=mesh, settings=settings, measure="averaged",
                   code=_sources_digest("pad", "coupled", "padded_codec"), layout=1)
 
 

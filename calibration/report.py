@@ -596,7 +596,7 @@ def _trusted(res, cache=None) -> dict:
 def _trusted_lines(t: dict, padded: bool = False) -> list:
     # with the padded seta in the run, the coupled seta is the one to trust against the 1-D level (the main region
     # is the padded seta's, closer to the 2-D level: the main-region line says so)
-    what = ("The coupled seta, to trust against the 1-D beam + rigid pad it reduces" if padded
+    what = ("The coupled seta: the model to trust against the 1-D beam + rigid pad it reduces" if padded
             else "Which model to trust: the coupled seta")
     lines = [f"- **{what}** (the guided beam's own response, tabulated on "
              f"{t['tabulated_rays']} load rays of "
