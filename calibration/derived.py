@@ -70,17 +70,19 @@ def table_digest(model) -> str:
 def model_key(model):
     """What identifies a reduced model in a key: its class and parameters, or its class and the digest of its
     table (:func:`table_digest`) for a tabulated model, whose arrays cannot be keyed one by one; a padded seta
-    (:class:`reduced.padded.PaddedSeta`) by its coupled seta's table and its pad's parts
-    (:func:`calibration.padded_codec.key`)."""
+    (:class:`reduced.padded.PaddedSeta`) by the digest of its coupled seta's table and that of the rest of its
+    document (:func:`calibration.padded_codec.pad_document`)."""
     from reduced.padded import PaddedSeta
 
     if isinstance(model, PaddedSeta):
-        from .padded_codec import key
+        from .padded_codec import pad_document
 
         try:
-            return key(model)
+            rest = pad_document(model)
         except TypeError:  # a closed-form pad's criterion: its region is not cached (cache_key gives None)
             return {"class": type(model).__name__, "parameters": model}
+        return {"class": type(model).__name__, "seta": table_digest(model.seta),
+                "pad": hashlib.sha256(json.dumps(rest, sort_keys=True).encode()).hexdigest()}
     if hasattr(model, "as_dict"):
         return {"class": type(model).__name__, "digest": table_digest(model)}
     return {"class": type(model).__name__, "parameters": model}

@@ -11,8 +11,6 @@ them with ``reduced`` alone. A padded seta with another criterion (the closed-fo
 """
 from __future__ import annotations
 
-import hashlib
-import json
 import math
 
 import numpy as np
@@ -21,7 +19,7 @@ import numpy as np
 LAYOUT = 1
 
 
-def _rest(model) -> dict:
+def pad_document(model) -> dict:
     """Everything of a padded seta but its coupled seta, JSON-ready."""
     from reduced.pad import InfluenceCriterion
 
@@ -41,7 +39,7 @@ def _rest(model) -> dict:
 
 def as_dict(model) -> dict:
     """A JSON-ready document of a padded seta (``TypeError`` if its criterion is not an InfluenceCriterion/None)."""
-    return {**_rest(model), "seta": model.seta.as_dict()}
+    return {**pad_document(model), "seta": model.seta.as_dict()}
 
 
 def from_dict(doc: dict):
@@ -91,12 +89,3 @@ def _criterion(means: np.ndarray, tol: float, forms: np.ndarray):
     object.__setattr__(law, "tol", tol)
     object.__setattr__(law, "_forms", np.ascontiguousarray(forms.T))
     return law
-
-
-def key(model) -> dict:
-    """What identifies a padded seta in a cache key: its coupled seta by the digest of its table
-    (:func:`calibration.derived.table_digest`) and the digest of the rest of :func:`as_dict`."""
-    from .derived import table_digest
-
-    rest = hashlib.sha256(json.dumps(_rest(model), sort_keys=True).encode()).hexdigest()
-    return {"class": type(model).__name__, "seta": table_digest(model.seta), "pad": rest}
