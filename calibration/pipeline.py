@@ -243,7 +243,8 @@ class Padded:
 
     ``model``: the :class:`reduced.padded.PaddedSeta`; ``mesh``: the 2-D mesh ``(n_along, n_across, n_pad)`` of its
     junction (the model error's reference mesh); ``rho``: the seta's own tip compliance over the junction's
-    rotational compliance; ``kappa``, ``delta``: the soft tip (:class:`calibration.pad.SoftTip`);
+    rotational compliance; ``kappa``, ``delta``: the soft tip (:class:`calibration.pad.SoftTip`), ``delta`` over the
+    seta's length, one of the ``elements`` P3 elements of its seta and table;
     ``junction_seconds``: the 2-D linear solves; ``seconds``: the whole build (of the run that computed it)."""
 
     model: object
@@ -251,13 +252,14 @@ class Padded:
     rho: float
     kappa: float
     delta: float
+    elements: int
     junction_seconds: float
     seconds: float
 
     def info(self) -> dict:
         """JSON-ready: everything but the model."""
         return {"mesh": list(self.mesh), "rho": self.rho, "kappa": self.kappa, "delta": self.delta,
-                "junction_seconds": self.junction_seconds, "seconds": self.seconds}
+                "elements": self.elements, "junction_seconds": self.junction_seconds, "seconds": self.seconds}
 
 
 #: the soft-tip coupled seta keeps each ray to this times its detachment load (the pad's criterion can let go later
@@ -281,20 +283,19 @@ def fe_padded(scene, cache: Cache, counter: dict | None = None) -> Padded:
     """The padded seta of the scene's seta (docs/detachment.md §6.2), through the cache: the 2-D model's linear
     junction on the model error's reference mesh (:func:`calibration.pad.linear_pad_response`, cached as FE work
     of its own), the coupled seta calibrated on the seta with the junction's rotational compliance at its tip
-    (:func:`calibration.pad.junction_seta`), and the 2-D level's averaged criterion on its influence functions
+    (:func:`calibration.pad.junction_seta`: one element of ``[models] padded_elements``, default
+    :data:`calibration.pad.JUNCTION_ELEMENTS`, P3 elements, the table's beam mesh), and the 2-D level's averaged criterion on its influence functions
     (:func:`calibration.pad.matched_padded_seta`). Stored by :mod:`calibration.padded_codec`, so that a cached run
     reads it without the 2-D model. A seta on which it cannot be built is refused in one line."""
     from .padded_codec import as_dict, from_dict
 
-    from . import pad
     from .coupled import CoupledSettings
+    from .pad import JUNCTION_ELEMENTS
 
     mesh = tuple(int(v) for v in scene.model_error.meshes[-1])
-    # the soft tip's table on the beam mesh calibration.pad resolves the soft tip on (its JUNCTION_ELEMENTS where it
-    # names one; else the coupled seta's own mesh, which the soft tip's default length is resolved on)
-    elements = getattr(pad, "JUNCTION_ELEMENTS", None)
-    settings = CoupledSettings(f_n_min=min(scene.f_n_min, -0.5), margin=PADDED_MARGIN,
-                               **({} if elements is None else {"n_elements": int(elements)}))
+    # the soft tip (one element) and its table on the same beam mesh, which resolves it (calibration.pad)
+    elements = JUNCTION_ELEMENTS if scene.padded_elements is None else int(scene.padded_elements)
+    settings = CoupledSettings(f_n_min=min(scene.f_n_min, -0.5), margin=PADDED_MARGIN, n_elements=elements)
 
     def compute():
         from .coupled import calibrate_coupled
@@ -305,7 +306,7 @@ def fe_padded(scene, cache: Cache, counter: dict | None = None) -> Padded:
         t0 = time.perf_counter()
         try:
             linear = linear_pad_response(scene.seta, scene.contact, mesh, cache=cache)
-            soft = junction_seta(scene.seta, scene.contact, linear)
+            soft = junction_seta(scene.seta, scene.contact, linear, n_elements=elements)
             coupled = calibrate_coupled(soft, scene.contact, settings)
             model = matched_padded_seta(coupled, pad_geometry(scene.seta, scene.contact), linear, "averaged",
                                         soft_tip=True)
@@ -314,7 +315,7 @@ def fe_padded(scene, cache: Cache, counter: dict | None = None) -> Padded:
                              f"this seta with its junction on the 2-D mesh {mesh[0]} x {mesh[1]} + {mesh[2]} (the "
                              f"last of [model_error] meshes): {exc}") from exc
         return Padded(model, mesh, float(model.rho), float(soft.modulus.kappa), float(soft.modulus.delta /
-                      soft.length), float(linear.seconds), time.perf_counter() - t0)
+                      soft.length), elements, float(linear.seconds), time.perf_counter() - t0)
 
     def encode(p):
         return {"model": as_dict(p.model), "info": p.info()}
@@ -322,7 +323,7 @@ def fe_padded(scene, cache: Cache, counter: dict | None = None) -> Padded:
     def decode(doc):
         i = dict(doc["info"])
         return Padded(from_dict(doc["model"]), tuple(int(v) for v in i["mesh"]), float(i["rho"]), float(i["kappa"]),
-                      float(i["delta"]), float(i["junction_seconds"]), float(i["seconds"]))
+                      float(i["delta"]), int(i["elements"]), float(i["junction_seconds"]), float(i["seconds"]))
 
     return cached(cache, "padded", Padded, compute, decode=decode, encode=encode, seta=scene.seta,
                   contact=scene.contact, mesh=mesh, settings=settings, measure="averaged",

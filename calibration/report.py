@@ -671,8 +671,8 @@ def report_markdown(doc: dict, *, embed: bool = False, out_dir: str = ".") -> st
                   f"averaged over w/20, from that level's influence functions of the junction loads): its junction is "
                   f"the 2-D model's linear response on the mesh {' x '.join(map(str, ps['mesh'][:2]))} + "
                   f"{ps['mesh'][2]} (rho = {ps['rho']:.4g}), and its coupled seta is tabulated on "
-                  f"{ps['tabulated_rays']} rays of the beam with a soft tip (the last {ps['delta']:.0%} of its "
-                  f"length, kappa = {ps['kappa']:.4g}) carrying the junction's rotational compliance "
+                  f"{ps['tabulated_rays']} rays of the beam (P3 x {ps['elements']}) with a soft tip (its last "
+                  f"element, {ps['delta']:.1%} of its length, kappa = {ps['kappa']:.4g}) carrying the junction's rotational compliance "
                   f"(docs/detachment.md §6.2; built in {ps['seconds']:.1f} s, cached).", ""]
         L += [img("regions_figure", "adhesion regions")]
     if "energy_figure" in doc["files"]:

@@ -8,7 +8,8 @@ name the key and the file)::
                 # friction_coefficient, adhesion_load: the sliding limit (default none; docs/model.md)
     [models]    # calibrated = ["padded", "coupled", "gecko", "spring", "spring_nl"] ; thesis = true/false
                 # ("padded": the coupled seta on the 2-D level's linear junction, built on the last
-                # [model_error] mesh; calibration.pipeline.fe_padded)
+                # [model_error] mesh; calibration.pipeline.fe_padded); padded_elements = the P3 elements of
+                # its soft-tip seta (default calibration.pad.JUNCTION_ELEMENTS; the soft tip is one of them)
     [thesis]    # the thesis-parameter reduced model: theta0_deg, lam, k_c, eta, k_t (docs/model.md, Fig. 3.6)
     [outputs]   # wanted = ["stiffness", "fit", "region", "thesis_region", "energy", "robustness", "vtk", "model_error",
                 #           "report"]
@@ -118,6 +119,7 @@ class Scene:
     outputs: tuple = ("stiffness", "fit", "region", "thesis_region", "energy", "robustness", "vtk", "model_error",
                       "report")
     calibrated: tuple = ("gecko", "spring", "spring_nl")
+    padded_elements: int | None = None
     thesis: ThesisParameters | None = field(default_factory=ThesisParameters)
     fe: FESettings = field(default_factory=FESettings)
     region_n: int = 200
@@ -169,8 +171,10 @@ def parse_scene(data: dict, source: str = "<scene>") -> Scene:
         kw["friction"] = friction_from_table(data["contact"], source)
 
     w = f"{source}: [models]"
-    t = check_keys(data.get("models", {}), {"calibrated", "thesis"}, w)
+    t = check_keys(data.get("models", {}), {"calibrated", "thesis", "padded_elements"}, w)
     kw["calibrated"] = get_names(t, "calibrated", w, MODELS, Scene.calibrated)
+    if "padded_elements" in t:
+        kw["padded_elements"] = get_number(t, "padded_elements", w, None, lo=1, hi=1024, integer=True)
     want_thesis = validate.flag(f"{w}: key 'thesis'", t.get("thesis", True))
 
     w = f"{source}: [thesis]"

@@ -5,8 +5,9 @@ neither the 2-D model nor scikit-fem), a scene without it computes none of it, a
 gets one line.
 
 The scene is the small tapered strip of tests/test_startup_imports.py (2-D meshes 8 x 1 + 1 and 12 x 1 + 1, six
-rays): the first run, which builds the padded seta (the junction's three linear 2-D solves and the soft tip's coupled
-table), is the cost of this module (about 5 s on two cores).
+rays) with the soft tip's seta on 8 P3 elements (the default 64 costs 15-60 s, docs/calibration.md): the first run,
+which builds the padded seta (the junction's three linear 2-D solves and the soft tip's coupled table), is the cost of
+this module (about 5 s on two cores).
 """
 import json
 import os
@@ -33,6 +34,7 @@ n = 30
 SCENE = BODY + """
 [models]
 calibrated = ["padded", "gecko"]
+padded_elements = 8
 thesis = false
 [outputs]
 wanted = ["region", "model_error", "report"]
@@ -63,6 +65,7 @@ def test_the_padded_region_is_written_and_in_the_manifest(first):
     # the junction is the 2-D level's on its reference mesh, and the soft tip carries all of its rotation (rho = 1)
     s = json.loads((out / "summary.json").read_text())
     assert s["padded_seta"]["mesh"] == [12, 1, 1] and s["padded_seta"]["rho"] == pytest.approx(1.0, abs=1e-12)
+    assert s["padded_seta"]["delta"] == pytest.approx(1 / 8) and s["padded_seta"]["elements"] == 8
 
 
 def test_the_headline_gives_the_padded_setas_distance_from_the_2d_level(first):
@@ -169,7 +172,7 @@ def test_a_seta_it_cannot_be_built_on_gets_one_line(tmp_path, capsys):
 
 
 def test_on_the_default_scene_the_headline_names_the_most_accurate_model_per_level(default_results):
-    # the default scene's run (shared with tests/test_report.py): measured 0.976 ± 0.018 for the padded seta against
+    # the default scene's run (shared with tests/test_report.py): measured 0.981 ± 0.018 for the padded seta against
     # the 2-D 40 x 4 + 4 reference on 48 rays (docs/detachment.md §6.2: 0.977 on the 2-D level's own adaptive rays),
     # the coupled seta 0.987 ± 0.004 against the 1-D beam + pad; issue 9 asks IoU >= 0.9 against the 2-D level
     from calibration.report import report_markdown, summary
@@ -187,3 +190,20 @@ def test_on_the_default_scene_the_headline_names_the_most_accurate_model_per_lev
     assert (f"against 1-D beam + pad: the coupled seta (IoU {fd['models']['coupled seta']['iou_beam']:.3f}"
             in top)
     assert "thesis-parameter region (`region_thesis.csv`)" in top and "region_gecko.csv" in top
+
+
+def test_a_damaged_padded_document_is_refused_and_recomputed(first):
+    # calibration.padded_codec: the schema check of the cache entry (a miss, recomputed, never used)
+    from calibration.padded_codec import as_dict, from_dict
+
+    _, res, _ = first
+    doc = json.loads(json.dumps(as_dict(res.models["padded"])))
+    assert from_dict(doc).rho == res.models["padded"].rho
+    for damage in ({"layout": 2}, {"seta": None}, {"tip_compliance": "x"}):
+        with pytest.raises((ValueError, KeyError, TypeError, AttributeError)):
+            from_dict({**doc, **damage})
+    with pytest.raises(ValueError, match="padded seta: expected the fields"):
+        from_dict({k: v for k, v in doc.items() if k != "junction"})
+    c = doc["criterion"]
+    with pytest.raises(ValueError, match="forms"):  # forms that are not the means' own
+        from_dict({**doc, "criterion": {**c, "forms": [[f[0] + 1.0, f[1], f[2]] for f in c["forms"]]}})
