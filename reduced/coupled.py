@@ -37,20 +37,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from common import validate as _validate
+from .coupled_search import RaySearch
 from .equilibrium import Equilibrium
 
 #: why a tabulated ray ends (:attr:`ResponseTable.ends`)
 RAY_ENDS = ("detached", "window", "fold", "inadmissible", "failed")
 
-#: most false-position steps that refine a boundary point inside one radial grid cell
-_REFINE = 30
-
-#: magnitudes per ray at which the criterion is sampled before a crossing is refined
-_NODES = 20
-
-_FRAC = np.linspace(0.0, 1.0, _NODES)[None, :]
-
-#: the most load directions of a region (each costs ~_NODES evaluations of the table and a few refinements;
+#: the most load directions of a region (each costs ~20 evaluations of the table and a few refinements;
 #: 1e5 directions take about a second and 100 MB)
 MAX_RAYS = 100_000
 
@@ -168,6 +161,8 @@ class _Interpolant:
                                          _power(table.gw_p, self.slope["gw_p"] * hs)], axis=-1).reshape(-1, 8)
         self.dm_pieces = np.concatenate([_power(table.dm, self.slope["dm"] * hs),
                                          _power(table.dm_p, self.slope["dm_p"] * hs)], axis=-1).reshape(-1, 8)
+        # the same, one contiguous row per coefficient (the searches gather whole rows: no strided arithmetic)
+        self.dm_rows = np.ascontiguousarray(self.dm_pieces.T)
 
     def wrap(self, phi):
         """Directions mapped into ``[phi0, phi0 + 2 pi)``."""
@@ -248,45 +243,6 @@ def _power(y, m):
     samples ``y`` (last axis) with ``t``-scaled slopes ``m``: shape ``y.shape[:-1] + (n - 1, 4)``."""
     y0, y1, m0, m1 = y[..., :-1], y[..., 1:], m[..., :-1], m[..., 1:]
     return np.stack([y0, m0, 3.0 * (y1 - y0) - 2.0 * m0 - m1, 2.0 * (y0 - y1) + m0 + m1], axis=-1)
-
-
-class _RayMoment:
-    """``dm`` along fixed query rays: the bracketing rays and the angular Hermite weights computed once, so that
-    each evaluation at new magnitudes is one gather of the two rays' power-basis pieces and a Horner step (the
-    region's inner loop)."""
-
-    def __init__(self, sp: _Interpolant, phi):
-        j0, j1, t, width = sp.bracket(phi)
-        (h00, h10, h01, h11), _ = _hermite(t)
-        self.n_r, self.r_scale = sp.n_r, sp.r_scale
-        self.table = sp.dm_pieces  # (n_phi * (n_r - 1), 8): dm's and dm_p's coefficients
-        # side 0 (ray j0) and side 1 (ray j1), stacked: weights of dm and of dm_p, radial steps, piece offsets
-        self.w_m = np.stack([h00, h01])
-        self.w_p = np.stack([h10 * width, h11 * width])
-        self.h = np.stack([sp.h[j0], sp.h[j1]])
-        self.base = np.stack([j0, j1]) * (self.n_r - 1)
-
-    def __call__(self, r, sel=slice(None), deriv: bool = False):
-        """``dm`` at magnitudes ``r`` (shape (n,) or (n, k), one row per query ray; ``sel`` picks the rays), and
-        with ``deriv`` also ``d dm / dr``."""
-        s = np.arcsinh(r / self.r_scale)
-        extra = (slice(None), sel) + (None,) * (np.ndim(r) - 1)
-        h = self.h[extra]
-        x = s / h
-        top = self.n_r - 1
-        xc = np.minimum(np.maximum(x, 0.0), top)
-        i = np.minimum(xc.astype(int), top - 1)
-        t = xc - i
-        g = self.table[self.base[extra] + i]  # (2, ..., 8)
-        c = g[..., :4] * self.w_m[extra][..., None] + g[..., 4:] * self.w_p[extra][..., None]
-        c0, c1, c2, c3 = c[..., 0], c[..., 1], c[..., 2], c[..., 3]
-        total = (c0 + t * (c1 + t * (c2 + t * c3))).sum(axis=0)
-        if not deriv:
-            return total
-        # d/dr = (d/dt) / (h q): dt/ds = 1/h, ds/dr = 1/q; the table is held constant past a ray's end: no slope there
-        q = np.sqrt(r * r + self.r_scale * self.r_scale)
-        d = np.where(x < top, (c1 + t * (2.0 * c2 + 3.0 * t * c3)) / h, 0.0).sum(axis=0)
-        return total, d / q
 
 
 @dataclass(frozen=True, eq=False)
@@ -486,87 +442,20 @@ class CoupledSeta:
     def _boundary(self, phi, detached_only: bool = False):
         """:meth:`boundary_along` (or, with ``detached_only``, :meth:`detachment_along`) on a flat array of
         directions, with the sign of the pad moment at each detachment (0 where the ray does not detach): the
-        region's rays read it to find the tongue, whose tip is where that sign changes."""
-        c, s = np.cos(phi), np.sin(phi)
+        region's rays read it to find the tongue, whose tip is where that sign changes. The search:
+        :class:`reduced.coupled_search.RaySearch`."""
         if self._splines is None:
+            c, s = np.cos(phi), np.sin(phi)
             r, status = self._linear_detachment(c, s, 20.0, phi.shape)
             a = self.moment_gain
             return r, status, np.where(np.isfinite(r), np.sign(a[0] * c + a[1] * s), 0.0)
-        sp = self._splines
-        reach, first = sp.reach(phi)
-        dm = _RayMoment(sp, phi)
-        gain = self.moment_gain[0] * c + self.moment_gain[1] * s
-        six_lam = 6.0 * self.lam
-
-        def crit_d(r, sel):
-            v, dv = dm(r, sel, deriv=True)
-            m = r * gain[sel] + v
-            return r * s[sel] + six_lam * np.abs(m), s[sel] + six_lam * np.sign(m) * (gain[sel] + dv)
-
-        # the criterion at _NODES magnitudes of every ray up to its reach (uniform in s), then the first crossing
-        r_nodes = sp.r_scale * np.sinh(np.arcsinh(reach / sp.r_scale)[:, None] * _FRAC)  # (n, _NODES)
-        values = r_nodes * s[:, None] + six_lam * np.abs(r_nodes * gain[:, None] + dm(r_nodes))
-        hit = values >= 1.0
-        found = hit.any(axis=1)
-        k = np.argmax(hit, axis=1)
-        idx = np.arange(phi.size)
-        km = np.maximum(k - 1, 0)
-        lo, hi = r_nodes[idx, km], r_nodes[idx, k]
-        r_det = np.full(phi.size, np.inf)
-        sign = np.zeros(phi.size)
-        if found.any():
-            r_det[found] = self._refine(crit_d, lo, hi, values[idx, km] - 1.0, values[idx, k] - 1.0, found)[found]
-            sel = np.flatnonzero(found)
-            rr = r_det[sel]
-            sign[sel] = np.sign(rr * gain[sel] + dm(rr, sel))
-        status = np.where(found, "detached", sp.ends_array[first]).astype(object)
+        search = RaySearch(self._splines, self.moment_gain, self.lam, phi)
+        r_det, found, sign = search.first_detachment()
+        status = self._splines.ends_array[search.first]
+        status[found] = "detached"
         if not detached_only:
-            r_det = np.where(found, r_det, reach)
+            r_det = np.where(found, r_det, search.reach)
         return r_det, status, sign
-
-    @staticmethod
-    def _refine(crit_d, lo, hi, f_lo, f_hi, active):
-        """The crossing of the criterion with 1 inside ``[lo, hi]`` (below at ``lo``, at or above at ``hi``; ``f_lo``,
-        ``f_hi`` its values there less 1) on the active rays: Newton on the interpolated field (``crit_d`` gives
-        the criterion and its derivative), safeguarded by the bracket (bisection where a step leaves it), from the
-        false-position point, until the step or the bracket is below 1e-11 of the load or after _REFINE steps;
-        returns a load at or just above the crossing (a stuck load lies below it)."""
-        out = np.where(active, hi, np.inf)
-        sel = np.flatnonzero(active)
-        lo, hi, f_lo, f_hi = lo[sel], hi[sel], f_lo[sel], f_hi[sel]
-        with np.errstate(invalid="ignore", divide="ignore"):
-            x = hi - f_hi * (hi - lo) / (f_hi - f_lo)
-        x = np.where(np.isfinite(x) & (x > lo) & (x < hi), x, 0.5 * (lo + hi))
-        side = np.zeros(sel.size, int)
-        for _ in range(_REFINE):
-            if sel.size == 0:
-                break
-            f, df = crit_d(x, sel)
-            f = f - 1.0
-            up = f >= 0.0
-            hi, lo = np.where(up, x, hi), np.where(up, lo, x)
-            f_hi, f_lo = np.where(up, f, f_hi), np.where(up, f_lo, f)
-            # Illinois: an end kept twice in a row counts half (false position then converges superlinearly)
-            f_lo = np.where(up & (side == 1), 0.5 * f_lo, f_lo)
-            f_hi = np.where(~up & (side == -1), 0.5 * f_hi, f_hi)
-            side = np.where(up, 1, -1)
-            with np.errstate(invalid="ignore", divide="ignore"):
-                xn = x - f / df
-                # where the Newton step leaves the bracket (a kink of |m_c|, a change of curvature): false position
-                xf = hi - f_hi * (hi - lo) / (f_hi - f_lo)
-            xf = np.where(np.isfinite(xf) & (xf > lo) & (xf < hi), xf, 0.5 * (lo + hi))
-            xn = np.where(np.isfinite(xn) & (xn > lo) & (xn < hi), xn, xf)
-            # (a point at or above the crossing within rounding of it is the crossing: Newton from below then lands on
-            # it and is refused as leaving the bracket, and false position would only creep up to it)
-            done = (np.abs(xn - x) <= 1e-11 * x) | (hi - lo <= 1e-11 * hi) | (f == 0.0) | (up & (f <= 1e-14))
-            # where the last point is below the crossing, the Newton point plus its step (the crossing lies within
-            # it at quadratic convergence), never past the bracket: a stuck load lies below the value returned
-            out[sel[done]] = np.where(up, x, np.minimum(hi, xn + np.abs(xn - x) + 1e-15 * xn))[done]
-            going = ~done
-            sel, lo, hi, x, f_lo, f_hi = sel[going], lo[going], hi[going], xn[going], f_lo[going], f_hi[going]
-            side = side[going]
-        out[sel] = hi  # still going after _REFINE steps: the bracket's upper end
-        return out
 
     def _linear_detachment(self, c, s, r_max, shape):
         a = self.moment_gain

@@ -1,0 +1,241 @@
+"""The first detachment of :class:`reduced.CoupledSeta` along load rays: the region's inner loop.
+
+Along a ray ``f = r (cos phi, sin phi)`` the pad lets go where the criterion ``c(r) = r sin phi + 6 lam |m_c|``
+(Eq. 2-3) first reaches 1, with ``m_c = r (a . e) + dm`` and ``dm`` the table's interpolant: in ``s = asinh(r /
+r_s)`` a cubic on each radial cell of the two tabulated rays either side of ``phi``, weighted by the angular
+Hermite basis (:class:`reduced.coupled._Interpolant`). The search has two passes, each a fixed handful of array
+operations whatever the number of rays:
+
+1. **scan**: the criterion at :data:`NODES` magnitudes uniform in ``s`` up to the ray's reach; the first node at or
+   above 1 brackets the first crossing. The nodes of every ray between the same two tabulated rays coincide (the
+   reach is the smaller end of the two), so the radial pieces are evaluated once per pair of tabulated rays and
+   each query ray only weighs them (four numbers per node);
+2. **Newton in s** on all bracketed rays at once: on each radial cell ``dm`` is a cubic in ``s`` and ``r = r_s
+   sinh s``, so the criterion and its slope are closed forms in ``s`` (one gather of the two cells' power-basis
+   coefficients and a Horner step per iteration). A ray whose step leaves its bracket (a kink of ``|m_c|``, a
+   tangency) or that has not converged after :data:`NEWTON` steps is handed to the safeguarded search (Newton with
+   Illinois false position, :func:`safeguarded`) from the same bracket.
+
+Both return a load at or just above the crossing (within ``1e-11`` of it, relative): every stuck load of the ray
+lies below it.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+#: magnitudes per ray at which the criterion is sampled before a crossing is refined
+NODES = 20
+
+#: Newton steps of the fast pass (it converges in 3-4 from the false-position start of a scan bracket)
+NEWTON = 8
+
+#: most steps of the safeguarded search inside one bracket
+SAFEGUARDED = 30
+
+#: relative step (in the load) at which a crossing is converged
+RTOL = 1e-11
+
+_FRAC = np.linspace(0.0, 1.0, NODES)
+
+
+def hermite_weights(t):
+    """Cubic Hermite basis values ``(h00, h10, h01, h11)`` at ``t`` in [0, 1]."""
+    t2, t3 = t * t, t * t * t
+    return 2 * t3 - 3 * t2 + 1, t3 - 2 * t2 + t, -2 * t3 + 3 * t2, t3 - t2
+
+
+class RaySearch:
+    """The detachment search along fixed query rays ``phi`` (n,) of one interpolant (``sp``: a
+    :class:`reduced.coupled._Interpolant`), with the model's linear pad-moment gain ``a`` (2,) and aspect ratio
+    ``lam``.
+
+    Attributes: ``reach`` (n,) the computed magnitude of each ray and ``first`` (n,) the tabulated ray that sets it
+    (as :meth:`reduced.coupled._Interpolant.reach`); ``weights`` (2, 2, n) the angular Hermite weights of ``dm`` and
+    of ``dm_phi`` (first axis) on the two sides (ray ``j0``, ray ``j1``), ``inv_h`` (2, n) and ``base`` (2, n) each
+    side's inverse radial step and the offset of its pieces in ``sp.dm_rows``.
+    """
+
+    def __init__(self, sp, gain_ab, lam: float, phi):
+        self.sp, self.top, self.r_scale = sp, sp.n_r - 1, sp.r_scale
+        self.sin = np.sin(phi)
+        self.gain = gain_ab[0] * np.cos(phi) + gain_ab[1] * self.sin
+        self.six_lam = 6.0 * lam
+        j0, j1, t, width = sp.bracket(phi)
+        # the reach: the smaller end of the two rays, or the ray's own end on a tabulated ray (_Interpolant.reach)
+        first = np.where(sp.r_end[j0] <= sp.r_end[j1], j0, j1)
+        self.first = np.where(t <= 1e-12, j0, np.where(t >= 1 - 1e-12, j1, first))
+        self.reach = sp.r_end[self.first]
+        h00, h10, h01, h11 = hermite_weights(t)
+        self.weights = np.array([[h00, h01], [h10 * width, h11 * width]])
+        self.j0 = j0
+        sides = np.stack([j0, j1])
+        self.inv_h = 1.0 / sp.h[sides]
+        self.base = sides * self.top
+
+    # --- pass 1: the scan ------------------------------------------------------------------------------
+    def scan(self):
+        """The nodes in ``s`` of every ray and the criterion less 1 there, each (n, NODES)."""
+        sp, n_phi, top = self.sp, self.sp.n, self.top
+        # the rays between the same two tabulated rays whose reach the same one sets share their nodes: one group each
+        key = 2 * self.j0 + (self.first != self.j0)
+        mark = np.zeros(2 * n_phi, bool)
+        mark[key] = True
+        groups = np.flatnonzero(mark)
+        inv = (np.cumsum(mark) - 1)[key]
+        ja = groups >> 1
+        sides = np.stack([ja, (ja + 1) % n_phi])  # (2, g)
+        s_nodes = sp.s_end[sides[groups & 1, np.arange(groups.size)]][:, None] * _FRAC  # (g, NODES)
+        x = np.minimum(s_nodes * (1.0 / sp.h[sides])[:, :, None], top)  # (2, g, NODES)
+        i = x.astype(np.intp)
+        np.minimum(i, top - 1, out=i)
+        u = x - i
+        c = sp.dm_rows[:, sides[:, :, None] * top + i].reshape(2, 4, 2, groups.size, NODES)  # field, power, side
+        v = c[:, 3] * u + c[:, 2]
+        v = v * u + c[:, 1]
+        v = v * u + c[:, 0]  # (field, side, g, NODES): dm and dm_phi of both sides at the group's nodes
+        dm = np.einsum("qnk,qn->nk", v.reshape(4, groups.size, NODES)[:, inv], self.weights.reshape(4, -1))
+        r = (self.r_scale * np.sinh(s_nodes))[inv]
+        return s_nodes[inv], r * self.sin[:, None] + self.six_lam * np.abs(r * self.gain[:, None] + dm) - 1.0
+
+    # --- the criterion at one magnitude per ray ------------------------------------------------------
+    def on(self, sel):
+        """The per-ray data of the rays ``sel`` for :meth:`criterion`."""
+        return (self.inv_h[:, sel], self.base[:, sel], self.weights[:, :, sel], self.gain[sel], self.sin[sel])
+
+    def criterion(self, s, data, deriv: bool = True):
+        """At ``s`` (m,) on the rays of ``data`` (:meth:`on`): the criterion less 1, its ``s``-derivative, the
+        load ``r`` and ``dr/ds``, and the pad moment; without ``deriv``, the pad moment only.
+
+        On the radial cell ``i`` of each side ``dm = w_m P(u) + w_p Q(u)`` with ``u = s / h - i`` and ``P``, ``Q``
+        the cell's cubics of ``dm`` and ``dm_phi``: the coefficients are gathered and weighed once, then one Horner
+        step gives the value and the slope (a side past its ray's end, on a tabulated ray, is held at the end)."""
+        inv_h, base, w, gain, sin = data
+        x = np.minimum(s * inv_h, self.top)
+        i = x.astype(np.intp)
+        np.minimum(i, self.top - 1, out=i)
+        u = x - i
+        g = self.sp.dm_rows[:, base + i]  # (8, 2, m)
+        c = g[:4] * w[0] + g[4:] * w[1]  # (power, side, m)
+        val = ((c[3] * u + c[2]) * u + c[1]) * u + c[0]
+        r = self.r_scale * np.sinh(s)
+        m = r * gain + val[0] + val[1]
+        if not deriv:
+            return m
+        der = (((3.0 * c[3]) * u + 2.0 * c[2]) * u + c[1]) * inv_h
+        dr = self.r_scale * np.cosh(s)
+        sg = self.six_lam * np.sign(m)
+        return r * sin + sg * m - 1.0, dr * (sin + sg * gain) + sg * (der[0] + der[1]), r, dr, m
+
+    # --- pass 2: Newton ------------------------------------------------------------------------------
+    def newton(self, data, s_lo, s_hi, f_lo, f_hi):
+        """Crossings inside the brackets ``[s_lo, s_hi]`` (criterion less 1: ``f_lo < 0 <= f_hi``) on the rays of
+        ``data``: ``(r, m, ok)``, the load at or just above each crossing, the pad moment there and whether Newton
+        converged inside the bracket (where not, ``r`` and ``m`` are meaningless).
+
+        All rays step together until nearly all have converged (a converged ray's further steps stay at its
+        crossing), then the few left on their own; a ray is converged where its step is below :data:`RTOL` of the
+        load."""
+        n = s_lo.size
+        out, m_out, ok = np.empty(n), np.empty(n), np.zeros(n, bool)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            s = s_hi - f_hi * (s_hi - s_lo) / (f_hi - f_lo)  # false position in s
+        s = np.where((s > s_lo) & (s < s_hi), s, 0.5 * (s_lo + s_hi))
+        idx = None  # all rays
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            for it in range(NEWTON):
+                f, df, r, dr, m = self.criterion(s, data)
+                step = f / df
+                conv = np.abs(step) * dr <= RTOL * r  # (in r: dr/ds times the step in s)
+                sn = s - step
+                count = np.count_nonzero(conv)
+                if count == conv.size or (it == NEWTON - 1) or (count >= 0.75 * conv.size and idx is None):
+                    # the point, where it is at or above the crossing; else the Newton point plus its step (the
+                    # crossing lies within it at quadratic convergence), never past the bracket: a stuck load lies
+                    # below the value returned
+                    lo, hi = (s_lo, s_hi) if idx is None else (s_lo[idx], s_hi[idx])
+                    rn = self.r_scale * np.sinh(sn)
+                    res = np.where(f >= 0.0, r, np.minimum(self.r_scale * np.sinh(hi), rn + np.abs(rn - r) + 1e-15 * rn))
+                    good = conv & (s > lo) & (s < hi) & (sn > lo) & (sn < hi)
+                    where = slice(None) if idx is None else idx
+                    out[where], m_out[where], ok[where] = res, m, good
+                    if count == conv.size:
+                        break
+                    rest = np.flatnonzero(~conv)
+                    idx = rest if idx is None else idx[rest]
+                    data = tuple(d[..., rest] for d in data)
+                    sn = sn[rest]
+                s = sn
+        return out, m_out, ok
+
+    def safeguarded(self, data, s_lo, s_hi, f_lo, f_hi):
+        """The crossings inside the brackets on the rays of ``data`` by Newton in ``r`` safeguarded by the bracket
+        (Illinois false position where a step leaves it; after :data:`SAFEGUARDED` steps the bracket's upper end):
+        the load at or just above each crossing."""
+        r_s = self.r_scale
+        lo, hi = r_s * np.sinh(s_lo), r_s * np.sinh(s_hi)
+        out = hi.copy()
+        idx = np.arange(s_lo.size)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            x = hi - f_hi * (hi - lo) / (f_hi - f_lo)
+        x = np.where(np.isfinite(x) & (x > lo) & (x < hi), x, 0.5 * (lo + hi))
+        side = np.zeros(s_lo.size, int)
+        for _ in range(SAFEGUARDED):
+            if idx.size == 0:
+                break
+            f, df_s, _, dr, _ = self.criterion(np.arcsinh(x / r_s), tuple(d[..., idx] for d in data))
+            df = df_s / dr
+            up = f >= 0.0
+            hi, lo = np.where(up, x, hi), np.where(up, lo, x)
+            f_hi, f_lo = np.where(up, f, f_hi), np.where(up, f_lo, f)
+            # Illinois: an end kept twice in a row counts half (false position then converges superlinearly)
+            f_lo = np.where(up & (side == 1), 0.5 * f_lo, f_lo)
+            f_hi = np.where(~up & (side == -1), 0.5 * f_hi, f_hi)
+            side = np.where(up, 1, -1)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                xn = x - f / df
+                xf = hi - f_hi * (hi - lo) / (f_hi - f_lo)
+            xf = np.where(np.isfinite(xf) & (xf > lo) & (xf < hi), xf, 0.5 * (lo + hi))
+            xn = np.where(np.isfinite(xn) & (xn > lo) & (xn < hi), xn, xf)
+            # (a point at or above the crossing within rounding of it is the crossing: Newton from below lands on it
+            # and is refused as leaving the bracket, and false position would only creep up to it)
+            done = (np.abs(xn - x) <= RTOL * x) | (hi - lo <= RTOL * hi) | (f == 0.0) | (up & (f <= 1e-14))
+            out[idx[done]] = np.where(up, x, np.minimum(hi, xn + np.abs(xn - x) + 1e-15 * xn))[done]
+            going = ~done
+            idx, lo, hi, x, f_lo, f_hi, side = (v[going] for v in (idx, lo, hi, xn, f_lo, f_hi, side))
+        out[idx] = hi  # still going after SAFEGUARDED steps: the bracket's upper end
+        return out
+
+    # --- both passes ---------------------------------------------------------------------------------
+    def first_detachment(self):
+        """``(r_det, found, sign)`` per ray: the load at or just above the first crossing (``inf`` where the
+        criterion stays below 1 up to the reach), whether there is one, and the sign of the pad moment there (0
+        where none)."""
+        n = self.sin.size
+        s_nodes, values = self.scan()
+        hit = values >= 0.0
+        found = hit.any(axis=1)
+        r_det = np.full(n, np.inf)
+        sign = np.zeros(n)
+        sel = np.flatnonzero(found)
+        if sel.size == 0:
+            return r_det, found, sign
+        k = np.argmax(hit[sel], axis=1)
+        km = np.maximum(k - 1, 0)
+        s_lo, s_hi = s_nodes[sel, km], s_nodes[sel, k]
+        f_lo, f_hi = values[sel, km], values[sel, k]
+        data = self.on(sel)
+        r, m, ok = self.newton(data, s_lo, s_hi, f_lo, f_hi)
+        # the sign at the returned load itself where the pad moment is near zero (the tongue's tip) or the fast pass
+        # did not converge (those rays: the safeguarded search from the same bracket)
+        near = ~ok | (np.abs(m) <= 1e-9 * r * (np.abs(data[3]) + 1.0))
+        if near.any():
+            j = np.flatnonzero(near)
+            sub = tuple(d[..., j] for d in data)
+            bad = ~ok[j]
+            if bad.any():
+                b = j[bad]
+                r[b] = self.safeguarded(tuple(d[..., b] for d in data), s_lo[b], s_hi[b], f_lo[b], f_hi[b])
+            m[j] = self.criterion(np.arcsinh(r[j] / self.r_scale), sub, deriv=False)
+        r_det[sel] = r
+        sign[sel] = np.sign(m)
+        return r_det, found, sign
