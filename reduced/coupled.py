@@ -152,17 +152,20 @@ class _Interpolant:
         self.s_end = np.arcsinh(table.r_end / table.r_scale)
         self.h = self.s_end / (self.n_r - 1)  # (n_phi,) radial step of each ray, in s
         hs = self.h[:, None]
-        self.slope = {"gw": table.gw_s.copy(), "gw_p": _fd_slopes(table.gw_p, hs), "dm": _fd_slopes(table.dm, hs),
-                      "dm_p": _fd_slopes(table.dm_p, hs)}
-        for m in self.slope.values():
-            m[:, 0] = 0.0  # every remainder is O(r^2) at zero load: no slope there (the exact linear limit)
-        # the pad moment's radial pieces in the power basis (slopes scaled to t), for the detachment searches
-        self.gw_pieces = np.concatenate([_power(table.gw, self.slope["gw"] * hs),
-                                         _power(table.gw_p, self.slope["gw_p"] * hs)], axis=-1).reshape(-1, 8)
-        self.dm_pieces = np.concatenate([_power(table.dm, self.slope["dm"] * hs),
-                                         _power(table.dm_p, self.slope["dm_p"] * hs)], axis=-1).reshape(-1, 8)
-        # the same, one contiguous row per coefficient (the searches gather whole rows: no strided arithmetic)
-        self.dm_rows = np.ascontiguousarray(self.dm_pieces.T)
+        # slopes in s: g's exact ones from the beam, the others' finite differences (all four fields at once)
+        y = np.stack([table.gw, table.gw_p, table.dm, table.dm_p])
+        m = np.empty_like(y)
+        m[0] = table.gw_s
+        m[1:] = _fd_slopes(y[1:], hs)
+        m[:, :, 0] = 0.0  # every remainder is O(r^2) at zero load: no slope there (the exact linear limit)
+        self.slope = dict(zip(("gw", "gw_p", "dm", "dm_p"), m))
+        # the radial pieces of g, g_phi (the displacements) and of dm, dm_phi (the detachment searches) in the power
+        # basis (slopes scaled to t), one contiguous row per coefficient: (8, n_phi * (n_r - 1)), rows
+        # (field, power), column ray * (n_r - 1) + cell (a gather of whole rows: no strided arithmetic)
+        rows = np.swapaxes(_power(y, m * hs), 0, 1).reshape(4, 4, -1)  # (field, power, column)
+        self.gw_rows = rows[:2].reshape(8, -1)
+        self.dm_rows = rows[2:].reshape(8, -1)
+        self.inv_h = 1.0 / self.h
 
     def wrap(self, phi):
         """Directions mapped into ``[phi0, phi0 + 2 pi)``."""
@@ -179,9 +182,13 @@ class _Interpolant:
         """Computed load magnitude in direction ``phi`` (the smaller end of the two rays around it, or the ray's
         own end on a tabulated ray) and the index of the ray that sets it."""
         j0, j1, t, _ = self.bracket(phi)
-        first = np.where(self.r_end[j0] <= self.r_end[j1], j0, j1)
-        first = np.where(t <= 1e-12, j0, np.where(t >= 1 - 1e-12, j1, first))
+        first = self.reach_ray(j0, j1, t)
         return self.r_end[first], first
+
+    def reach_ray(self, j0, j1, t):
+        """The ray that sets the reach between rays ``j0``, ``j1`` at fraction ``t`` (:meth:`bracket`)."""
+        first = np.where(self.r_end[j0] <= self.r_end[j1], j0, j1)
+        return np.where(t <= 1e-12, j0, np.where(t >= 1 - 1e-12, j1, first))
 
     def _radial(self, j, s, names, deriv):
         """Fields ``names`` of rays ``j`` at ``s`` (clipped to each ray's grid), and with ``deriv`` their
@@ -219,30 +226,39 @@ class _Interpolant:
 
     def gradient(self, r, phi):
         """The polar components of ``grad dW`` (``d dW/dr``, ``(1/r) d dW/d phi``) at ``(r, phi)``, as
-        :meth:`fields` gives them, from the power-basis pieces of ``g`` and ``g_phi`` (what the displacements need:
-        the region's boundary rotations)."""
+        :meth:`fields` gives them, and the reach in direction ``phi`` (:meth:`reach`), from the power-basis pieces
+        of ``g`` and ``g_phi`` (what the displacements need: the region's boundary rotations)."""
         j0, j1, t, width = self.bracket(phi)
-        s = np.arcsinh(r / self.r_scale)
-        h = np.stack([self.h[j0], self.h[j1]])
-        x = np.minimum(np.maximum(s / h, 0.0), self.n_r - 1)
-        i = np.minimum(x.astype(int), self.n_r - 2)
+        top = self.n_r - 1
+        sides = np.stack([j0, j1])
+        x = np.minimum(np.maximum(np.arcsinh(r * (1.0 / self.r_scale)) * self.inv_h[sides], 0.0), top)
+        i = x.astype(np.intp)
+        np.minimum(i, top - 1, out=i)
         u = x - i
-        c = self.gw_pieces[np.stack([j0, j1]) * (self.n_r - 1) + i]  # (2, n, 8): g's and g_phi's pieces
-        val = c[..., 0:8:4] + u[..., None] * (c[..., 1:8:4] + u[..., None] * (c[..., 2:8:4] + u[..., None] * c[..., 3:8:4]))
-        der = (c[..., 1:8:4] + u[..., None] * (2.0 * c[..., 2:8:4] + 3.0 * u[..., None] * c[..., 3:8:4])) / h[..., None]
-        (h00, h10, h01, h11), (d00, d10, d01, d11) = _hermite(t)
+        c = self.gw_rows[:, sides * top + i].reshape(2, 4, 2, -1)  # field (g, g_phi), power, side, load
+        val = ((c[:, 3] * u + c[:, 2]) * u + c[:, 1]) * u + c[:, 0]  # (field, side, load)
+        der = (((3.0 * c[:, 3]) * u + 2.0 * c[:, 2]) * u + c[:, 1]) * self.inv_h[sides]  # d/ds
+        # the angular cubic Hermite basis (h00 = 1 - h01, d00 = -d01)
+        t2 = t * t
+        t3 = t2 * t
+        h01, h11 = 3.0 * t2 - 2.0 * t3, t3 - t2
+        h10 = h11 - t2 + t
+        d01 = 6.0 * (t - t2)
+        d11 = 3.0 * t2 - 2.0 * t
+        d10 = d11 - 2.0 * t + 1.0
         hw0, hw1 = h10 * width, h11 * width
-        g_s = h00 * der[0, :, 0] + hw0 * der[0, :, 1] + h01 * der[1, :, 0] + hw1 * der[1, :, 1]
-        g = h00 * val[0, :, 0] + hw0 * val[0, :, 1] + h01 * val[1, :, 0] + hw1 * val[1, :, 1]
-        g_p = (d00 * val[0, :, 0] + d01 * val[1, :, 0]) / width + d10 * val[0, :, 1] + d11 * val[1, :, 1]
-        return g + r * g_s / np.sqrt(r * r + self.r_scale ** 2), g_p
+        g_s = der[0, 0] + h01 * (der[0, 1] - der[0, 0]) + hw0 * der[1, 0] + hw1 * der[1, 1]
+        g = val[0, 0] + h01 * (val[0, 1] - val[0, 0]) + hw0 * val[1, 0] + hw1 * val[1, 1]
+        g_p = d01 * (val[0, 1] - val[0, 0]) / width + d10 * val[1, 0] + d11 * val[1, 1]
+        return g + r * g_s / np.sqrt(r * r + self.r_scale ** 2), g_p, self.r_end[self.reach_ray(j0, j1, t)]
 
 
 def _power(y, m):
     """Power-basis coefficients ``(c0, c1, c2, c3)`` in ``t`` of the cubic Hermite pieces between consecutive
-    samples ``y`` (last axis) with ``t``-scaled slopes ``m``: shape ``y.shape[:-1] + (n - 1, 4)``."""
+    samples ``y`` (last axis) with ``t``-scaled slopes ``m``: shape ``(4,) + y.shape[:-1] + (n - 1,)``."""
     y0, y1, m0, m1 = y[..., :-1], y[..., 1:], m[..., :-1], m[..., 1:]
-    return np.stack([y0, m0, 3.0 * (y1 - y0) - 2.0 * m0 - m1, 2.0 * (y0 - y1) + m0 + m1], axis=-1)
+    dy = y1 - y0
+    return np.stack([y0, m0, 3.0 * dy - 2.0 * m0 - m1, m0 + m1 - 2.0 * dy])
 
 
 @dataclass(frozen=True, eq=False)
@@ -357,12 +373,12 @@ class CoupledSeta:
         u_n = C[1, 0] * ft + C[1, 1] * fn
         if self._splines is None:
             return u_t, u_n, np.ones(ft.shape, bool)
-        sp = self._splines
         r = np.hypot(ft, fn)
-        phi = sp.wrap(np.arctan2(fn, ft))
-        dw_r, d_t = sp.gradient(r, phi)
-        c, si = np.cos(phi), np.sin(phi)
-        reach, _ = sp.reach(phi)
+        dw_r, d_t, reach = self._splines.gradient(r, np.arctan2(fn, ft))
+        # the polar unit vectors from the load itself (the remainder vanishes at zero load, where they are moot)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            inv_r = np.where(r > 0, 1.0 / r, 0.0)
+        c, si = ft * inv_r, fn * inv_r
         return u_t + dw_r * c - d_t * si, u_n + dw_r * si + d_t * c, r <= reach * (1 + 1e-12)
 
     def coverage(self, f_t, f_n) -> np.ndarray:

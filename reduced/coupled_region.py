@@ -276,7 +276,9 @@ def region_from_rays(model, n: int, f_n_min: float, rays: int | str | None = Non
     intervals = ()
     many = ok & (count > 2)
     if many.any():  # a row cut into several stuck intervals: list them all (one interval elsewhere)
-        rows_iv = [((a, b),) if k else () for a, b, k in zip(lo.tolist(), hi.tolist(), ok.tolist())]
+        rows_iv = list(zip(zip(lo.tolist(), hi.tolist())))  # ((lo, hi),) per row
+        for i in np.flatnonzero(~ok).tolist():
+            rows_iv[i] = ()
         for i in np.flatnonzero(many):
             a, b = first[i], end[i]
             rows_iv[i] = tuple(zip(x[a:b:2].tolist(), x[a + 1:b:2].tolist()))
