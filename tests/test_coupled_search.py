@@ -10,16 +10,14 @@ import math
 import numpy as np
 import pytest
 
-from test_reduced_coupled import analytic_model
-
 import reduced.coupled_search as cs
+from analytic_coupled import analytic_model
 
 #: the search returns a load at or just above the crossing, within 1e-11 of it (its RTOL), and the bisection's
 #: bracket is 1e-14 wide: agreement to 2e-11 relative; the reference is below the search by at most rounding
 RTOL = 2e-11
 
 SECTORS = ((100, 140, 0.05, "fold"), (-100, -60, 0.3, "window"), (150, 170, 0.05, "failed"))
-
 
 def reference_boundary(model, phi, nodes=20):
     """``(r_lo, r_hi, status, sign)`` per ray: the crossing bracketed to 1e-14 (``r_hi`` at or above it; inf and
