@@ -177,37 +177,46 @@ def speed(repeat: int = 31) -> dict:
     * calibration: the first one in the process (with the imports it triggers), the median of three more on setae
       1-3 % stiffer (nothing cached), and the same calibration with its rays followed one by one (baseline);
     * region, 2,000 rows: on a model whose ray polygon is not computed yet (the first region of a new model, with
-      the default 720 + 128 uniform rays and with ``rays="adaptive"``; the two alternate repeat by repeat) and on one that has it (any further region,
-      robustness, another ``n``); the two-spring regions as baselines.
+      the default 720 + 128 uniform rays and with ``rays="adaptive"``) and on one that has it (any further region,
+      robustness, another ``n``), with the inextensible two-spring region as the baseline: all alternate repeat by
+      repeat; medians of wall and of CPU time;
+    * the energy map and the two-spring region with extension (medians of wall time).
     """
     import dataclasses
+    import os
 
     import calibration.coupled as cc
     from calibration.calibrate import calibrate
     from fem import stiffness
     from reduced.coupled import CoupledSeta
 
+    load_at_start = os.getloadavg()
     seta, contact = family_member(60, 0.4, 26, 45)
     t0 = time.perf_counter()
     model = cc.calibrate_coupled(seta, contact)
     out = {"calibration, first in the process (s)": time.perf_counter() - t0, "fe_rays": model.source["fe_rays"],
            "table_rays": model.source["rays"]}
-    warm = []
+    warm, warm_cpu = [], []
     for k in range(3):
         other = dataclasses.replace(seta, modulus=seta.modulus * (1.01 + 0.01 * k))
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         cc.calibrate_coupled(other, contact)
         warm.append(time.perf_counter() - t0)
+        warm_cpu.append(time.process_time() - c0)
     out["calibration, median of 3 (s)"] = float(np.median(warm))
+    out["calibration, median of 3 (s CPU)"] = float(np.median(warm_cpu))  # one process, no workers
     fast, cc._follow_many = cc._follow_many, _one_by_one()
     try:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         base = cc.calibrate_coupled(dataclasses.replace(seta, modulus=seta.modulus * 1.05), contact)
         out["calibration, rays one by one (s)"] = time.perf_counter() - t0
+        out["calibration, rays one by one (s CPU)"] = time.process_time() - c0
         out["fe_rays one by one"] = base.source["fe_rays"]
     finally:
         cc._follow_many = fast
     out["calibration ratio to one by one"] = out["calibration, median of 3 (s)"] / out["calibration, rays one by one (s)"]
+    out["calibration ratio to one by one (CPU)"] = (out["calibration, median of 3 (s CPU)"]
+                                                    / out["calibration, rays one by one (s CPU)"])
     gecko = calibrate(stiffness(seta), contact).gecko()
     gecko_inext = type(gecko)(gecko.theta0, gecko.lam, gecko.k_c, eta=gecko.eta)
 
@@ -218,34 +227,37 @@ def speed(repeat: int = 31) -> dict:
     region = model.adhesion_region(n=2000, rays="adaptive")
     _, status, info = model._polygons["adaptive"]
     out["adaptive rays"], out["adaptive sampling error"] = info["rays"], info["error"]
-    # the two first regions alternate repeat by repeat (a changing machine load falls on both alike)
-    pair = {"coupled region, 2000 rows, new model (adaptive rays) (ms)": lambda: fresh("adaptive"),
-            "coupled region, 2000 rows, new model (720 + 128 uniform rays, the default) (ms)": fresh}
-    times = {k: [] for k in pair}
+    # the regions and their baseline alternate repeat by repeat (a changing machine load falls on all alike); wall
+    # time (perf_counter) and the process's CPU time (process_time, which a loaded machine's waits do not enter)
+    first = "coupled region, 2000 rows, new model"
+    items = {f"{first} (adaptive rays)": lambda: fresh("adaptive"),
+             f"{first} (720 + 128 uniform rays, the default)": fresh,
+             "coupled region, 2000 rows, polygon known": lambda: model.adhesion_region(n=2000),
+             "coupled region, 200 rows, polygon known": lambda: model.adhesion_region(n=200),
+             "two springs inextensible region, 2000 rows": lambda: gecko_inext.adhesion_region(n=2000)}
+    wall, cpu = ({k: [] for k in items} for _ in range(2))
     for _ in range(repeat + 1):
-        for k, fn in pair.items():
-            t0 = time.perf_counter()
+        for k, fn in items.items():
+            t0, c0 = time.perf_counter(), time.process_time()
             fn()
-            times[k].append(time.perf_counter() - t0)
-    for k, v in times.items():
-        out[k] = 1e3 * float(np.median(v[1:]))  # the first call of each warms up
-    for label, fn in (("coupled region, 2000 rows, polygon known", lambda: model.adhesion_region(n=2000)),
-                      ("coupled region, 200 rows, polygon known", lambda: model.adhesion_region(n=200)),
-                      ("coupled equilibrium, 121 x 81 energy map", lambda: model.energy_map(
+            wall[k].append(time.perf_counter() - t0)
+            cpu[k].append(time.process_time() - c0)
+    for k in items:  # the first call of each warms up
+        out[k + " (ms)"] = 1e3 * float(np.median(wall[k][1:]))
+        out[k + " (ms CPU)"] = 1e3 * float(np.median(cpu[k][1:]))
+    for label, fn in (("coupled equilibrium, 121 x 81 energy map", lambda: model.energy_map(
                           np.linspace(-0.5, 2.0, 121), np.linspace(-0.5, 1.05, 81))),
-                      ("two springs + extension region, 2000 rows", lambda: gecko.adhesion_region(n=2000)),
-                      ("two springs inextensible region, 2000 rows", lambda: gecko_inext.adhesion_region(n=2000))):
+                      ("two springs + extension region, 2000 rows", lambda: gecko.adhesion_region(n=2000))):
         out[label + " (ms)"] = 1e3 * median_time(fn, repeat)
-    base = out["two springs inextensible region, 2000 rows (ms)"]
-    for label in ("adaptive rays", "720 + 128 uniform rays, the default"):
-        out[f"new-model region ({label}) / two-spring inextensible region"] = out[
-            f"coupled region, 2000 rows, new model ({label}) (ms)"] / base
-    out["polygon-known region / two-spring inextensible region"] = out[
-        "coupled region, 2000 rows, polygon known (ms)"] / base
+    base = "two springs inextensible region, 2000 rows"
+    for unit in ("ms", "ms CPU"):
+        for label in ("adaptive rays", "720 + 128 uniform rays, the default"):
+            out[f"new-model region ({label}) / two-spring inextensible region ({unit})"] = out[
+                f"{first} ({label}) ({unit})"] / out[f"{base} ({unit})"]
+        out[f"polygon-known region / two-spring inextensible region ({unit})"] = out[
+            f"coupled region, 2000 rows, polygon known ({unit})"] / out[f"{base} ({unit})"]
     out["method"] = region.method
-    import os
-
-    out["load average"] = os.getloadavg()
+    out["load average at start, at end"] = [load_at_start, os.getloadavg()]
     return out
 
 

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import reduced.coupled_search as cs
-from analytic_coupled import analytic_model
+from coupled_reference import BELOW, analytic_model, reference_boundary
 
 #: the search returns a load at or just above the crossing, within 1e-11 of it (its RTOL), and the bisection's
 #: bracket is 1e-14 wide: agreement to 2e-11 relative; the reference is below the search by at most rounding
@@ -19,46 +19,15 @@ RTOL = 2e-11
 
 SECTORS = ((100, 140, 0.05, "fold"), (-100, -60, 0.3, "window"), (150, 170, 0.05, "failed"))
 
-def reference_boundary(model, phi, nodes=20):
-    """``(r_lo, r_hi, status, sign)`` per ray: the crossing bracketed to 1e-14 (``r_hi`` at or above it; inf and
-    the ray's end where the criterion stays below 1 up to the reach) and the sign of the pad moment at ``r_hi``."""
-    c, s = np.cos(phi), np.sin(phi)
-    reach = model.response(1e-9 * c, 1e-9 * s)["reach"]
-    ends = model.coverage(2.0 * reach * c + c, 2.0 * reach * s + s)
-    r_s = model.table.r_scale
-    r = r_s * np.sinh(np.arcsinh(reach / r_s)[:, None] * np.linspace(0.0, 1.0, nodes))
-
-    def crit(x, sel):
-        return model.criterion(x * c[sel], x * s[sel])
-
-    hit = crit(r, np.arange(phi.size)[:, None]) >= 1.0
-    found = hit.any(axis=1)
-    sel = np.flatnonzero(found)
-    k = np.argmax(hit[sel], axis=1)
-    lo, hi = r[sel, k - 1], r[sel, k]
-    for _ in range(200):
-        going = hi - lo > 1e-14 * hi
-        if not going.any():
-            break
-        mid = 0.5 * (lo + hi)
-        up = crit(mid, sel) >= 1.0
-        lo, hi = np.where(going & ~up, mid, lo), np.where(going & up, mid, hi)
-    r_lo, r_hi = np.full(phi.size, np.inf), np.full(phi.size, np.inf)
-    r_lo[sel], r_hi[sel] = lo, hi
-    status = np.where(found, "detached", ends).astype(object)
-    sign = np.zeros(phi.size)
-    sign[sel] = np.sign(model.response(hi * c[sel], hi * s[sel])["m_c"])
-    return r_lo, r_hi, status, sign
-
 
 def assert_same_search(model, phi, rtol=RTOL):
     r, status, sign = model._boundary(phi, detached_only=True)
     r_lo, r_hi, ref_status, ref_sign = reference_boundary(model, phi)
     np.testing.assert_array_equal(status, ref_status)
-    det = ref_status == "detached"
+    det = np.isfinite(r_hi)  # (a ray may end 'detached' past its table without detaching on it)
     assert np.all(np.isinf(r[~det]))
-    # at or above the crossing (a stuck load lies below the value), within rtol of it
-    assert np.all(r[det] >= r_lo[det] * (1 - 1e-14))
+    # at or above the crossing (a stuck load lies below the value) to rounding, within rtol of it
+    assert np.all(r[det] >= r_lo[det] * (1 - BELOW))
     np.testing.assert_allclose(r[det], r_hi[det], rtol=rtol, atol=0)
     np.testing.assert_array_equal(sign[det], ref_sign[det])
     return status
