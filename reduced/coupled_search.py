@@ -108,7 +108,8 @@ class RaySearch:
 
         On the radial cell ``i`` of each side ``dm = w_m P(u) + w_p Q(u)`` with ``u = s / h - i`` and ``P``, ``Q``
         the cell's cubics of ``dm`` and ``dm_phi``: the coefficients are gathered and weighed once, then one Horner
-        step gives the value and the slope (a side past its ray's end, on a tabulated ray, is held at the end)."""
+        step gives the value and the slope. A side can pass its ray's end only on a tabulated ray (the reach is the
+        other side's end there): its value is held at the end, and its weight there is below 1e-24."""
         inv_h, base, w, gain, sin = data
         x = np.minimum(s * inv_h, self.top)
         i = x.astype(np.intp)
