@@ -41,8 +41,8 @@ def main(argv=None) -> dict:
 
     from calibration.cache import Cache, cached
     from calibration.coupled import CoupledSettings, calibrate_coupled
-    from calibration.pad import (JUNCTION_ELEMENTS, junction_seta, linear_pad_response, matched_padded_seta,
-                                 pad_geometry, padded_seta)
+    from calibration.pad import (JUNCTION_ELEMENTS, junction_seta, junction_settings, linear_pad_response,
+                                 matched_padded_seta, pad_geometry, padded_seta)
     from fem import Contact, Seta
     from fem.continuum import ContinuumSetup, MeshSpec, MicroSeta, micro_contact
     from fem.continuum.influence import linear_pad
@@ -62,6 +62,7 @@ def main(argv=None) -> dict:
     lp = linear_pad_response(seta, contact, tuple(args.mesh), cache=cache)
     plain = coupled(seta)
     soft = coupled(junction_seta(seta, contact, lp), CoupledSettings(n_elements=JUNCTION_ELEMENTS))
+    sprung = coupled(seta, junction_settings(seta, contact, lp, settings))
     setup = ContinuumSetup(MicroSeta(seta), micro_contact(contact), mesh=MeshSpec(*args.mesh))
 
     def fresh(model):
@@ -69,6 +70,8 @@ def main(argv=None) -> dict:
 
     times = {
         "coupled region (baseline)": median_time(lambda: fresh(plain).adhesion_region(n=args.n), args.repeats),
+        "padded region, 2-D junction + tip spring": median_time(
+            lambda: matched_padded_seta(fresh(sprung), geo, lp, soft_tip=True).adhesion_region(n=args.n), args.repeats),
         "padded region, 2-D junction + soft tip": median_time(
             lambda: matched_padded_seta(fresh(soft), geo, lp, soft_tip=True).adhesion_region(n=args.n), args.repeats),
         "padded region, closed-form Winkler pad": median_time(

@@ -73,13 +73,14 @@ def linear_guided(compliance: np.ndarray, theta0: float, chord_length: float, fo
 
 
 def guided_ray(seta, contact, phi: float, r_max: float, *, steps: int, order: int, n_elements: int | None,
-               margin: float = 1.3, keep_to: float = 0.0) -> RayStates:
+               margin: float = 1.3, keep_to: float = 0.0, tip_spring: float | None = None) -> RayStates:
     """Follow the guided beam along ``f = r (cos phi, sin phi)`` from 0 to ``r_max`` in ``steps`` load steps.
 
     The states are kept up to the larger of ``keep_to`` and ``margin`` times the load at which the criterion
     first reaches 1 (end 'detached'), else to ``r_max`` (end 'window'). A limit point or bifurcation ends the ray
     before it ('fold'), a chord angle outside ``(0, pi)`` ('inadmissible'), a solver failure at the last
-    converged load ('failed').
+    converged load ('failed'). ``tip_spring`` (N m/rad): the tip joined to the pad by a rotational spring
+    (:func:`fem.guided.guided_path`).
     """
     from fem import ConvergenceError
     from fem.guided import guided_path
@@ -89,9 +90,10 @@ def guided_ray(seta, contact, phi: float, r_max: float, *, steps: int, order: in
     T, P = root_load_to_chord(seta, r_max * math.cos(phi) * Fu, r_max * math.sin(phi) * Fu)
     end = "window"
     try:
-        path = guided_path(seta, T, P, steps=steps, order=order, n_elements=n_elements)
+        path = guided_path(seta, T, P, steps=steps, order=order, n_elements=n_elements, tip_spring=tip_spring)
         # the first 4 % of the ray in 4 steps of its own: the table's O(r^2) remainders need states near zero load
-        start = guided_path(seta, _NEAR_ZERO * T, _NEAR_ZERO * P, steps=4, order=order, n_elements=n_elements)
+        start = guided_path(seta, _NEAR_ZERO * T, _NEAR_ZERO * P, steps=4, order=order, n_elements=n_elements,
+                            tip_spring=tip_spring)
     except ConvergenceError as exc:
         # the beam stopped on the way: the ray ends just short of where it stopped ('failed'), or, if it stopped
         # in its first 5 %, is tried again ten times shorter (a ray that cannot be loaded at all is an error)
@@ -101,7 +103,7 @@ def guided_ray(seta, contact, phi: float, r_max: float, *, steps: int, order: in
                                    reached) from exc
         shorter = 0.98 * reached * r_max if reached > 0.05 else 0.1 * r_max
         ray = guided_ray(seta, contact, phi, shorter, steps=steps, order=order, n_elements=n_elements,
-                         margin=margin, keep_to=keep_to)
+                         margin=margin, keep_to=keep_to, tip_spring=tip_spring)
         return ray if ray.end == "detached" else replace(ray, end="failed")
     early = path.load_factor > _NEAR_ZERO * (1 + 1e-9)
     lf = np.concatenate([_NEAR_ZERO * start.load_factor, path.load_factor[early]])
@@ -228,6 +230,10 @@ class CoupledSettings:
     n_r : radial grid points of the table; r_scale : radial stretch (``None``: from the linear limit)
     f_n_min : lowest normal load tabulated (the window is ``f_n_min <= f_n <= 1``); r_cap : largest load magnitude
     order, n_elements : the beam's element order and count (``None``: fem's default for the order)
+    tip_spring : N m/rad, or None: the guided tip joined to the pad by a rotational spring of this stiffness
+        (:func:`fem.guided.guided_fan`; a junction's compliance in series with the seta,
+        :func:`calibration.pad.junction_settings`) instead of its rotation held; the linear limit is then the
+        beam's 3x3 compliance with ``1/tip_spring`` added to its rotation entry
     """
 
     rays: int = 24
@@ -245,6 +251,7 @@ class CoupledSettings:
     r_cap: float = 5.0
     order: int = 3
     n_elements: int | None = 8
+    tip_spring: float | None = None
 
     def __post_init__(self):
         from common import validate
@@ -265,6 +272,8 @@ class CoupledSettings:
         validate.positive("r_cap", self.r_cap)
         if self.r_scale is not None:
             validate.positive("r_scale", self.r_scale)
+        if self.tip_spring is not None:
+            validate.positive("tip_spring", self.tip_spring)
 
 
 def window_radius(phi: float, f_n_min: float, r_cap: float) -> float:
@@ -307,7 +316,8 @@ def _follow(seta, contact, phi, settings, lam, a, keep_to=0.0, margin=None):
     r_max, r_win = _first_reach(phi, settings, lam, a, keep_to)
     for _ in range(8):
         ray = guided_ray(seta, contact, phi, r_max, steps=settings.steps, order=settings.order,
-                         n_elements=settings.n_elements, margin=margin, keep_to=keep_to)
+                         n_elements=settings.n_elements, margin=margin, keep_to=keep_to,
+                         tip_spring=settings.tip_spring)
         if ray.r.size < _MIN_STATES and ray.end != "window":
             # the ray ended (flat, folded, failed) within a step or two: follow it again, finer, to that end
             r_max = max(2.0 * float(ray.r[-1]), 0.1 * r_max)
@@ -409,7 +419,7 @@ def _follow_many(seta, contact, phis, settings, lam, a, keep_to=None, memo=None,
             return _flat(seta, disp) | (r >= np.maximum(reach * over[g], need[g]) * (1 - 1e-12))
 
         fan = guided_fan(seta, T, P, G, order=settings.order, n_elements=settings.n_elements, stop=stop,
-                         start=[q.state for q in res])
+                         start=[q.state for q in res], tip_spring=settings.tip_spring)
         nxt = {}
         for i, (p, q, ray) in enumerate(zip(ps, res, fan)):
             if ray.path is None:
@@ -545,7 +555,10 @@ def calibrate_coupled(seta, contact, settings: CoupledSettings = CoupledSettings
     L0, Fu = seta.chord_length, contact.force_scale
     lam = L0 / contact.pad_width
     st = stiffness(seta, order=max(settings.order, 2), n_elements=settings.n_elements)
-    C, a = linear_guided(st.compliance, seta.theta0, L0, Fu)
+    S = np.array(st.compliance, dtype=float)
+    if settings.tip_spring is not None:
+        S[2, 2] += 1.0 / settings.tip_spring  # the spring in series with the tip's rotation
+    C, a = linear_guided(S, seta.theta0, L0, Fu)
     phis = list(np.linspace(-math.pi, math.pi, settings.rays, endpoint=False))
     memo = {}  # phi -> where each ray stopped, to continue it
     rays = _follow_many(seta, contact, phis, settings, lam, a, memo=memo)
@@ -605,6 +618,10 @@ def calibrate_coupled(seta, contact, settings: CoupledSettings = CoupledSettings
               "order": settings.order, "n_elements": settings.n_elements, "seconds": time.perf_counter() - t0}
     if soft_tip is not None:
         source["soft_tip"] = soft_tip
+    if settings.tip_spring is not None:
+        # what the padded seta checks its junction against: the rotational compliance in series, dimensionless
+        source["tip_spring"] = {"stiffness": settings.tip_spring,
+                                "rotational_compliance": float(S[2, 2]) * L0 * Fu}
     return CoupledSeta(seta.theta0, lam, C, a, table, source)
 
 

@@ -243,6 +243,38 @@ def junction_seta(seta, contact, linear, delta: float | None = None, n_elements:
     return soft(kappa)
 
 
+def junction_settings(seta, contact, linear, settings=None):
+    """``settings`` (a :class:`calibration.coupled.CoupledSettings`, default its defaults) with the junction of the
+    2-D level as a concentrated rotational spring at the guided tip: ``tip_spring = 1 / (c_r - S_aa)`` (N m/rad),
+    ``c_r`` the 2-D level's rotational compliance (``linear.rotational_compliance``) and ``S_aa`` the beam's own on
+    the calibration's mesh, so that the table's linear tip compliance is ``c_r`` and the large-rotation response
+    carries the junction with no length to resolve (docs/reduced.md, "The pad correction"). The coupled seta
+    calibrated with them (:func:`calibration.coupled.calibrate_coupled` on ``seta`` itself) goes to
+    :func:`matched_padded_seta` with ``soft_tip=True``."""
+    import dataclasses
+
+    from common import validate
+    from fem import stiffness
+
+    from fem.continuum.influence import LinearPad
+
+    from .coupled import CoupledSettings
+
+    settings = CoupledSettings() if settings is None else settings
+    if not isinstance(settings, CoupledSettings):
+        raise validate.expected("settings", "a calibration.coupled.CoupledSettings", type(settings).__name__)
+    if not isinstance(linear, LinearPad):
+        raise validate.expected("linear", "a fem.continuum.influence.LinearPad (linear_pad_response)",
+                                type(linear).__name__)
+    L0, Fu = float(seta.chord_length), float(contact.force_scale)
+    s_aa = float(stiffness(seta, order=max(settings.order, 2), n_elements=settings.n_elements).compliance[2, 2])
+    extra = float(linear.rotational_compliance) / (L0 * Fu) - s_aa
+    if not extra > 0:
+        raise validate.expected("linear.rotational_compliance", f"more than the beam's own {s_aa * L0 * Fu:.6g} (a "
+                                "junction in series with this seta)", linear.rotational_compliance)
+    return dataclasses.replace(settings, tip_spring=1.0 / extra)
+
+
 def matched_padded_seta(coupled, geometry: PadGeometry, linear, measure: str = "averaged",
                         scale_remainder: bool = True, soft_tip: bool = False, tol: float = 1e-5):
     """The :class:`reduced.padded.PaddedSeta` whose junction is the 2-D level's own linear response.
@@ -254,10 +286,11 @@ def matched_padded_seta(coupled, geometry: PadGeometry, linear, measure: str = "
     linear : fem.continuum.influence.LinearPad (:func:`linear_pad_response`)
     measure : "averaged" (the 2-D level's default), "peak", or "eq2" (Eq. 2 about the tip of the pad moment)
     scale_remainder : see :class:`reduced.padded.PaddedSeta`
-    soft_tip : ``coupled`` is calibrated on :func:`junction_seta` of this ``linear`` (its tip already carries the
-        junction's rotational compliance): ``rho = 1``, the remainder is that seta's as tabulated. The table records
-        the compliance its soft tip carries (``coupled.source["soft_tip"]``); a flag that does not match the table
-        (a soft tip of another junction, or none) is refused
+    soft_tip : ``coupled``'s table already carries this ``linear``'s junction in series with the seta's tip — with
+        the concentrated spring of :func:`junction_settings` (the default of the comparison) or on the soft-tip seta
+        of :func:`junction_seta`: ``rho = 1``, the remainder is the table's. The table records the rotational
+        compliance it carries (``coupled.source["tip_spring"]`` or ``["soft_tip"]``); a flag that does not match
+        the table (another junction's, or none) is refused
     tol : the criterion's forms kept to this relative error (:class:`reduced.pad.InfluenceCriterion`; 0: exact)
 
     In the linear limit its pad moment, root compliance and criterion are the 2-D model's (to round-off, and ``tol``
@@ -277,17 +310,17 @@ def matched_padded_seta(coupled, geometry: PadGeometry, linear, measure: str = "
                                 type(linear).__name__)
     if not isinstance(coupled, CoupledSeta):
         raise validate.expected("coupled", "a reduced.CoupledSeta", type(coupled).__name__)
-    tip = coupled.source.get("soft_tip")
+    tip = coupled.source.get("tip_spring") or coupled.source.get("soft_tip")
     if soft_tip and tip is None:
-        raise validate.expected("soft_tip", "False for a coupled seta calibrated without a soft tip (True needs one "
-                                "calibrated on junction_seta)", soft_tip)
+        raise validate.expected("soft_tip", "False for a coupled seta calibrated without the junction (True needs "
+                                "one calibrated with junction_settings or on junction_seta)", soft_tip)
     if not soft_tip and tip is not None:
-        raise validate.expected("soft_tip", "True for a coupled seta calibrated on junction_seta (its tip already "
-                                "carries the junction)", soft_tip)
+        raise validate.expected("soft_tip", "True for a coupled seta calibrated with the junction (its tip already "
+                                "carries it)", soft_tip)
     if tip is not None and not math.isclose(tip["rotational_compliance"], linear.rotational_compliance,
                                             rel_tol=1e-9):
         raise validate.expected("linear.rotational_compliance", f"the {tip['rotational_compliance']:.10g} the "
-                                "coupled seta's soft tip carries (a junction of the same seta, mesh and pad)",
+                                "coupled seta's table carries (a junction of the same seta, mesh and pad)",
                                 linear.rotational_compliance)
     law = None if measure == "eq2" else InfluenceCriterion(
         linear.means if measure == "averaged" else linear.peaks, tol)

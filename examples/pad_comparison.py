@@ -9,9 +9,11 @@ For four setae — the fem/ default strip (``fem.Seta`` rectangle 4.2 x 4.2 µm,
   tolerance 1 %), mesh ``--mesh`` (default (60, 6, 6));
 * the coupled reduced seta on the 2-D level's own linear junction (:func:`calibration.pad.matched_padded_seta`: the
   influence functions and compliance of :func:`fem.continuum.influence.linear_pad` on the same mesh), its table
-  calibrated on the seta with the junction's rotational compliance at its tip (:func:`calibration.pad.junction_seta`),
-  criterion ``"averaged"`` (against the 2-D default) and ``"eq2"`` (against the 2-D ``eq2``) — the pad correction;
-  and the same junction with the guided seta's remainder scaled by ``rho`` instead;
+  calibrated with the junction's rotational compliance as a spring at the guided tip
+  (:func:`calibration.pad.junction_settings`), criterion ``"averaged"`` (against the 2-D default) and ``"eq2"``
+  (against the 2-D ``eq2``) — the pad correction; the same compliance carried by a soft tip of the seta instead
+  (:func:`calibration.pad.junction_seta`, one element of 8 to 128); and the same junction with the guided seta's
+  remainder scaled by ``rho`` instead;
 * the closed forms beside it: the coupled seta with the Winkler pad (:mod:`reduced.pad`) and with Hetényi's, and the
   coupled seta without pad, on the 2-D rays and on its own;
 * the 1-D beam + rigid pad (adaptive rays) and the two springs + extension,
@@ -103,15 +105,17 @@ def fe_region(seta, contact, measure: str, mesh=(60, 6, 6), cache: Path | None =
     return out
 
 
-def coupled(seta, contact, cache: Path | None = None, margin: float = 1.6, n_elements: int = 8):
+def coupled(seta, contact, cache: Path | None = None, margin: float = 1.6, n_elements: int = 8,
+            tip_spring: float | None = None):
     """The coupled reduced seta calibrated from the guided beam (:func:`calibration.coupled.calibrate_coupled`) on
     ``n_elements`` P3 elements, each ray kept to ``margin`` times its detachment load (the pad criterion can let go
-    later than Eq. 2); read from / written to ``cache`` when given."""
+    later than Eq. 2), the tip on a rotational spring of ``tip_spring`` N m/rad where given; read from / written to
+    ``cache`` when given."""
     from calibration.coupled import CoupledSettings, calibrate_coupled
     from common.io import json_text, write_text
     from reduced import CoupledSeta
 
-    settings = CoupledSettings(margin=margin, n_elements=n_elements)
+    settings = CoupledSettings(margin=margin, n_elements=n_elements, tip_spring=tip_spring)
     text = json.dumps({"seta": repr(seta), "contact": repr(contact), "settings": repr(settings)}, sort_keys=True)
     path = None if cache is None else Path(cache) / f"coupled_{hashlib.sha256(text.encode()).hexdigest()[:24]}.json"
     if path is not None and path.exists():
@@ -165,8 +169,9 @@ def compare(seta_name: str, cache: Path, mesh=(60, 6, 6), joint_height: float = 
     """Every level's region against the 2-D averaged and ``eq2`` regions of one seta: ``{"rows": [...], ...}``."""
     from calibration.model_error import reduced_models
     from calibration.cache import Cache
-    from calibration.pad import (JUNCTION_ELEMENTS, junction_seta, linear_pad_response, matched_padded_seta,
-                                 pad_geometry, padded_seta, tip_stiffness, winkler_pad)
+    from calibration.coupled import CoupledSettings
+    from calibration.pad import (JUNCTION_ELEMENTS, junction_seta, junction_settings, linear_pad_response,
+                                 matched_padded_seta, pad_geometry, padded_seta, tip_stiffness, winkler_pad)
     from reduced.metrics import compare_regions, reduced_polygon
     from reduced.pad import HetenyiPad
 
@@ -184,14 +189,23 @@ def compare(seta_name: str, cache: Path, mesh=(60, 6, 6), joint_height: float = 
     soft = junction_seta(seta, contact, lin_pad)
     cs_soft = coupled(soft, contact, cache, n_elements=JUNCTION_ELEMENTS)
     soft_seconds = time.perf_counter() - t0
-    junction_models = {m: matched_padded_seta(cs_soft, geo, lin_pad, m, soft_tip=True) for m in ("averaged", "eq2")}
+    t0 = time.perf_counter()
+    k_j = junction_settings(seta, contact, lin_pad, CoupledSettings(margin=1.6)).tip_spring
+    cs_spring = coupled(seta, contact, cache, tip_spring=k_j)
+    spring_seconds = time.perf_counter() - t0
+    junction_models = {m: matched_padded_seta(cs_spring, geo, lin_pad, m, soft_tip=True) for m in ("averaged", "eq2")}
+    soft_models = {m: matched_padded_seta(cs_soft, geo, lin_pad, m, soft_tip=True) for m in ("averaged", "eq2")}
     scaled = {m: matched_padded_seta(cs, geo, lin_pad, m) for m in ("averaged", "eq2")}
     t0 = time.perf_counter()
     matched_region = junction_models["averaged"].adhesion_region(n=2000)
     region_seconds = time.perf_counter() - t0
     reduced = {
-        "coupled + 2-D linear junction (soft tip), averaged": (junction_models["averaged"], "averaged"),
-        "coupled + 2-D linear junction (soft tip), Eq. 2 about the tip": (junction_models["eq2"], "eq2"),
+        "coupled + 2-D linear junction (tip spring), averaged": (junction_models["averaged"], "averaged"),
+        "coupled + 2-D linear junction (tip spring), Eq. 2 about the tip": (junction_models["eq2"], "eq2"),
+        f"coupled + 2-D linear junction (soft tip, 1 of {JUNCTION_ELEMENTS} elements), averaged":
+            (soft_models["averaged"], "averaged"),
+        f"coupled + 2-D linear junction (soft tip, 1 of {JUNCTION_ELEMENTS} elements), Eq. 2 about the tip":
+            (soft_models["eq2"], "eq2"),
         "coupled + 2-D linear junction (remainder scaled by rho), averaged": (scaled["averaged"], "averaged"),
         "coupled + 2-D linear junction (remainder scaled by rho), Eq. 2 about the tip": (scaled["eq2"], "eq2"),
         "coupled + Winkler pad, averaged, tip spring": (padded_seta(cs, geo, "averaged", joint_height), "averaged"),
@@ -249,7 +263,10 @@ def compare(seta_name: str, cache: Path, mesh=(60, 6, 6), joint_height: float = 
            "soft_tip": {"delta": soft.modulus.delta / soft.length, "kappa": soft.modulus.kappa,
                         "elements": JUNCTION_ELEMENTS, "seconds": soft_seconds, "rays": cs_soft.source.get("rays"),
                         "calibration_seconds": cs_soft.source.get("seconds"), **beam_error(cs_soft),
-                        "by_elements": soft_tip_study(seta, contact, lin_pad, cache, ref, ref_poly)},
+                        "by_elements": soft_tip_study(seta, contact, lin_pad, cache, ref, ref_poly,
+                                                      {m: _on_rays(junction_models[m], ref[m]) for m in ref})},
+           "tip_spring": {"stiffness_N_m_per_rad": k_j, "seconds": spring_seconds, "rays": cs_spring.source.get("rays"),
+                          "calibration_seconds": cs_spring.source.get("seconds"), **beam_error(cs_spring)},
            "linear_junction": {"rho": scaled["averaged"].rho, "moment_gain": lin_pad.moment_gain.tolist(),
                                "coupled_moment_gain": cs.moment_gain.tolist(),
                                "rotational_compliance": lin_pad.rotational_compliance,
@@ -266,8 +283,8 @@ def compare(seta_name: str, cache: Path, mesh=(60, 6, 6), joint_height: float = 
         out["mesh_error"] = {m: {"fine_mesh": list(fine_mesh), "fine_rays": f["rays"],
                                  **compare_regions(ref_poly[m], polygon(f))} for m, f in fine.items() if f is not None}
     ratios = {}
-    for m, key in (("averaged", "coupled + 2-D linear junction (soft tip), averaged"),
-                   ("eq2", "coupled + 2-D linear junction (soft tip), Eq. 2 about the tip")):
+    for m, key in (("averaged", "coupled + 2-D linear junction (tip spring), averaged"),
+                   ("eq2", "coupled + 2-D linear junction (tip spring), Eq. 2 about the tip")):
         d = np.array(ref[m]["directions"], float)
         pts = np.array([[np.nan if v is None else v for v in p] for p in ref[m]["points"]], float)
         ok = np.isfinite(pts[:, 0]) & (pts[:, 1] >= -0.5)
@@ -296,11 +313,12 @@ def beam_error(model) -> dict:
             "held_out_criterion": e["criterion"]}
 
 
-def soft_tip_study(seta, contact, lin_pad, cache, ref, ref_poly, elements=(8, 16, 32, 64, 128)) -> list:
+def soft_tip_study(seta, contact, lin_pad, cache, ref, ref_poly, spring, elements=(8, 16, 32, 64, 128)) -> list:
     """The soft tip (one element of ``n``, delta = 1/n of the length) on ``n`` uniform elements for each of
-    ``elements``: the padded seta's IoU against both 2-D regions and against the previous soft tip's region (on the
-    2-D rays), the beam's error on twice the elements, and the tip compliance on 2n and 4n elements against the
-    2-D junction's c_r; then the first soft tip (1/8) on 16 elements (the same seta on a finer mesh)."""
+    ``elements``: the padded seta's IoU against both 2-D regions, against the previous soft tip's region and against
+    the tip spring's ``spring`` (on the 2-D rays), the beam's error on twice the elements, and the tip compliance on
+    2n and 4n elements against the 2-D junction's c_r; then the first soft tip (1/8) on 16 elements (the same seta
+    on a finer mesh)."""
     from calibration.pad import junction_seta, matched_padded_seta, pad_geometry
     from fem import stiffness
     from reduced.metrics import compare_regions
@@ -323,6 +341,7 @@ def soft_tip_study(seta, contact, lin_pad, cache, ref, ref_poly, elements=(8, 16
         for m in ref:
             row[m] = compare_regions(regs[m], ref_poly[m])["iou"]
             row[m + "_vs_previous"] = None if prev is None else compare_regions(regs[m], prev[m])["iou"]
+            row[m + "_vs_spring"] = compare_regions(regs[m], spring[m])["iou"]
         out.append(row)
         if n == elements[0]:
             first = regs
@@ -349,7 +368,8 @@ def table(results: list) -> list:
               "the 2-D region's own rays (in brackets: the model's own 848 rays against the 2-D polygon); "
               "**bold**: the criterion-matched pair; beam error: the largest difference of the criterion "
               "`6 lam |m_c|` between the coupled seta's beam on its n elements and on 2n (`table.error"
-              "['fe_criterion']`, two rays) — the soft tip's table on n = 64, the others on 8.", "",
+              "['fe_criterion']`, two rays) — the soft tip's table on n = 64 against 128, the others on 8 against 16.",
+              "",
               "| seta | model | rho | beam error | vs 2-D averaged: IoU | area ratio | distance | vs 2-D eq2: IoU | "
               "area ratio | distance |", "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in results:
@@ -388,20 +408,31 @@ def table(results: list) -> list:
     for r in results:
         a, e = (r["ray_ratio"][m]["percentiles_5_50_95"] for m in ("averaged", "eq2"))
         lines.append(f"| {r['seta']} | {a[0]:.3f} / {a[1]:.3f} / {a[2]:.3f} | {e[0]:.3f} / {e[1]:.3f} / {e[2]:.3f} |")
-    lines += ["", "The soft tip that carries the junction's rotational compliance (one element of n, delta = 1/n of the "
-              "seta's length, on n uniform P3 elements; the default n = "
-              f"{results[0]['soft_tip']['elements']}): IoU of the padded seta against the 2-D averaged / eq2 regions "
-              "and against the previous n's (on the 2-D rays), the beam's discretisation error of its table "
-              "(`fe_criterion`, n against 2n elements) and the table's largest held-out criterion error, the tip "
-              "compliance on 2n and 4n elements against c_r (kappa solved on n):", "",
-              "| seta | n | IoU vs 2-D | IoU vs previous n | fe_criterion | held-out criterion | S_aa / c_r - 1 "
-              "(2n, 4n) | kappa | table rays | calibration (s) |", "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    lines += ["", "The junction's rotational compliance as a spring at the guided tip (the default, "
+              "`calibration.pad.junction_settings`; the table on 8 elements): its stiffness, the beam's "
+              "discretisation error of the table (`fe_criterion`, 8 against 16 elements), the table's largest "
+              "held-out criterion error and its calibration time:", "",
+              "| seta | tip spring (N m/rad) | fe_criterion | held-out criterion | table rays | calibration (s) |",
+              "|---|---:|---:|---:|---:|---:|"]
+    for r in results:
+        x = r["tip_spring"]
+        lines.append(f"| {r['seta']} | {x['stiffness_N_m_per_rad']:.4g} | {x['fe_criterion']:.1e} | "
+                     f"{x['held_out_criterion']:.1e} | {x['rays']} | {x['calibration_seconds']:.0f} |")
+    lines += ["", "The same compliance carried by a soft tip instead (one element of n, delta = 1/n of the seta's "
+              "length, on n uniform P3 elements): IoU of the padded seta against the 2-D averaged / eq2 regions, "
+              "against the previous n's and against the tip spring's (on the 2-D rays), the beam's discretisation "
+              "error of its table (`fe_criterion`, n against 2n elements) and the table's largest held-out criterion "
+              "error, the tip compliance on 2n and 4n elements against c_r (kappa solved on n):", "",
+              "| seta | n | IoU vs 2-D | IoU vs previous n | IoU vs tip spring | fe_criterion | held-out criterion | "
+              "S_aa / c_r - 1 (2n, 4n) | kappa | table rays | calibration (s) |",
+              "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in results:
         for y in r["soft_tip"]["by_elements"]:
             vs = ("" if y["averaged_vs_previous"] is None
                   else f"{y['averaged_vs_previous']:.4f} / {y['eq2_vs_previous']:.4f}")
             e2, e4 = y["tip_compliance_error"]
             lines.append(f"| {r['seta']} | {y['elements']} | {y['averaged']:.4f} / {y['eq2']:.4f} | {vs} | "
+                         f"{y['averaged_vs_spring']:.4f} / {y['eq2_vs_spring']:.4f} | "
                          f"{y['fe_criterion']:.1e} | {y['held_out_criterion']:.1e} | {e2:.1e}, {e4:.1e} | "
                          f"{y['kappa']:.3f} | {y['rays']} | {y['seconds']:.0f} |")
     lines += ["", "The same soft tip (n = 8) on 16 elements: IoU against its region on 8 (averaged / eq2): " +

@@ -228,7 +228,7 @@ def test_a_soft_tip_that_does_not_match_is_refused_in_one_line(linear_setae):
     """junction_seta's mesh and length, a calibration mesh that does not resolve the soft tip, and a soft_tip flag
     (or a junction) that does not match what the coupled seta's table records."""
     from calibration.coupled import CoupledSettings, calibrate_coupled
-    from calibration.pad import junction_seta, matched_padded_seta
+    from calibration.pad import junction_seta, junction_settings, matched_padded_seta
     from reduced import CoupledSeta
 
     (seta, contact, lin, geo, lp), (_, _, _, _, other) = linear_setae[:2]
@@ -248,14 +248,18 @@ def test_a_soft_tip_that_does_not_match_is_refused_in_one_line(linear_setae):
         calibrate_coupled(soft, contact, CoupledSettings(n_elements=12))
     tipped = CoupledSeta(lin.theta0, lin.lam, lin.compliance, lin.moment_gain,
                          source={"soft_tip": soft.modulus.as_dict()})
-    with pytest.raises(ValueError, match=r"^soft_tip: expected False for a coupled seta calibrated without a soft "
-                                         r"tip .*, got True$"):
+    with pytest.raises(ValueError, match=r"^soft_tip: expected False for a coupled seta calibrated without the "
+                                         r"junction .*, got True$"):
         matched_padded_seta(lin, geo, lp, soft_tip=True)
-    with pytest.raises(ValueError, match=r"^soft_tip: expected True for a coupled seta calibrated on junction_seta"):
+    with pytest.raises(ValueError, match=r"^soft_tip: expected True for a coupled seta calibrated with the junction"):
         matched_padded_seta(tipped, geo, lp)
-    with pytest.raises(ValueError, match=r"^linear.rotational_compliance: expected the .* the coupled seta's soft "
-                                         r"tip carries"):
+    with pytest.raises(ValueError, match=r"^linear.rotational_compliance: expected the .* the coupled seta's table "
+                                         r"carries"):
         matched_padded_seta(tipped, geo, other, soft_tip=True)
+    with pytest.raises(ValueError, match=r"^tip_spring: expected a number > 0, got -1"):
+        CoupledSettings(tip_spring=-1.0)
+    with pytest.raises(ValueError, match=r"^settings: expected a calibration.coupled.CoupledSettings, got 'dict'$"):
+        junction_settings(seta, contact, lp, {})
     with pytest.raises(ValueError, match=r"^coupled: expected a reduced.CoupledSeta, got 'NoneType'$"):
         matched_padded_seta(None, geo, lp)
 

@@ -1,7 +1,6 @@
 """The pad on its Winkler layer (reduced/pad.py, reduced/padded.py, calibration/pad.py): closed forms, limits,
 equilibrium, and the padded reduced seta against the 2-D contact-stress model on a coarse mesh."""
 import math
-from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -184,20 +183,21 @@ def test_padded_region_against_a_coarse_2d_region():
     """Detachment loads of the padded coupled seta against the 2-D model's default (averaged) criterion on 12 rays of
     a coarse mesh (20 x 2 + 2), slender strip (h = 2.1 µm); the coupled setae calibrated from the beam on the same 12
     directions (the table's rays: no interpolation in angle, so no refinement is needed; 48 rays give the same
-    errors to 1e-4), 2-6 s each.
+    errors to 1e-4), 2-4 s each.
 
     * On the 2-D level's own linear junction solved on the same mesh, with the junction's rotational compliance
-      carried by a soft tip of the seta (calibration.pad.junction_seta, one element of 16), the linear limit is the
-      2-D model's and the large-rotation response the beam's with the junction in series: largest relative
-      difference below 0.03 and mean below 0.008 (measured 0.0251 and 0.0058); the soft tip of one element of 8 is
-      farther (0.0334 and 0.0076; 32 and 64 elements: 0.018 and 0.0135 largest, the concentrated junction's limit).
+      as a spring at the guided tip (calibration.pad.junction_settings), the linear limit is the 2-D model's and
+      the large-rotation response the beam's with the junction in series: largest relative difference below 0.012
+      and mean below 0.005 (measured 0.0083 and 0.0036). Carried by a soft tip of the seta instead
+      (calibration.pad.junction_seta) it is farther, the more the longer the tip: one element of 16, 0.0251 and
+      0.0058, of 64, 0.0135 and 0.0042 (measured, not asserted: each is a calibration on that many elements).
     * The same junction with the guided seta's remainder scaled by rho instead (measured 0.039 and 0.017) fails
       that bound and passes 0.06 / 0.022; with the linear seta (no remainder) it is off by up to a factor of 6.
     * The closed-form Winkler pad: largest 0.15 and mean 0.06 (measured 0.120 and 0.034; the coarse mesh is 4-7 %
       from its limit in IoU, docs/detachment.md §6). The rigid pad (Eq. 2, the coupled seta alone) is off by a
       factor of about 2 on this seta: the test fails on it."""
     from calibration.coupled import CoupledSettings, calibrate_coupled
-    from calibration.pad import junction_seta, matched_padded_seta, pad_geometry, padded_seta
+    from calibration.pad import junction_settings, matched_padded_seta, pad_geometry, padded_seta
     from fem import Contact, Seta
     from fem.continuum import ContinuumSetup, MeshSpec, MicroSeta, micro_contact
     from fem.continuum.detachment import adhesion_region
@@ -219,14 +219,15 @@ def test_padded_region_against_a_coarse_2d_region():
         assert np.all(status == "detached")
         return np.abs(r / ref - 1)
 
-    def soft_tip(n):
-        soft = calibrate_coupled(junction_seta(seta, contact, lp, n_elements=n), contact,
-                                 replace(settings, n_elements=n))
-        return error(matched_padded_seta(soft, geo, lp, "averaged", soft_tip=True))
-
-    err, coarser = soft_tip(16), soft_tip(8)
-    assert err.max() < 0.03 and err.mean() < 0.008, err
-    assert coarser.max() > err.max() and coarser.mean() > err.mean(), (coarser, err)
+    sprung = calibrate_coupled(seta, contact, junction_settings(seta, contact, lp, settings))
+    # the table's linear tip compliance is the junction's (the spring in series with the beam's own S_aa), and the
+    # beam resolves it (the spring has no length): its discretisation error, 8 against 16 elements, 1.5e-6 measured
+    assert sprung.source["tip_spring"]["rotational_compliance"] == pytest.approx(lp.rotational_compliance, rel=1e-12)
+    assert sprung.table.error["fe_criterion"] < 1e-5
+    padded = matched_padded_seta(sprung, geo, lp, "averaged", soft_tip=True)
+    assert padded.rho == pytest.approx(1.0, rel=1e-12)
+    err = error(padded)
+    assert err.max() < 0.012 and err.mean() < 0.005, err
     err = error(matched_padded_seta(coupled, geo, lp, "averaged"))
     assert err.max() > 0.03 and err.max() < 0.06 and err.mean() < 0.022, err
     assert error(matched_padded_seta(coupled.linear, geo, lp, "averaged")).max() > 0.5
