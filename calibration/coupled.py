@@ -629,10 +629,9 @@ def _soft_tip(seta, settings) -> dict | None:
     """What the table records of a seta with a soft tip (:class:`calibration.pad.SoftTip`: the junction's rotational
     compliance it carries), None for any other seta; a soft tip that the calibration mesh does not resolve (no node
     at its start) is refused in one line."""
-    from .pad import SoftTip
-
     tip = getattr(seta, "modulus", None)
-    if not isinstance(tip, SoftTip):
+    # a calibration.pad.SoftTip, recognised by what it offers (calibration.pad imports this module, not back)
+    if not (callable(getattr(tip, "resolved_on", None)) and callable(getattr(tip, "as_dict", None))):
         return None
     from fem.clamped import default_elements
 
