@@ -522,6 +522,11 @@ def write_outputs(res, out_dir, run_id: str | None = None, cache=None) -> dict:
         # one line: its table is large, and an indented document costs the pure-Python JSON encoder (0.1 s a run)
         files["coupled_seta"] = write_text(p("coupled_seta.json"), json_text(res.models["coupled"].as_dict(),
                                                                              indent=None) + "\n")
+    if "padded" in res.models:  # the padded seta itself: calibration.padded_codec.from_dict(json.load(f))
+        from .padded_codec import as_dict
+
+        files["padded_seta"] = write_text(p("padded_seta.json"), json_text(as_dict(res.models["padded"]),
+                                                                           indent=None) + "\n")
     if show:
         files["regions_figure"] = fig("regions.png", lambda path: regions_figure(dataclasses.replace(res, regions=show),
                                                                                   path))

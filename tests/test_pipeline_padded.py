@@ -62,6 +62,15 @@ def test_the_padded_region_is_written_and_in_the_manifest(first):
         assert (out / name).is_file() and name in manifest, name
     doc = json.loads((out / "region_padded.json").read_text())
     assert doc["parameters"]["model"] == "PaddedSeta" and doc["area"] == pytest.approx(res.regions["padded"].area)
+    # the padded seta itself, read back with reduced alone: the same criterion to the bit
+    import numpy as np
+
+    from calibration.padded_codec import from_dict
+
+    again = from_dict(json.loads((out / "padded_seta.json").read_text()))
+    ft, fn = np.array([0.01, -0.02, 0.05]), np.array([0.02, 0.01, -0.1])
+    np.testing.assert_array_equal(again.criterion(ft, fn), res.models["padded"].criterion(ft, fn))
+    assert "padded_seta.json" in manifest
     # the junction is the 2-D level's on its reference mesh, and the soft tip carries all of its rotation (rho = 1)
     s = json.loads((out / "summary.json").read_text())
     assert s["padded_seta"]["mesh"] == [12, 1, 1] and s["padded_seta"]["rho"] == pytest.approx(1.0, abs=1e-12)
