@@ -269,7 +269,7 @@ PADDED_MARGIN = 1.6
 
 def _sources_digest(*names) -> str:
     """SHA-256 of calibration modules' sources (the padded seta's build is calibration code: an edited build is
-    never served from the cache)."""
+    never served from the cache; the reduced and common sources enter by :func:`calibration.derived.derived_version`)."""
     import hashlib
     from pathlib import Path
 
@@ -322,12 +322,19 @@ def fe_padded(scene, cache: Cache, counter: dict | None = None) -> Padded:
 
     def decode(doc):
         i = dict(doc["info"])
-        return Padded(from_dict(doc["model"]), tuple(int(v) for v in i["mesh"]), float(i["rho"]), float(i["kappa"]),
-                      float(i["delta"]), int(i["elements"]), float(i["junction_seconds"]), float(i["seconds"]))
+        if not isinstance(i["elements"], int) or isinstance(i["elements"], bool):
+            raise ValueError(f"elements: expected an integer, got {i['elements']!r}")
+        model = from_dict(doc["model"])
+        # what this build makes: a tabulated coupled seta, the 2-D level's criterion and junction
+        if model.table is None or model.criterion_law is None or model.junction is None:
+            raise ValueError("model: expected a tabulated seta with the 2-D level's criterion and junction")
+        return Padded(model, tuple(int(v) for v in i["mesh"]), float(i["rho"]), float(i["kappa"]),
+                      float(i["delta"]), i["elements"], float(i["junction_seconds"]), float(i["seconds"]))
 
     return cached(cache, "padded", Padded, compute, decode=decode, encode=encode, seta=scene.seta,
                   contact=scene.contact, mesh=mesh, settings=settings, measure="averaged",
-                  code=_sources_digest("pad", "coupled", "padded_codec"), layout=1)
+                  code=_sources_digest("pad", "coupled", "padded_codec", "pipeline"), reduced=derived.derived_version(),
+                  layout=1)
 
 
 def _vtk_load(region) -> tuple[float, float]:

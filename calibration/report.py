@@ -299,8 +299,8 @@ def main_region(regions: dict, fd: dict | None) -> dict | None:
                 "against": fd["reference"], "iou": d["iou"], "iou_error": d.get("iou_error"), "rays": fd.get("rays")}
     name = min(names, key=lambda n: ACCURACY_ORDER.index(n) if n in ACCURACY_ORDER else len(ACCURACY_ORDER))
     return {"model": name, "file": f"region_{name}.csv",
-            "basis": "not measured in this run: the most accurate against the 2-D level on the default seta "
-                     "(docs/detachment.md §6.2)"}
+            "basis": "not measured in this run: the first of " + ", ".join(ACCURACY_ORDER) + " (their order "
+                     "against the 2-D level on the default seta, docs/detachment.md §6.2) that the run calibrated"}
 
 
 def model_error_figure(me, path: str) -> str:

@@ -174,7 +174,11 @@ def parse_scene(data: dict, source: str = "<scene>") -> Scene:
     t = check_keys(data.get("models", {}), {"calibrated", "thesis", "padded_elements"}, w)
     kw["calibrated"] = get_names(t, "calibrated", w, MODELS, Scene.calibrated)
     if "padded_elements" in t:
-        kw["padded_elements"] = get_number(t, "padded_elements", w, None, lo=1, hi=1024, integer=True)
+        if "padded" not in kw["calibrated"]:
+            raise ValueError(f"{w}: key 'padded_elements' sets the padded seta's soft tip, but 'padded' is not in "
+                             "'calibrated'")
+        # the soft tip is one element: at most half the seta (calibration.pad.junction_seta)
+        kw["padded_elements"] = get_number(t, "padded_elements", w, None, lo=2, hi=1024, integer=True)
     want_thesis = validate.flag(f"{w}: key 'thesis'", t.get("thesis", True))
 
     w = f"{source}: [thesis]"

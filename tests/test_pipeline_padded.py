@@ -216,3 +216,37 @@ def test_a_damaged_padded_document_is_refused_and_recomputed(first):
     c = doc["criterion"]
     with pytest.raises(ValueError, match="forms"):  # forms that are not the means' own
         from_dict({**doc, "criterion": {**c, "forms": [[f[0] + 1.0, f[1], f[2]] for f in c["forms"]]}})
+
+
+def test_an_edit_of_the_reduced_code_is_a_new_padded_entry(first, monkeypatch):
+    # the padded seta's criterion is reduced code (InfluenceCriterion's decimation): its entry is keyed by the
+    # digest of the reduced and common sources, so an edited reduced/ recomputes it (here: the build is reached)
+    from calibration import derived, pad
+    from calibration.cache import Cache
+    from calibration.pipeline import fe_padded
+    from calibration.scene import load_scene
+
+    tmp, _, _ = first
+    scene = load_scene(str(tmp / "scene.toml"))
+    assert fe_padded(scene, Cache(tmp / "cache"), {}).elements == 8  # the stored entry, read
+
+    class Reached(Exception):
+        pass
+
+    def build(*args, **kwargs):
+        raise Reached
+
+    monkeypatch.setattr(pad, "linear_pad_response", build)
+    monkeypatch.setattr(derived, "derived_version", lambda: "edited reduced sources")
+    with pytest.raises(Reached):
+        fe_padded(scene, Cache(tmp / "cache"), {})
+
+
+@pytest.mark.parametrize("extra, match", [
+    ('calibrated = ["padded"]\npadded_elements = 1\n', "padded_elements"),
+    ('calibrated = ["gecko"]\npadded_elements = 16\n', "'padded' is not in 'calibrated'")])
+def test_padded_elements_are_checked(extra, match):
+    from calibration.scene import parse_scene_text
+
+    with pytest.raises(ValueError, match=match):
+        parse_scene_text(BODY + "[models]\n" + extra, "bad.toml")
