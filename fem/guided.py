@@ -33,6 +33,8 @@ class SprungModel:
         self._diag = int(model.band_flat_index(np.array(self.dof), np.array(self.dof)))
 
     def __getattr__(self, name):
+        if name == "model":  # not set yet (a copy or an unpickling builds the object without __init__)
+            raise AttributeError(name)
         return getattr(self.model, name)
 
     def energy(self, U):

@@ -412,7 +412,15 @@ def _march(idx, a, b, d, spring, theta0, f_t, f_n, k_t, step, x_range,
     snap_load[idx[lost]] = np.nan
     k = idx[snapped[idx]]
     if k.size and watch_folds:  # the fold to better than the march's grid: the maximum of q around the grid's best point
-        snap_from[k], snap_load[k] = _refine_fold(snap_from[k], 2.0 * step, f_t[k], f_n[k], theta0, k_t, spring)
+        x_f, q_f = _refine_fold(snap_from[k], 2.0 * step, f_t[k], f_n[k], theta0, k_t, spring)
+        # a refinement can only raise the grid's maximum (where q has no value around it, the grid's point stays)
+        better = np.isfinite(q_f) & (q_f >= snap_load[k])
+        snap_from[k] = np.where(better, x_f, snap_from[k])
+        snap_load[k] = np.where(better, q_f, snap_load[k])
+        # a fold at load factor >= 1 is not passed on the way to the load (round-off at a bifurcation): no snap
+        past = k[snap_load[k] >= 1.0]
+        snapped[past] = False
+        snap_load[past] = snap_from[past] = snap_to[past] = np.nan
 
 
 def _refine_fold(x, half, ft, fn, theta0, k_t, spring, n_iter=80):

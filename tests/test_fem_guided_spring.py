@@ -86,3 +86,15 @@ def test_fan_with_a_spring_equals_one_ray_paths_and_the_spring_softens_the_pad()
 def test_bad_tip_spring_is_one_clear_line(bad):
     with pytest.raises(ValueError, match="tip_spring"):
         guided_path(SETA, 0.0, 1e-9, steps=1, n_elements=4, tip_spring=bad)
+
+
+def test_the_sprung_model_copies_and_pickles():
+    # calibration sends setae (and may send models) to worker processes: a copy is built without __init__
+    import copy
+    import pickle
+
+    from fem.guided import _model
+
+    m = _model(SETA, 3, 6, 1e-12)
+    for other in (copy.copy(m), copy.deepcopy(m), pickle.loads(pickle.dumps(m))):
+        assert other.k == m.k and other.dof == m.dof and other.n == m.n

@@ -124,3 +124,26 @@ def test_a_load_along_the_chord_just_past_buckling(rel):
     ch = np.flatnonzero(np.sign(r[1:]) != np.sign(r[:-1]))
     ref = _brentq(lambda z: residual(z, ft, fn, th0, kt, sp)[0], xs[ch[0]], xs[ch[0] + 1], xtol=1e-15)
     assert x == pytest.approx(ref, rel=1e-8)
+
+
+def test_snap_fields_are_a_fold_before_the_load():
+    """Where ``snapped`` is True, the fold's load factor lies in (0, 1) and is finite: along the chord at the buckling
+    load (a fold at load factor 1 + round-off, from the golden-section refinement) there is no snap, and on a fold
+    where the load factor has no value around the march's point the refinement keeps that point (it gave -inf)."""
+    from reduced.branch import radial_branch
+    from reduced.spring_laws import CubicSpring, LinearSpring
+
+    sp, th0 = LinearSpring(0.04125), 0.7
+    for kt, ft, fn in [(1e6, -0.031549741526912034, -0.026573980694731505),
+                       (math.inf, -0.0315497402255167, -0.02657397959858134)]:
+        e = radial_branch(sp, th0, np.array([ft]), np.array([fn]), kt)
+        assert e.admissible[0] and not e.snapped[0] and math.isnan(e.snap_load[0])
+    cub = CubicSpring(k1=0.001339067909718994, k2=-0.2025339343749868, k3=0.08814703931638694,
+                      theta0=0.9000022860228258)
+    e = radial_branch(cub, 0.9000022860228258, np.array([3.644869287316775e-06]), np.array([7.842840546976928e-06]),
+                      math.inf)
+    assert e.snapped[0] and 0.0 < e.snap_load[0] < 1.0
+    # the load factor at the fold is an equilibrium there: R(snap_from; snap_load) = 0
+    r, _ = residual(e.snap_from[0], 3.644869287316775e-06, 7.842840546976928e-06, 0.9000022860228258, math.inf, cub,
+                    s=e.snap_load[0])
+    assert abs(r) < 1e-12
