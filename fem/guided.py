@@ -18,6 +18,8 @@ from functools import lru_cache
 
 import numpy as np
 
+from common import validate
+
 from .beam import Cholesky, Constraints
 from .clamped import make_model, root_dofs, tip_load_vector
 from .errors import ConvergenceError
@@ -58,13 +60,8 @@ class SprungModel:
 
 
 def _check_tip_spring(tip_spring):
-    if tip_spring is None:
-        return None
-    k = tip_spring
-    if isinstance(k, bool) or not isinstance(k, (int, float, np.floating, np.integer)) or not (np.isfinite(k) and k > 0):
-        raise ValueError(f"tip_spring = {tip_spring!r}: expected None (the tip rotation held) or a rotational "
-                         "stiffness in N m/rad, finite and > 0")
-    return float(k)
+    """None (the tip rotation held) or the spring's stiffness (N m/rad), finite and > 0."""
+    return None if tip_spring is None else validate.positive("tip_spring (N m/rad; None holds the tip)", tip_spring)
 
 
 @lru_cache(maxsize=8)
