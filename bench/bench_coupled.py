@@ -49,6 +49,32 @@ FAMILY = (
 )
 
 
+def run_family(argv, description: str, stem: str, measure, markdown, date_format: str = "%Y-%m-%d") -> int:
+    """The command line of a benchmark over :data:`FAMILY` (``--only``, ``--out``): ``measure(*member)`` per member
+    (its time on stderr), then ``STEM.json`` (with the date and command) and ``STEM.md`` (``markdown(rows)``,
+    also printed) in the output folder."""
+    import os
+
+    ap = argparse.ArgumentParser(description=description)
+    ap.add_argument("--only", nargs="*", default=None, help="names (substrings) of family members to run")
+    ap.add_argument("--out", default="seta-out/bench", help=f"folder for {stem}.json and .md")
+    args = ap.parse_args(argv)
+    os.makedirs(args.out, exist_ok=True)
+    rows = []
+    for member in FAMILY:
+        if args.only and not any(s in member[0] for s in args.only):
+            continue
+        t0 = time.perf_counter()
+        rows.append(measure(*member))
+        print(f"{member[0]}: {time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
+    stamp = {"date": time.strftime(date_format, time.gmtime()),
+             "command": f"python bench/bench_{stem}.py " + " ".join(argv or sys.argv[1:])}
+    write_text(os.path.join(args.out, f"{stem}.json"), json.dumps({**stamp, "rows": rows}, indent=1))
+    write_text(os.path.join(args.out, f"{stem}.md"), markdown(rows))
+    print(markdown(rows))
+    return 0
+
+
 #: largest load magnitude followed on a reference ray (the coupled calibration's r_cap): a ray still stuck there is
 #: "open" (only rays close to the surface's direction can get there: every other ray leaves the window first)
 T_MAX = 5.0

@@ -17,17 +17,11 @@ writes ``coupled_rays.json`` and ``coupled_rays.md`` under ``DIR`` (default ``./
 """
 from __future__ import annotations
 
-import argparse
-import json
 import math
-import os
-import sys
-import time
 
 import numpy as np
 
-from bench_coupled import FAMILY, family_member
-from common.io import write_text
+from bench_coupled import family_member, run_family
 from reduced.metrics import boundary_distance
 
 
@@ -75,25 +69,7 @@ def markdown(rows) -> str:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--only", nargs="*", default=None, help="names (substrings) of family members to run")
-    ap.add_argument("--out", default="seta-out/bench", help="folder for coupled_rays.json and .md")
-    args = ap.parse_args(argv)
-    os.makedirs(args.out, exist_ok=True)
-    rows = []
-    for member in FAMILY:
-        if args.only and not any(s in member[0] for s in args.only):
-            continue
-        t0 = time.perf_counter()
-        rows.append(measure(*member))
-        print(f"{member[0]}: {time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
-    stamp = {"date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
-             "command": "python bench/bench_coupled_rays.py " + " ".join(argv or sys.argv[1:])}
-    write_text(os.path.join(args.out, "coupled_rays.json"), json.dumps({**stamp, "rows": rows}, indent=1))
-    write_text(os.path.join(args.out, "coupled_rays.md"), markdown(rows))
-    print(markdown(rows))
-    return 0
-
+    return run_family(argv, __doc__.splitlines()[0], "coupled_rays", measure, markdown, date_format="%Y-%m-%d %H:%M UTC")
 
 if __name__ == "__main__":
     raise SystemExit(main())

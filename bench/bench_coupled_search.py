@@ -10,16 +10,12 @@ writes ``coupled_search.json`` and ``coupled_search.md`` under ``DIR`` (default 
 """
 from __future__ import annotations
 
-import argparse
-import json
 import os
 import sys
-import time
 
 import numpy as np
 
-from bench_coupled import FAMILY, family_member
-from common.io import write_text
+from bench_coupled import family_member, run_family
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "tests"))
 from coupled_reference import BELOW, reference_boundary  # noqa: E402
@@ -66,25 +62,7 @@ def markdown(rows) -> str:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--only", nargs="*", default=None, help="names (substrings) of family members to run")
-    ap.add_argument("--out", default="seta-out/bench", help="folder for coupled_search.json and .md")
-    args = ap.parse_args(argv)
-    os.makedirs(args.out, exist_ok=True)
-    rows = []
-    for member in FAMILY:
-        if args.only and not any(s in member[0] for s in args.only):
-            continue
-        t0 = time.perf_counter()
-        rows.append(measure(*member))
-        print(f"{member[0]}: {time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
-    stamp = {"date": time.strftime("%Y-%m-%d"),
-             "command": "python bench/bench_coupled_search.py " + " ".join(argv or sys.argv[1:])}
-    write_text(os.path.join(args.out, "coupled_search.json"), json.dumps({**stamp, "rows": rows}, indent=1))
-    write_text(os.path.join(args.out, "coupled_search.md"), markdown(rows))
-    print(markdown(rows))
-    return 0
-
+    return run_family(argv, __doc__.splitlines()[0], "coupled_search", measure, markdown)
 
 if __name__ == "__main__":
     raise SystemExit(main())
