@@ -628,17 +628,23 @@ def calibrate_coupled(seta, contact, settings: CoupledSettings = CoupledSettings
 def _soft_tip(seta, settings) -> dict | None:
     """What the table records of a seta with a soft tip (:class:`calibration.pad.SoftTip`: the junction's rotational
     compliance it carries), None for any other seta; a soft tip that the calibration mesh does not resolve (no node
-    at its start) is refused in one line."""
+    at its start: a uniform mesh of the wrong count, or ``n_elements=None``, fem's graded mesh) or whose recorded
+    compliance is not a number > 0 is refused in one line."""
     tip = getattr(seta, "modulus", None)
     # a calibration.pad.SoftTip, recognised by what it offers (calibration.pad imports this module, not back)
     if not (callable(getattr(tip, "resolved_on", None)) and callable(getattr(tip, "as_dict", None))):
         return None
-    from fem.clamped import default_elements
+    from common import validate
 
-    n = default_elements(settings.order) if settings.n_elements is None else settings.n_elements
+    n, k = settings.n_elements, tip.elements()
+    if n is None:  # fem's adaptive graded mesh (the linear part's), which has no node at the soft tip's start
+        raise validate.expected("settings.n_elements", f"a multiple of {k} uniform elements for this seta's soft tip "
+                                "(None is fem's graded mesh, which does not resolve it)", n)
     if not tip.resolved_on(n):
-        raise ValueError(f"settings.n_elements: expected a multiple of {tip.elements()} for this seta's soft tip "
-                         f"(over 1/{tip.elements()} of its length, calibration.pad.junction_seta), got {n}")
+        raise validate.expected("settings.n_elements", f"a multiple of {k} for this seta's soft tip (over 1/{k} of its "
+                                "length, calibration.pad.junction_seta)", n)
+    validate.positive("the soft tip's rotational_compliance (calibration.pad.junction_seta sets it)",
+                      tip.rotational_compliance)
     return tip.as_dict()
 
 
