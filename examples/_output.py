@@ -5,6 +5,8 @@
 from __future__ import annotations
 
 import argparse
+import os
+import sys
 import time
 from pathlib import Path
 
@@ -15,6 +17,24 @@ class Parser(argparse.ArgumentParser):
 
     def error(self, message):
         self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def run(prog: str, work, *args, **kwargs):
+    """``work(*args, **kwargs)``, with what a user or the machine can cause (bad input, a solver that stopped, a full
+    disk, ...) said in one line on stderr (``examples/NAME.py: error: ...``) and the ``seta`` command's exit code
+    for it (:data:`calibration.cli.EXIT_CODES`), never a traceback. ``SETA_DEBUG=1`` in the environment shows the
+    traceback instead."""
+    try:
+        return work(*args, **kwargs)
+    except (Exception, KeyboardInterrupt) as exc:  # every failure becomes one line and its code
+        if os.environ.get("SETA_DEBUG"):
+            raise
+        from calibration.cli import EXIT_CODES, classify
+
+        kind, message = classify(exc)
+        message = message.replace("`seta --debug ...`", "SETA_DEBUG=1")
+        print(f"{prog}: error: {' '.join(message.split())}", file=sys.stderr)
+        sys.exit(EXIT_CODES[kind])
 
 
 def count(minimum: int = 1):

@@ -53,13 +53,13 @@ def table(rows) -> str:
 
 
 if __name__ == "__main__":
-    from _output import count, parser
+    from _output import count, parser, run
 
     from common.io import write_text
 
     p = parser("array_roughness", __doc__.splitlines()[0])
     p.add_argument("--setae", type=count(1), default=400)
     args = p.parse_args()
-    text = table(study(setae=args.setae))
+    text = run("examples/array_roughness.py", lambda: table(study(setae=args.setae)))
     print(text, end="")
-    print(f"wrote {write_text(args.out / 'array_roughness.md', text)}")
+    print(f"wrote {run('examples/array_roughness.py', write_text, args.out / 'array_roughness.md', text)}")

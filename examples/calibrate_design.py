@@ -20,8 +20,10 @@ def thesis_targets(modulus_bounds=(1.45e9, 1.75e9), taper_bounds=(0.05, 1.0), el
 
 
 if __name__ == "__main__":
+    from _output import run
+
     for bounds in ((1.45e9, 1.75e9), (0.5e9, 50e9)):
-        r = thesis_targets(bounds)
+        r = run("examples/calibrate_design.py", thesis_targets, bounds)
         print(f"modulus in [{bounds[0]:.3g}, {bounds[1]:.3g}] Pa: {r.message}")
         print("  parameters:", {k: f"{v:.4g}" for k, v in r.parameters.items()})
         print("  achieved:", {k: f"{v:.4g}" for k, v in r.achieved.items()})

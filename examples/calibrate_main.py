@@ -1,12 +1,11 @@
 """The main job's steps as library calls: a tokay seta -> FE stiffnesses -> reduced parameters -> regions.
 
-Run ``python examples/calibrate_main.py [OUT]`` for the full default scene with every output (what ``seta run``
-does); the functions below are what a calibration script calls, and ``tests/test_calibration_examples.py`` runs
+Run ``python examples/calibrate_main.py [--out DIR]`` (default ``./seta-out/calibrate_main``) for the full default
+scene with every output (what ``seta run`` does); the functions below are what a calibration script calls, and ``tests/test_calibration_examples.py`` runs
 them on a coarse mesh.
 """
 import dataclasses
 import math
-import sys
 
 from calibration.calibrate import calibrate, fit_from_path
 from calibration.cache import Cache
@@ -33,10 +32,14 @@ def only_stiffness(elements: int = 16):
 
 
 if __name__ == "__main__":
-    cal, fit, gecko, thesis = steps()
+    from _output import parser
+    from _output import run as guarded
+
+    args = parser("calibrate_main", __doc__.splitlines()[0]).parse_args()
+    cal, fit, gecko, thesis = guarded("examples/calibrate_main.py", steps)
     print(f"eta = {cal.eta:.4g}, k_c = {cal.k_c:.4g}, k_t = {cal.k_t:.4g}, theta0 = {math.degrees(cal.theta0):.3g} deg")
     print(f"Eq. 5: k1 = {fit.k1:.4g}, k2 = {fit.k2:.4g}, k3 = {fit.k3:.4g}, rms error {fit.rms_error:.2%}")
     print(f"area: calibrated {gecko.area:.4g}, thesis {thesis.area:.4g}; robustness {gecko.robustness:.4g}, "
           f"{thesis.robustness:.4g}")
-    res, files = run(default_scene(), sys.argv[1] if len(sys.argv) > 1 else "seta-out")
+    res, files = guarded("examples/calibrate_main.py", run, default_scene(), args.out)
     print(f"report: {files['report_html']}")

@@ -1,11 +1,9 @@
 """A sweep: how the taper and the arc angle of a seta set eta, k_c, k_t, the region's area and its robustness.
 
-``python examples/calibrate_sweep.py [OUT]`` runs a 6 x 4 grid on all cores with the coupled reduced seta's region
+``python examples/calibrate_sweep.py [--out DIR]`` (default ``./seta-out/calibrate_sweep``) runs a 6 x 4 grid on all cores with the coupled reduced seta's region
 (the default model, about 1 s of FE rays a point, the two-spring region beside it); ``sweep(out, n_taper, n_arc,
 model="two-springs")`` is what ``tests/test_calibration_examples.py`` runs at small size.
 """
-import sys
-
 from calibration.scene import default_scene_text, parse_scene
 from calibration.sweep import run_sweep
 from common.toml import loads_toml
@@ -26,7 +24,10 @@ def sweep(out, n_taper: int = 6, n_arc: int = 4, region_n: int = 100, workers=No
 
 
 if __name__ == "__main__":
-    res = sweep(sys.argv[1] if len(sys.argv) > 1 else "seta-sweep")
+    from _output import parser, run
+
+    args = parser("calibrate_sweep", __doc__.splitlines()[0]).parse_args()
+    res = run("examples/calibrate_sweep.py", sweep, args.out)
     print(f"{res.n_points} points, {res.n_resumed} resumed; figure: {res.files['figure']}")
     for p in res.points:
         print(", ".join(f"{k} = {v:.4g}" for k, v in p.items() if isinstance(v, float)))

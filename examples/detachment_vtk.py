@@ -21,6 +21,6 @@ def series(folder, direction=(1.0, 1.0), n_steps=10, mesh=None):
 
 
 if __name__ == "__main__":
-    from _output import parser
+    from _output import parser, run
 
-    print(series(parser("detachment_vtk", __doc__.splitlines()[0]).parse_args().out))
+    print(run("examples/detachment_vtk.py", series, parser("detachment_vtk", __doc__.splitlines()[0]).parse_args().out))

@@ -65,7 +65,7 @@ balance = abs(_vertical - result.lam[-1]) / result.lam[-1]
 
 if __name__ == "__main__":
     import matplotlib.pyplot as plt
-    from _output import parser
+    from _output import parser, run
 
     args = parser("fem_deep_arch", "Deep circular arch: limit load against DaDeppo & Schmidt (1975)").parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
@@ -73,5 +73,5 @@ if __name__ == "__main__":
     plt.plot(crown_deflection, lam, ".-")
     plt.xlabel("crown deflection / R")
     plt.ylabel("P R^2 / EI")
-    plt.savefig(args.out / "fem_deep_arch.png", dpi=120)
+    run("examples/fem_deep_arch.py", plt.savefig, args.out / "fem_deep_arch.png", dpi=120)
     print(f"wrote {args.out / 'fem_deep_arch.png'}")

@@ -25,5 +25,9 @@ err = float(np.linalg.norm(_tip - _root))
 rotation_err = abs(solution.tip_rotation - 2.0 * math.pi)
 
 if __name__ == "__main__":
+    from _output import parser, run
+
+    args = parser("fem_full_circle", __doc__.splitlines()[0]).parse_args()
     print("tip-root distance / L", err, "tip rotation - 2 pi", rotation_err)
-    solution.plot("fem_full_circle.png")
+    args.out.mkdir(parents=True, exist_ok=True)
+    print(f"wrote {run('examples/fem_full_circle.py', solution.plot, args.out / 'fem_full_circle.png')}")

@@ -16,9 +16,14 @@ reference = compliance_to_stiffness(unit_load_compliance(seta), seta.chord_lengt
 err = max(abs(getattr(result, k) / reference[k] - 1.0) for k in FIVE)
 
 if __name__ == "__main__":
+    from _output import parser, run
+
+    args = parser("fem_seta_stiffness", __doc__.splitlines()[0]).parse_args()
     for k in FIVE + ("beta_f", "beta_m", "eta"):
         print(f"{k:7s} {getattr(result, k):.8e}  reference {reference[k]:.8e}")
     print("dimensionless", result.dimensionless(Contact()))
     print("max relative error", err, "computed in", result.seconds, "s")
     P = 0.5 * (result.K_c + result.K_g) / seta.chord_length  # about 0.5 rad of chord rotation
-    solve(seta, shear=P, tip="guided", steps=4).plot("fem_seta_stiffness.png")
+    args.out.mkdir(parents=True, exist_ok=True)
+    path = args.out / "fem_seta_stiffness.png"
+    print(f"wrote {run('examples/fem_seta_stiffness.py', lambda: solve(seta, shear=P, tip='guided', steps=4).plot(path))}")
