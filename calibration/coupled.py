@@ -152,15 +152,91 @@ def _through(r: np.ndarray, bound: float) -> float:
     return float(r[past[0]] if past.size else r[-1])
 
 
-def complementary_energy(r: np.ndarray, u_r: np.ndarray) -> np.ndarray:
-    """``W*(r) = int_0^r u . phi_hat dr'`` along a ray from the radial displacement samples (cubic spline
-    quadrature: fourth order in the step)."""
+def spline_slopes(x: np.ndarray, y: np.ndarray, flat_start: np.ndarray) -> np.ndarray:
+    """Knot slopes (n, k) of the cubic interpolating splines through the columns of ``y`` (n, k) at the knots
+    ``x`` (n,): not-a-knot at the end, and at the start too, or a zero first derivative where ``flat_start``
+    (k,) is set. The same tridiagonal system as scipy's ``CubicSpline`` (``bc_type=((1, 0.0), 'not-a-knot')`` or
+    ``'not-a-knot'``), solved once for all the columns that share a start condition; fewer than four knots are
+    handed to ``CubicSpline`` itself (its special cases)."""
     from scipy.interpolate import CubicSpline
+    from scipy.linalg import solve_banded
 
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    flat_start = np.asarray(flat_start, dtype=bool)
+    n = x.size
+    out = np.empty_like(y)
+    if n < 4:
+        for j in range(y.shape[1]):
+            bc = ((1, 0.0), "not-a-knot") if flat_start[j] else "not-a-knot"
+            out[:, j] = CubicSpline(x, y[:, j], bc_type=bc)(x, 1)
+        return out
+    dx = np.diff(x)[:, None]
+    slope = np.diff(y, axis=0) / dx
+    A = np.zeros((3, n))
+    A[1, 1:-1] = 2.0 * (dx[:-1, 0] + dx[1:, 0])
+    A[0, 2:] = dx[:-1, 0]
+    A[-1, :-2] = dx[1:, 0]
+    b = np.empty_like(y)
+    b[1:-1] = 3.0 * (dx[1:] * slope[:-1] + dx[:-1] * slope[1:])
+    d = x[-1] - x[-3]
+    A[1, -1], A[-1, -2] = dx[-2, 0], d
+    b[-1] = (dx[-1] ** 2 * slope[-2] + (2.0 * d + dx[-1]) * dx[-2] * slope[-1]) / d
+    for flat in (False, True):
+        cols = np.flatnonzero(flat_start == flat)
+        if cols.size == 0:
+            continue
+        Ak, bk = A.copy(), b[:, cols].copy()
+        if flat:
+            Ak[1, 0], Ak[0, 1], bk[0] = 1.0, 0.0, 0.0
+        else:
+            d = x[2] - x[0]
+            Ak[1, 0], Ak[0, 1] = dx[1, 0], d
+            bk[0] = ((dx[0] + 2.0 * d) * dx[1] * slope[0, cols] + dx[0] ** 2 * slope[1, cols]) / d
+        out[:, cols] = solve_banded((1, 1), Ak, bk, overwrite_ab=True, overwrite_b=True, check_finite=False)
+    return out
+
+
+class HermitePieces:
+    """The piecewise cubic through the columns of ``y`` (n, k) with the knot slopes ``slopes`` at the knots ``x``
+    (n,), increasing: scipy's ``CubicHermiteSpline`` with the same coefficients, for all columns at once; the end
+    pieces extend beyond the knots. ``self(q)`` (m, k) at the points ``q`` (m,)."""
+
+    def __init__(self, x: np.ndarray, y: np.ndarray, slopes: np.ndarray):
+        self.x = np.asarray(x, dtype=float)
+        y, s = np.asarray(y, dtype=float), np.asarray(slopes, dtype=float)
+        dx = np.diff(self.x)[:, None]
+        slope = np.diff(y, axis=0) / dx
+        t = (s[:-1] + s[1:] - 2.0 * slope) / dx
+        # powers 3, 2, 1, 0 of the distance from each piece's left knot, (4, n - 1, k)
+        self.c = np.stack([t / dx, (slope - s[:-1]) / dx - t, s[:-1], y[:-1]])
+
+    def __call__(self, q) -> np.ndarray:
+        q = np.asarray(q, dtype=float)
+        i = np.clip(np.searchsorted(self.x, q, side="right") - 1, 0, self.x.size - 2)
+        t = (q - self.x[i])[:, None]
+        c = self.c[:, i]
+        return ((c[0] * t + c[1]) * t + c[2]) * t + c[3]
+
+    def integral_at_knots(self) -> np.ndarray:
+        """``int_{x_0}^{x_i}`` of each column at the knots, (n, k) (exact for the cubic pieces)."""
+        h = np.diff(self.x)[:, None]
+        c = self.c
+        pieces = (((c[0] * h / 4.0 + c[1] / 3.0) * h + c[2] / 2.0) * h + c[3]) * h
+        return np.concatenate([np.zeros((1, c.shape[2])), np.cumsum(pieces, axis=0)])
+
+
+def complementary_energy(r: np.ndarray, u_r: np.ndarray) -> np.ndarray:
+    """``W*(r) = int_0^r u . phi_hat dr'`` along a ray from the radial displacement samples at the loads ``r``
+    (increasing, from 0): the integral of their not-a-knot cubic spline (fourth order in the step)."""
     if r.size < 3:
         return np.concatenate([[0.0], np.cumsum(0.5 * (u_r[1:] + u_r[:-1]) * np.diff(r))])
-    anti = CubicSpline(r, u_r).antiderivative()
-    return anti(r) - anti(0.0)
+    y = np.asarray(u_r, dtype=float)[:, None]
+    pieces = HermitePieces(r, y, spline_slopes(r, y, np.zeros(1, bool)))
+    w = pieces.integral_at_knots()[:, 0]
+    if r[0] != 0.0:  # from 0, on the first piece continued to it
+        t, c = -float(r[0]), pieces.c[:, 0, 0]
+        w = w - (((c[0] * t / 4.0 + c[1] / 3.0) * t + c[2] / 2.0) * t + c[3]) * t
+    return w
 
 
 def ray_grid(r_end: float, r_scale: float, n: int) -> np.ndarray:
@@ -169,11 +245,13 @@ def ray_grid(r_end: float, r_scale: float, n: int) -> np.ndarray:
 
 
 class RayFit:
-    """One ray's remainders as smooth functions of ``r`` (cubic splines through the beam's states)."""
+    """One ray's remainders as smooth functions of ``r`` (cubic splines through the beam's states, all four on one
+    set of knots: :class:`HermitePieces`)."""
+
+    #: the remainders' columns in :attr:`pieces`
+    FIELDS = ("dm", "gw", "gw_r", "gw_p")
 
     def __init__(self, ray: RayStates, C: np.ndarray, a: np.ndarray):
-        from scipy.interpolate import CubicSpline
-
         self.ray, self.r_end = ray, float(ray.r[-1])
         e = np.array([math.cos(ray.phi), math.sin(ray.phi)])
         p = np.array([-e[1], e[0]])
@@ -184,27 +262,33 @@ class RayFit:
         ece, ecp = float(e @ C @ e), float(e @ C @ p)
         # dm, g = dW / r (dW = W* - r^2 e.Ce/2) and g_phi = u . e_phi - r e.C e_phi are O(r^2): their splines start
         # with zero slope, so that no spurious linear term spoils the linear limit; g_r = (dW_r - g) / r is O(r)
-        flat = ((1, 0.0), "not-a-knot")
-        self.dm = CubicSpline(r, ray.m_c - r * float(a @ e), bc_type=flat)
         rr = np.where(r > 0, r, 1.0)
         g = np.where(r > 0, (w - 0.5 * r * r * ece) / rr, 0.0)
-        self.gw = CubicSpline(r, g, bc_type=flat)
-        self.gw_r = CubicSpline(r, np.where(r > 0, (u_r - r * ece - g) / rr, 0.0))
-        self.gw_p = CubicSpline(r, u_p - r * ecp, bc_type=flat)
+        y = np.stack([ray.m_c - r * float(a @ e), g, np.where(r > 0, (u_r - r * ece - g) / rr, 0.0),
+                      u_p - r * ecp], axis=1)
+        self.pieces = HermitePieces(r, y, spline_slopes(r, y, np.array([True, True, False, True])))
+
+    def __call__(self, r) -> np.ndarray:
+        """The remainders at the loads ``r`` (m,), (m, 4) in the order of :attr:`FIELDS`."""
+        return self.pieces(r)
+
+    def dm(self, r) -> np.ndarray:
+        """The pad moment's remainder at the loads ``r``."""
+        return self.pieces(r)[:, 0]
 
     def covers(self, r) -> np.ndarray:
         return np.asarray(r) <= self.r_end * (1 + 1e-12)
 
 
-def _phi_slopes(phis, fits, grids, j):
+def _phi_slopes(phis, fits, grids, j, f0=None):
     """``d(dm)/d(phi)`` on ray ``j``'s grid from its neighbours (three-point, non-uniform; one-sided where a
-    neighbour does not reach; 0 where neither does)."""
+    neighbour does not reach; 0 where neither does); ``f0``: ray ``j``'s own ``dm`` there, if known."""
     n = len(phis)
     r = grids[j]
     lo, hi = fits[j - 1], fits[(j + 1) % n]
     h1 = (phis[j] - phis[j - 1]) % (2 * math.pi)
     h2 = (phis[(j + 1) % n] - phis[j]) % (2 * math.pi)
-    f0 = fits[j].dm(r)
+    f0 = fits[j].dm(r) if f0 is None else f0
     fm, fp = lo.dm(np.minimum(r, lo.r_end)), hi.dm(np.minimum(r, hi.r_end))
     m_ok, p_ok = lo.covers(r), hi.covers(r)
     both = (-h2 / (h1 * (h1 + h2))) * fm + ((h2 - h1) / (h1 * h2)) * f0 + (h1 / (h2 * (h1 + h2))) * fp
@@ -487,13 +571,10 @@ def _table(rays: list, C, a, settings, lam, fits: dict | None = None):
     fits = [fits[id(ray)] for ray in rays]
     phis = [ray.phi for ray in rays]
     grids = [ray_grid(f.r_end, r_scale, settings.n_r) for f in fits]
-    fields = {
-        "gw": [f.gw(g) for f, g in zip(fits, grids)],
-        "gw_s": [f.gw_r(g) * np.sqrt(g * g + r_scale ** 2) for f, g in zip(fits, grids)],
-        "gw_p": [f.gw_p(g) for f, g in zip(fits, grids)],
-        "dm": [f.dm(g) for f, g in zip(fits, grids)],
-        "dm_p": [_phi_slopes(phis, fits, grids, j) for j in range(len(rays))],
-    }
+    at = np.array([f(g) for f, g in zip(fits, grids)])  # (rays, n_r, 4): dm, gw, gw_r, gw_p on each grid
+    G = np.array(grids)
+    fields = {"gw": at[:, :, 1], "gw_s": at[:, :, 2] * np.sqrt(G * G + r_scale ** 2), "gw_p": at[:, :, 3],
+              "dm": at[:, :, 0], "dm_p": [_phi_slopes(phis, fits, grids, j, at[j, :, 0]) for j in range(len(rays))]}
     return ResponseTable(np.array(phis), np.array([f.r_end for f in fits]),
                          *(np.array(fields[k]) for k in ("gw", "gw_s", "gw_p", "dm", "dm_p")),
                          tuple(r.end for r in rays), r_scale)
