@@ -376,7 +376,7 @@ class BeamModel:
         sig, h = _pointwise(*(Z @ U.T).reshape(4, -1, B), self._psi0_z[:, None], self._EAw[:, None],
                             self._GAw[:, None], self._EIw[:, None], True)
         r = (Zt @ sig.reshape(-1, B)).T
-        return r, np.ascontiguousarray((H @ h.reshape(-1, B)).T)
+        return r, (H @ h.reshape(-1, B)).T  # a view, Fortran-ordered: the rows are read, not copied, downstream
 
     # ---- output fields ------------------------------------------------------------------------
     def fields(self, U: np.ndarray) -> dict:
@@ -414,17 +414,19 @@ def _pointwise(a, b, phi, kap, psi0, EA, GA, EI, tangent: bool):
     gam = -np.sin(phi) - a * s + b * c
     Nf, V = EA * eps, GA * gam  # section forces times the quadrature weights
     ope = 1.0 + eps
-    sig = np.stack([Nf * c - V * s, Nf * s + V * c, Nf * gam - V * ope, EI * kap])
+    sx, sy = Nf * c - V * s, Nf * s + V * c  # the section force's components (x, y)
+    sig = np.stack([sx, sy, Nf * gam - V * ope, EI * kap])
     if not tangent:
         return sig, None
     # d2W/dz2: material part D_a g_a g_a^T with g_eps = (c, s, gam, 0), g_gam = (-s, c, -ope, 0),
     # g_kap = (0, 0, 0, 1); geometric part N d2eps + V d2gam (only the phi rows and columns)
+    EAc, EAs, GAc, GAs = EA * c, EA * s, GA * c, GA * s
     h = np.stack([
-        EA * c * c + GA * s * s,
+        EAc * c + GAs * s,
         (EA - GA) * c * s,
-        EA * s * s + GA * c * c,
-        EA * c * gam + GA * s * ope - (Nf * s + V * c),
-        EA * s * gam - GA * c * ope + (Nf * c - V * s),
+        EAs * s + GAc * c,
+        EAc * gam + GAs * ope - sy,
+        EAs * gam - GAc * ope + sx,
         EA * gam * gam + GA * ope * ope - Nf * ope - V * gam,
         np.broadcast_to(EI, kap.shape),
     ])
@@ -487,6 +489,7 @@ class Constraints:
         self._zero = np.unique(np.concatenate([model.band_flat_index(d, o), model.band_flat_index(o, d)]))
         self._diag = model.band_flat_index(self.fixed, self.fixed)
         self._order = np.arange(n)
+        self._upper = None  # the upper band's gather (factorise_many), built on first use
 
     def factorise(self, ab_full: np.ndarray) -> Factorised:
         """LU of the constrained tangent; raises ``np.linalg.LinAlgError`` if exactly singular."""
@@ -511,17 +514,26 @@ class Constraints:
         The tangent is symmetric: a banded Cholesky factorisation is tried first (half the work of the LU, and a
         positive definite tangent has determinant sign +1); where it fails (not positive definite), the LU with
         its determinant sign."""
-        A = np.array(AB, dtype=float, order="C")
-        A[:, self._zero] = 0.0
-        A[:, self._diag] = 1.0
         m = self.model
+        AB = np.asarray(AB, dtype=float)
+        if self._upper is None:
+            self._setup_upper()
+        idx, zero, diag = self._upper
+        # the upper band (dpbtrf layout) of each tangent with the constrained rows and columns made identity,
+        # gathered for all tangents at once; row b, transposed, is Fortran-ordered: LAPACK factorises it in place
+        UB = AB[:, idx]
+        UB[:, zero[0], zero[1]] = 0.0
+        UB[:, diag[0], diag[1]] = 1.0
         out = []
-        for row in A:
-            band = row.reshape(m.n, m.band_rows).T
-            c, info = lapack.dpbtrf(band[m.kl:m.kl + m.ku + 1], lower=0)
+        for b in range(AB.shape[0]):
+            c, info = lapack.dpbtrf(UB[b].T, lower=0, overwrite_ab=True)
             if info == 0:
                 out.append(Cholesky(c))
                 continue
+            row = np.array(AB[b], dtype=float)
+            row[self._zero] = 0.0
+            row[self._diag] = 1.0
+            band = row.reshape(m.n, m.band_rows).T
             lu, piv, info = lapack.dgbtrf(band, m.kl, m.ku, overwrite_ab=True)
             if info > 0:
                 out.append(None)
@@ -529,6 +541,16 @@ class Constraints:
             odd = (np.count_nonzero(piv != self._order) + np.count_nonzero(lu[m.kl + m.ku] < 0.0)) % 2
             out.append(Factorised(lu, piv, m.kl, m.ku, -1 if odd else 1))
         return out
+
+    def _setup_upper(self):
+        """Where the upper band's entries (``c[r, j] = K[j - ku + r, j]``, LAPACK ``dpbtrf``) sit in the band
+        memory, (n, ku + 1), and which of them the constraints set to zero and to one (index pairs)."""
+        m = self.model
+        n, kd = m.n, m.ku
+        j, r = np.arange(n)[:, None], np.arange(kd + 1)[None, :]
+        idx = j * m.band_rows + m.kl + r
+        where = [np.unravel_index(np.flatnonzero(np.isin(idx.ravel(), at)), idx.shape) for at in (self._zero, self._diag)]
+        self._upper = (idx, *where)
 
 
 def band_to_sparse(model: BeamModel, ab: np.ndarray):

@@ -208,7 +208,9 @@ def guided_fan(seta, tension, shear, load_factors, *, order: int = 3, n_elements
     cons = Constraints(model, fixed)
     uv = Constraints(model, np.concatenate([fixed, np.arange(2, n, 3)]))
     free = cons.free
+    held = np.flatnonzero(~free)
     F = np.stack([tip_load_vector(model, seta, t, p, 0.0) for t, p in zip(T, P)])  # (B, n)
+    F_free = np.where(free, F, 0.0)  # the load on the free dofs: the tangent predictor's right-hand side
     S = model.sections
     stiff = np.finfo(float).eps * max(S.EA.max(), S.GA.max(), S.EI.max())
     h_min = float(np.diff(model.vertex_s).min())
@@ -256,7 +258,7 @@ def guided_fan(seta, tension, shear, load_factors, *, order: int = 3, n_elements
         if q.any():
             c = (U1[rows] - U[rows] + h1 * V[rows]) / np.where(h1 != 0, h1, 1.0) ** 2
             Up[q] += (h * h * c)[q]
-        Up[:, ~free] = 0.0
+        Up[:, held] = 0.0
         Up = relaxed(Up, lam_n, Fg)
         m = rows.size
         Un, prev = Up.copy(), np.full(m, np.inf)
@@ -271,11 +273,11 @@ def guided_fan(seta, tension, shear, load_factors, *, order: int = 3, n_elements
             if idx.size == 0:
                 break
             r, ab = model.assemble_many(Un[idx])
-            R = r - lam_n[idx, None] * Fg[idx]
-            R[:, ~free] = 0.0
+            load = lam_n[idx, None] * Fg[idx]
+            R = r - load
+            R[:, held] = 0.0
             res = np.abs(R).max(axis=1)
-            scale = np.maximum(np.maximum(np.abs(lam_n[idx, None] * Fg[idx]).max(axis=1), np.abs(r).max(axis=1)),
-                               1e-300)
+            scale = np.maximum(np.maximum(np.abs(load).max(axis=1), np.abs(r).max(axis=1)), 1e-300)
             ok = res <= settings.rtol * scale + settings.atol
             fint[idx[ok]], tang[idx[ok]], have_tangent[idx[ok]] = r[ok], ab[ok], True
             todo[idx[ok]] = False
@@ -330,7 +332,7 @@ def guided_fan(seta, tension, shear, load_factors, *, order: int = 3, n_elements
         displacements (SI)."""
         for i, b in enumerate(rows):
             if facs[i] is not None:
-                V[b] = facs[i].solve(np.where(free, F[b], 0.0))
+                V[b] = facs[i].solve(F_free[b])
         U1[rows], lam1[rows], has1[rows] = U[rows], lam[rows], True
         U[rows], lam[rows] = Un, lam_n
         moment = _pad_moments(model, seta, Un, fint, lam_n[:, None] * F[rows]) * model.M0
