@@ -414,22 +414,30 @@ def _pointwise(a, b, phi, kap, psi0, EA, GA, EI, tangent: bool):
     gam = -np.sin(phi) - a * s + b * c
     Nf, V = EA * eps, GA * gam  # section forces times the quadrature weights
     ope = 1.0 + eps
-    sx, sy = Nf * c - V * s, Nf * s + V * c  # the section force's components (x, y)
-    sig = np.stack([sx, sy, Nf * gam - V * ope, EI * kap])
+    # written into the stacked outputs term by term (the same products and sums, without the copies of a stack)
+    sig = np.empty((4,) + c.shape)
+    sx, sy, t = sig[0], sig[1], np.empty(c.shape)
+    np.subtract(np.multiply(Nf, c, out=sx), np.multiply(V, s, out=t), out=sx)  # the section force (x, y)
+    np.add(np.multiply(Nf, s, out=sy), np.multiply(V, c, out=t), out=sy)
+    np.subtract(np.multiply(Nf, gam, out=sig[2]), np.multiply(V, ope, out=t), out=sig[2])
+    np.multiply(EI, kap, out=sig[3])
     if not tangent:
         return sig, None
     # d2W/dz2: material part D_a g_a g_a^T with g_eps = (c, s, gam, 0), g_gam = (-s, c, -ope, 0),
     # g_kap = (0, 0, 0, 1); geometric part N d2eps + V d2gam (only the phi rows and columns)
     EAc, EAs, GAc, GAs = EA * c, EA * s, GA * c, GA * s
-    h = np.stack([
-        EAc * c + GAs * s,
-        (EA - GA) * c * s,
-        EAs * s + GAc * c,
-        EAc * gam + GAs * ope - sy,
-        EAs * gam - GAc * ope + sx,
-        EA * gam * gam + GA * ope * ope - Nf * ope - V * gam,
-        np.broadcast_to(EI, kap.shape),
-    ])
+    h = np.empty((7,) + c.shape)
+    np.add(np.multiply(EAc, c, out=h[0]), np.multiply(GAs, s, out=t), out=h[0])
+    np.multiply(np.multiply(EA - GA, c, out=h[1]), s, out=h[1])
+    np.add(np.multiply(EAs, s, out=h[2]), np.multiply(GAc, c, out=t), out=h[2])
+    np.subtract(np.add(np.multiply(EAc, gam, out=h[3]), np.multiply(GAs, ope, out=t), out=h[3]), sy, out=h[3])
+    np.add(np.subtract(np.multiply(EAs, gam, out=h[4]), np.multiply(GAc, ope, out=t), out=h[4]), sx, out=h[4])
+    h5 = h[5]
+    np.add(np.multiply(np.multiply(EA, gam, out=h5), gam, out=h5), np.multiply(np.multiply(GA, ope, out=t), ope,
+                                                                               out=t), out=h5)
+    np.subtract(h5, np.multiply(Nf, ope, out=t), out=h5)
+    np.subtract(h5, np.multiply(V, gam, out=t), out=h5)
+    h[6] = EI
     return sig, h
 
 

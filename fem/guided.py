@@ -231,15 +231,15 @@ def guided_fan(seta, tension, shear, load_factors, *, order: int = 3, n_elements
     V = f0.solve(np.where(free, F, 0.0).T).T.copy()  # dU/dlam at zero load, (B, n)
     U, lam, sign = np.zeros((B, n)), np.zeros(B), np.full(B, f0.det_sign)
     U1, lam1, has1 = np.zeros((B, n)), np.zeros(B), np.zeros(B, bool)  # the state before, for the predictor
-    out = {"lam": [[0.0] for _ in range(B)], "m": [[0.0] for _ in range(B)], "u": [[(0.0, 0.0)] for _ in range(B)],
-           "sign": [[f0.det_sign] for _ in range(B)]}
+    records = []  # (rays, load factors, pad moments, tip displacements, stability signs) of each accepted step
+    last_m, last_u = np.zeros(B), np.zeros((B, 2))  # each ray's last recorded pad moment and tip displacement
+    at_zero = np.ones(B, bool)  # the rays that start at zero load (their zero state is recorded first)
     for b, st in enumerate(start or ()):
         if st is not None:
             U[b], V[b], lam[b] = st.U, st.V, st.lam
             if st.U1 is not None:
                 U1[b], lam1[b], has1[b] = st.U1, st.lam1, True
-            for key in out:
-                out[key][b] = []
+            at_zero[b] = False
     refused = [""] * B
     events = [()] * B
 
@@ -337,11 +337,9 @@ def guided_fan(seta, tension, shear, load_factors, *, order: int = 3, n_elements
         U[rows], lam[rows] = Un, lam_n
         moment = _pad_moments(model, seta, Un, fint, lam_n[:, None] * F[rows]) * model.M0
         disp = Un[:, tipd[:2]] * model.L
-        for j, b in enumerate(rows):
-            out["lam"][b].append(float(lam_n[j]))
-            out["m"][b].append(float(moment[j]))
-            out["u"][b].append(tuple(disp[j]))
-            out["sign"][b].append(int(sign[b]))
+        rows = np.asarray(rows)
+        records.append((rows.copy(), np.array(lam_n, dtype=float), moment, disp, sign[rows].copy()))
+        last_m[rows], last_u[rows] = moment, disp
         return moment, disp
 
     def path_control(b, target):
@@ -391,12 +389,20 @@ def guided_fan(seta, tension, shear, load_factors, *, order: int = 3, n_elements
                 hard.append(b)
         if hard:
             hard = np.array(hard)
-            moment, disp = np.array([out["m"][b][-1] for b in hard]), np.array([out["u"][b][-1] for b in hard])
+            moment, disp = last_m[hard], last_u[hard]
             done = np.zeros(hard.size, bool) if stop is None else np.asarray(stop(hard, lam[hard], moment, disp), bool)
             going = np.sort(np.concatenate([going, hard[~done]]))
+    # each ray's recorded states in the order they were accepted, after its zero state where it starts there
+    ray_of = np.concatenate([r[0] for r in records] + [np.zeros(0, int)])
+    order = np.argsort(ray_of, kind="stable")
+    cuts = np.cumsum(np.bincount(ray_of, minlength=B))[:-1]
+    zero = (np.zeros(1), np.zeros(1), np.zeros((1, 2)), np.full(1, f0.det_sign, dtype=int))
+    empty = (np.zeros(0), np.zeros(0), np.zeros((0, 2)), np.zeros(0, int))
+    per = [np.split(np.concatenate([r[k + 1] for r in records] + [e])[order], cuts) for k, e in enumerate(empty)]
+    lam_b, m_b, u_b, s_b = ([np.concatenate([z, p[b]]) if at_zero[b] else p[b] for b in range(B)]
+                            for z, p in zip(zero, per))
     return [FanRay(None, refused[b]) if refused[b] else
-            FanRay(GuidedPath(np.array(out["lam"][b]), np.array(out["m"][b]), np.array(out["u"][b]).reshape(-1, 2),
-                              np.array(out["sign"][b], dtype=int), events[b]), "",
+            FanRay(GuidedPath(lam_b[b], m_b[b], u_b[b].reshape(-1, 2), s_b[b].astype(int), events[b]), "",
                    FanState(U[b].copy(), V[b].copy(), float(lam[b]), U1[b].copy() if has1[b] else None,
                             float(lam1[b])))
             for b in range(B)]
