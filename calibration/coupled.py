@@ -642,8 +642,12 @@ def calibrate_coupled(seta, contact, settings: CoupledSettings = CoupledSettings
     C, a = linear_guided(S, seta.theta0, L0, Fu)
     phis = list(np.linspace(-math.pi, math.pi, settings.rays, endpoint=False))
     memo = {}  # phi -> where each ray stopped, to continue it
-    rays = _follow_many(seta, contact, phis, settings, lam, a, memo=memo)
-    checked, n_fe = {}, len(rays)
+    # the first rays and the first held-out ones between them in one fan (a ray's states do not depend on the others
+    # followed with it); the held-out directions as the loop below computes them
+    first = _midpoints(phis)
+    both = _follow_many(seta, contact, phis + list(first), settings, lam, a, memo=memo)
+    rays = {p: both[p] for p in phis}
+    checked, n_fe = {m: both[m] for m in first}, len(phis) + len(first)
     trimmed, fits = {}, {}
     while True:
         need, again = _cover_neighbours(rays, seta, contact, settings, lam, a, memo)
@@ -652,8 +656,7 @@ def calibrate_coupled(seta, contact, settings: CoupledSettings = CoupledSettings
         model = CoupledSeta(seta.theta0, lam, C, a, _table(kept, C, a, settings, lam, fits),
                             {"f_n_min": settings.f_n_min})
         keys = sorted(rays)
-        pairs = list(zip(keys, keys[1:] + [keys[0] + 2 * math.pi]))
-        mids = {math.atan2(math.sin(0.5 * (p + q)), math.cos(0.5 * (p + q))): q - p for p, q in pairs}
+        mids = _midpoints(keys)
         new = [m for m in mids if m not in checked]
         checked.update(_follow_many(seta, contact, new, settings, lam, a, memo=memo))
         n_fe += len(new)
@@ -704,6 +707,14 @@ def calibrate_coupled(seta, contact, settings: CoupledSettings = CoupledSettings
         source["tip_spring"] = {"stiffness": settings.tip_spring,
                                 "rotational_compliance": float(S[2, 2]) * L0 * Fu}
     return CoupledSeta(seta.theta0, lam, C, a, table, source)
+
+
+def _midpoints(phis) -> dict:
+    """The directions halfway between neighbouring ones of ``phis`` (rad, around the circle) -> their gap, in the
+    order of the sorted pairs: the held-out rays of a refinement round."""
+    keys = sorted(phis)
+    pairs = list(zip(keys, keys[1:] + [keys[0] + 2 * math.pi]))
+    return {math.atan2(math.sin(0.5 * (p + q)), math.cos(0.5 * (p + q))): q - p for p, q in pairs}
 
 
 def _soft_tip(seta, settings) -> dict | None:

@@ -264,8 +264,8 @@ def guided_fan(seta, tension, shear, load_factors, *, order: int = 3, n_elements
         Un, prev = Up.copy(), np.full(m, np.inf)
         wander = np.zeros(m, int)
         todo = np.ones(m, bool)
-        fint, tang = np.zeros_like(Un), np.zeros((m, ab0.shape[1]))
-        have_tangent = np.zeros(m, bool)
+        fint = np.zeros_like(Un)
+        have_force = np.zeros(m, bool)
         failed = np.zeros(m, bool)
         last = [None] * m  # the last Newton iteration's factorised tangent
         for it in range(settings.max_iter + 1):
@@ -279,7 +279,7 @@ def guided_fan(seta, tension, shear, load_factors, *, order: int = 3, n_elements
             res = np.abs(R).max(axis=1)
             scale = np.maximum(np.maximum(np.abs(load).max(axis=1), np.abs(r).max(axis=1)), 1e-300)
             ok = res <= settings.rtol * scale + settings.atol
-            fint[idx[ok]], tang[idx[ok]], have_tangent[idx[ok]] = r[ok], ab[ok], True
+            fint[idx[ok]], have_force[idx[ok]] = r[ok], True
             todo[idx[ok]] = False
             bad = ~ok & ((it == settings.max_iter) | ~(res / scale <= 1e6))  # diverged or not finite
             failed[idx[bad]], todo[idx[bad]] = True, False
@@ -301,7 +301,7 @@ def guided_fan(seta, tension, shear, load_factors, *, order: int = 3, n_elements
             wander[at] += step > CONTRACTION * prev[at]
             prev[at], Un[at] = step, new
             big = np.abs(new).max(axis=1)
-            # converged at the residual's round-off floor (its tangent is assembled below)
+            # converged at the residual's round-off floor (its internal force is assembled below)
             floor = 100.0 * stiff * np.maximum(1.0, big / h_min)
             todo[at[(step <= settings.utol * big + 1e-300) & (res_at <= floor)]] = False
         else:
@@ -310,16 +310,16 @@ def guided_fan(seta, tension, shear, load_factors, *, order: int = 3, n_elements
         jump = np.abs(Un - Up).max(axis=1) > JUMP * np.abs(Up - U[rows]).max(axis=1)
         why = np.where(~failed & jump, "converged far from the predictor", why)
         why = np.where(~failed & ~jump & (wander > settings.step_iter), "Newton iterations did not contract", why)
-        late = np.flatnonzero((why == "") & ~have_tangent)
+        late = np.flatnonzero((why == "") & ~have_force)
         if late.size:
-            r, ab = model.assemble_many(Un[late])
-            fint[late], tang[late] = r, ab
+            fint[late] = model.assemble_many(Un[late])[0]
         # the stability and the tangent predictor from the last Newton iteration's tangent (within that iteration's
         # correction of the converged state); at the converged state where Newton took no iteration, or where that
         # tangent was not positive definite or nearly singular (a change of stability may lie within the correction)
         fresh = np.flatnonzero((why == "") & np.array([f is None or not _safely_definite(f) for f in last]))
-        for i, f in zip(fresh, cons.factorise_many(tang[fresh])):
-            last[i] = f
+        if fresh.size:  # the converged states' tangents (assembled again: they are rarely needed)
+            for i, f in zip(fresh, cons.factorise_many(model.assemble_many(Un[fresh])[1])):
+                last[i] = f
         for i in np.flatnonzero(why == ""):
             if last[i] is None:
                 why[i] = "singular tangent"
