@@ -242,28 +242,34 @@ class Padded:
     """The padded seta the main job builds (:func:`fe_padded`) and how it was built.
 
     ``model``: the :class:`reduced.padded.PaddedSeta`; ``mesh``: the 2-D mesh ``(n_along, n_across, n_pad)`` of its
-    junction (the model error's reference mesh); ``rho``: the seta's own tip compliance over the junction's
-    rotational compliance; ``kappa``, ``delta``: the soft tip (:class:`calibration.pad.SoftTip`), ``delta`` over the
-    seta's length, one of the ``elements`` P3 elements of its seta and table;
+    junction (the model error's reference mesh); ``rho``: the tip compliance of the seta its table was calibrated on
+    over the junction's rotational compliance (1: the table carries the whole junction); ``tip_spring``: the
+    junction's concentrated rotational spring at the guided tip (N m/rad, :func:`calibration.pad.junction_settings`:
+    ``1 / (c_r - S_aa)``); ``rotational_compliance``: the 2-D level's ``c_r`` and ``beam_compliance`` the beam's own
+    ``S_aa`` on the table's mesh (rad per unit dimensionless moment); ``elements``: the P3 elements of that mesh;
     ``junction_seconds``: the 2-D linear solves; ``seconds``: the whole build (of the run that computed it)."""
 
     model: object
     mesh: tuple
     rho: float
-    kappa: float
-    delta: float
+    tip_spring: float
+    rotational_compliance: float
+    beam_compliance: float
     elements: int
     junction_seconds: float
     seconds: float
 
     def info(self) -> dict:
-        """JSON-ready: everything but the model."""
-        return {"mesh": list(self.mesh), "rho": self.rho, "kappa": self.kappa, "delta": self.delta,
+        """JSON-ready: everything but the model (the junction as ``{"kind": "tip spring", ...}``)."""
+        return {"mesh": list(self.mesh), "rho": self.rho,
+                "junction": {"kind": "tip spring", "stiffness": self.tip_spring,
+                             "rotational_compliance": self.rotational_compliance,
+                             "beam_compliance": self.beam_compliance},
                 "elements": self.elements, "junction_seconds": self.junction_seconds, "seconds": self.seconds}
 
 
-#: the soft-tip coupled seta keeps each ray to this times its detachment load (the pad's criterion can let go later
-#: than Eq. 2; the setting of the comparison with the 2-D level, examples/pad_comparison.py)
+#: the padded seta's coupled table keeps each ray to this times its detachment load (the pad's criterion can let go
+#: later than Eq. 2; the setting of the comparison with the 2-D level, examples/pad_comparison.py)
 PADDED_MARGIN = 1.6
 
 
@@ -279,43 +285,52 @@ def _sources_digest(*names) -> str:
     return h.hexdigest()[:16]
 
 
+def padded_settings(scene):
+    """The :class:`calibration.coupled.CoupledSettings` of the padded seta's table before its junction is added
+    (:func:`calibration.pad.junction_settings` sets ``tip_spring``): the coupled seta's, each ray kept to
+    :data:`PADDED_MARGIN` times its detachment load, on ``[models] padded_elements`` P3 elements (default the coupled
+    seta's 8)."""
+    from .coupled import CoupledSettings
+
+    kw = {} if scene.padded_elements is None else {"n_elements": int(scene.padded_elements)}
+    return CoupledSettings(f_n_min=min(scene.f_n_min, -0.5), margin=PADDED_MARGIN, **kw)
+
+
 def fe_padded(scene, cache: Cache, counter: dict | None = None) -> Padded:
     """The padded seta of the scene's seta (docs/detachment.md §6.2), through the cache: the 2-D model's linear
     junction on the model error's reference mesh (:func:`calibration.pad.linear_pad_response`, cached as FE work
-    of its own), the coupled seta calibrated on the seta with the junction's rotational compliance at its tip
-    (:func:`calibration.pad.junction_seta`: one element of ``[models] padded_elements``, default
-    :data:`calibration.pad.JUNCTION_ELEMENTS`, P3 elements, the table's beam mesh), and the 2-D level's averaged criterion on its influence functions
+    of its own), the coupled seta calibrated on the seta with the junction as a concentrated rotational spring at its
+    guided tip (:func:`calibration.pad.junction_settings`: ``k = 1 / (c_r - S_aa)`` on the table's beam mesh,
+    :func:`padded_settings`), and the 2-D level's averaged criterion on its influence functions
     (:func:`calibration.pad.matched_padded_seta`). Stored by :mod:`calibration.padded_codec`, so that a cached run
     reads it without the 2-D model. A seta on which it cannot be built is refused in one line."""
     from .padded_codec import as_dict, from_dict
 
-    from .coupled import CoupledSettings
-    from .pad import JUNCTION_ELEMENTS
-
     mesh = tuple(int(v) for v in scene.model_error.meshes[-1])
-    # the soft tip (one element) and its table on the same beam mesh, which resolves it (calibration.pad)
-    elements = JUNCTION_ELEMENTS if scene.padded_elements is None else int(scene.padded_elements)
-    settings = CoupledSettings(f_n_min=min(scene.f_n_min, -0.5), margin=PADDED_MARGIN, n_elements=elements)
+    settings = padded_settings(scene)
 
     def compute():
         from .coupled import calibrate_coupled
-        from .pad import junction_seta, linear_pad_response, matched_padded_seta, pad_geometry
+        from .pad import junction_settings, linear_pad_response, matched_padded_seta, pad_geometry
 
         if counter is not None:
             counter["padded"] = counter.get("padded", 0) + 1
         t0 = time.perf_counter()
         try:
             linear = linear_pad_response(scene.seta, scene.contact, mesh, cache=cache)
-            soft = junction_seta(scene.seta, scene.contact, linear, n_elements=elements)
-            coupled = calibrate_coupled(soft, scene.contact, settings)
+            sprung = junction_settings(scene.seta, scene.contact, linear, settings)
+            coupled = calibrate_coupled(scene.seta, scene.contact, sprung)
             model = matched_padded_seta(coupled, pad_geometry(scene.seta, scene.contact), linear, "averaged",
                                         soft_tip=True)
         except ValueError as exc:
             raise ValueError(f"{scene.source}: [models] calibrated = 'padded': cannot build the padded seta on "
                              f"this seta with its junction on the 2-D mesh {mesh[0]} x {mesh[1]} + {mesh[2]} (the "
                              f"last of [model_error] meshes): {exc}") from exc
-        return Padded(model, mesh, float(model.rho), float(soft.modulus.kappa), float(soft.modulus.delta /
-                      soft.length), elements, float(linear.seconds), time.perf_counter() - t0)
+        c_r = float(linear.rotational_compliance)
+        unit = float(scene.seta.chord_length) * float(scene.contact.force_scale)
+        return Padded(model, mesh, float(model.rho), float(sprung.tip_spring), c_r,
+                      c_r - unit / float(sprung.tip_spring), int(sprung.n_elements),
+                      float(linear.seconds), time.perf_counter() - t0)
 
     def encode(p):
         return {"model": as_dict(p.model), "info": p.info()}
@@ -324,17 +339,21 @@ def fe_padded(scene, cache: Cache, counter: dict | None = None) -> Padded:
         i = dict(doc["info"])
         if not isinstance(i["elements"], int) or isinstance(i["elements"], bool):
             raise ValueError(f"elements: expected an integer, got {i['elements']!r}")
+        j = i["junction"]
+        if not isinstance(j, dict) or j.get("kind") != "tip spring":
+            raise ValueError(f"junction: expected the tip spring's record, got {j!r}")
         model = from_dict(doc["model"])
         # what this build makes: a tabulated coupled seta, the 2-D level's criterion and junction
         if model.table is None or model.criterion_law is None or model.junction is None:
             raise ValueError("model: expected a tabulated seta with the 2-D level's criterion and junction")
-        return Padded(model, tuple(int(v) for v in i["mesh"]), float(i["rho"]), float(i["kappa"]),
-                      float(i["delta"]), i["elements"], float(i["junction_seconds"]), float(i["seconds"]))
+        return Padded(model, tuple(int(v) for v in i["mesh"]), float(i["rho"]), float(j["stiffness"]),
+                      float(j["rotational_compliance"]), float(j["beam_compliance"]), i["elements"],
+                      float(i["junction_seconds"]), float(i["seconds"]))
 
     return cached(cache, "padded", Padded, compute, decode=decode, encode=encode, seta=scene.seta,
-                  contact=scene.contact, mesh=mesh, settings=settings, measure="averaged",
+                  contact=scene.contact, mesh=mesh, settings=settings, measure="averaged", junction="tip spring",
                   code=_sources_digest("pad", "coupled", "padded_codec", "pipeline"), reduced=derived.derived_version(),
-                  layout=1)
+                  layout=2)
 
 
 def _vtk_load(region) -> tuple[float, float]:

@@ -250,7 +250,7 @@ def fe_distance(me: dict) -> dict:
 ROW_NAMES = {"padded": "padded seta", "coupled": "coupled seta", "gecko": "two-spring + extension"}
 
 #: the calibrated models by their accuracy against the 2-D contact-stress level as measured on the tapered default
-#: seta (docs/detachment.md §6.2: padded 0.977, coupled on the beam's criterion 0.18, two springs 0.17): the main
+#: seta (`seta run`, 48 rays: padded 0.986 ± 0.018, coupled on the beam's criterion 0.18, two springs 0.17): the main
 #: region of a run that does not measure it
 ACCURACY_ORDER = ("padded", "coupled", "gecko", "spring_nl", "spring")
 
@@ -676,8 +676,10 @@ def report_markdown(doc: dict, *, embed: bool = False, out_dir: str = ".") -> st
                   f"averaged over w/20, from that level's influence functions of the junction loads): its junction is "
                   f"the 2-D model's linear response on the mesh {' x '.join(map(str, ps['mesh'][:2]))} + "
                   f"{ps['mesh'][2]} (rho = {ps['rho']:.4g}), and its coupled seta is tabulated on "
-                  f"{ps['tabulated_rays']} rays of the beam (P3 x {ps['elements']}) with a soft tip (its last "
-                  f"element, {ps['delta']:.1%} of its length, kappa = {ps['kappa']:.4g}) carrying the junction's rotational compliance "
+                  f"{ps['tabulated_rays']} rays of the beam (P3 x {ps['elements']}) whose guided tip turns on the "
+                  f"junction as a rotational spring, k = {ps['junction']['stiffness']:.4g} N m/rad = 1 / (c_r - S_aa) "
+                  f"with the junction's c_r = {ps['junction']['rotational_compliance']:.6g} and the beam's own S_aa = "
+                  f"{ps['junction']['beam_compliance']:.6g} (rad per unit moment L0 sigma_ad w b) "
                   f"(docs/detachment.md §6.2; built in {ps['seconds']:.1f} s, cached).", ""]
         L += [img("regions_figure", "adhesion regions")]
     if "energy_figure" in doc["files"]:

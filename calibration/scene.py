@@ -9,7 +9,7 @@ name the key and the file)::
     [models]    # calibrated = ["padded", "coupled", "gecko", "spring", "spring_nl"] ; thesis = true/false
                 # ("padded": the coupled seta on the 2-D level's linear junction, built on the last
                 # [model_error] mesh; calibration.pipeline.fe_padded); padded_elements = the P3 elements of
-                # its soft-tip seta (default calibration.pad.JUNCTION_ELEMENTS; the soft tip is one of them)
+                # its coupled table's beam, the junction's tip spring at its end (default the coupled seta's 8)
     [thesis]    # the thesis-parameter reduced model: theta0_deg, lam, k_c, eta, k_t (docs/model.md, Fig. 3.6)
     [outputs]   # wanted = ["stiffness", "fit", "region", "thesis_region", "energy", "robustness", "vtk", "model_error",
                 #           "report"]
@@ -175,9 +175,10 @@ def parse_scene(data: dict, source: str = "<scene>") -> Scene:
     kw["calibrated"] = get_names(t, "calibrated", w, MODELS, Scene.calibrated)
     if "padded_elements" in t:
         if "padded" not in kw["calibrated"]:
-            raise ValueError(f"{w}: key 'padded_elements' sets the padded seta's soft tip, but 'padded' is not in "
+            raise ValueError(f"{w}: key 'padded_elements' sets the padded seta's beam mesh, but 'padded' is not in "
                              "'calibrated'")
-        # the soft tip is one element: at most half the seta (calibration.pad.junction_seta)
+        # the P3 elements of the padded seta's table (calibration.pipeline.padded_settings; its tip spring is exact
+        # on every mesh, so the range is the one it had for the soft tip it replaced)
         kw["padded_elements"] = get_number(t, "padded_elements", w, None, lo=2, hi=1024, integer=True)
     want_thesis = validate.flag(f"{w}: key 'thesis'", t.get("thesis", True))
 

@@ -5,9 +5,8 @@ neither the 2-D model nor scikit-fem), a scene without it computes none of it, a
 gets one line.
 
 The scene is the small tapered strip of tests/test_startup_imports.py (2-D meshes 8 x 1 + 1 and 12 x 1 + 1, six
-rays) with the soft tip's seta on 8 P3 elements (the default 64 costs 15-60 s, docs/calibration.md): the first run,
-which builds the padded seta (the junction's three linear 2-D solves and the soft tip's coupled table), is the cost of
-this module (about 5 s on two cores).
+rays) with the padded seta's table on 8 P3 elements: the first run, which builds the padded seta (the junction's
+three linear 2-D solves and the coupled table with the junction's tip spring), is the cost of this module.
 """
 import json
 import os
@@ -71,10 +70,25 @@ def test_the_padded_region_is_written_and_in_the_manifest(first):
     ft, fn = np.array([0.01, -0.02, 0.05]), np.array([0.02, 0.01, -0.1])
     np.testing.assert_array_equal(again.criterion(ft, fn), res.models["padded"].criterion(ft, fn))
     assert "padded_seta.json" in manifest
-    # the junction is the 2-D level's on its reference mesh, and the soft tip carries all of its rotation (rho = 1)
+    # the junction is the 2-D level's on its reference mesh, and the tip spring carries all of its rotation (rho = 1)
     s = json.loads((out / "summary.json").read_text())
-    assert s["padded_seta"]["mesh"] == [12, 1, 1] and s["padded_seta"]["rho"] == pytest.approx(1.0, abs=1e-12)
-    assert s["padded_seta"]["delta"] == pytest.approx(1 / 8) and s["padded_seta"]["elements"] == 8
+    ps = s["padded_seta"]
+    assert ps["mesh"] == [12, 1, 1] and ps["rho"] == pytest.approx(1.0, abs=1e-12) and ps["elements"] == 8
+    # k = 1 / (c_r - S_aa): the spring is what the junction adds to the beam's own tip compliance on the table's
+    # mesh, recomputed here from fem.stiffness (N m/rad against the dimensionless compliances over L0 sigma_ad w b)
+    from fem import stiffness
+
+    scene = res.scene
+    unit = float(scene.seta.chord_length) * float(scene.contact.force_scale)
+    s_aa = float(stiffness(scene.seta, order=3, n_elements=8).compliance[2, 2]) * unit
+    j = ps["junction"]
+    assert j["kind"] == "tip spring" and j["beam_compliance"] == pytest.approx(s_aa, rel=1e-12)
+    assert j["stiffness"] == pytest.approx(1.0 / ((j["rotational_compliance"] - s_aa) / unit), rel=1e-12)
+    table = res.models["padded"].source["tip_spring"]
+    assert table["stiffness"] == j["stiffness"]
+    assert table["rotational_compliance"] == pytest.approx(j["rotational_compliance"], rel=1e-12)
+    report = (out / "report.md").read_text()
+    assert f"rotational spring, k = {j['stiffness']:.4g} N m/rad = 1 / (c_r - S_aa)" in report
 
 
 def test_the_headline_gives_the_padded_setas_distance_from_the_2d_level(first):
@@ -165,8 +179,8 @@ def test_the_padded_model_is_a_scene_name():
 
 
 def test_a_seta_it_cannot_be_built_on_gets_one_line(tmp_path, capsys):
-    # a straight circular seta's 2-D junction on a 4 x 1 + 1 mesh is stiffer than its beam by more than a soft tip
-    # can take back (calibration.pad.junction_seta: kappa <= -1; measured kappa -0.74 on 8 x 1 + 1)
+    # a straight circular seta's 2-D junction on a 4 x 1 + 1 mesh is stiffer than its beam (c_r < S_aa): no tip
+    # spring can carry it (calibration.pad.junction_settings)
     from scenes import SETA
 
     seta = {**{k: v for k, v in SETA.items() if k != "arc_angle_deg"}, "shape": "straight"}
@@ -177,13 +191,14 @@ def test_a_seta_it_cannot_be_built_on_gets_one_line(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1, err
     assert "straight.toml: [models] calibrated = 'padded': cannot build the padded seta" in err[0]
-    assert "2-D mesh 4 x 1 + 1" in err[0] and "kappa > -1" in err[0]
+    assert "2-D mesh 4 x 1 + 1" in err[0] and "linear.rotational_compliance: expected more than the beam's own" in err[0]
 
 
 def test_on_the_default_scene_the_headline_names_the_most_accurate_model_per_level(default_results):
-    # the default scene's run (shared with tests/test_report.py): measured 0.981 ± 0.018 for the padded seta against
-    # the 2-D 40 x 4 + 4 reference on 48 rays (docs/detachment.md §6.2: 0.977 on the 2-D level's own adaptive rays),
-    # the coupled seta 0.987 ± 0.004 against the 1-D beam + pad; issue 9 asks IoU >= 0.9 against the 2-D level
+    # the default scene's run (shared with tests/test_report.py): measured 0.986 ± 0.018 for the padded seta on the
+    # junction's tip spring against the 2-D 40 x 4 + 4 reference on 48 rays (0.981 with the soft tip of 1/64 it
+    # replaced), the coupled seta 0.987 ± 0.004 against the 1-D beam + pad; issue 9 asks IoU >= 0.9 against the 2-D
+    # level
     from calibration.report import report_markdown, summary
 
     doc = summary(default_results)
@@ -192,6 +207,10 @@ def test_on_the_default_scene_the_headline_names_the_most_accurate_model_per_lev
     fd = c["fe_distance"]
     padded = fd["models"]["padded seta"]
     assert fd["rays"] == 48 and padded["iou"] - padded["iou_error"] >= 0.9
+    info = default_results.padded.info()
+    assert info["junction"]["kind"] == "tip spring" and info["elements"] == 8 and info["rho"] == 1.0
+    # the junction adds to the beam's own tip compliance (measured c_r = 172.55 against S_aa = 169.41)
+    assert info["junction"]["rotational_compliance"] > info["junction"]["beam_compliance"] > 0
     best = c["most_accurate"]
     assert best[fd["reference"]]["model"] == "padded seta" and best["1-D beam + pad"]["model"] == "coupled seta"
     assert c["main_region"]["model"] == "padded" and c["main_region"]["against"] == fd["reference"]
@@ -240,6 +259,29 @@ def test_an_edit_of_the_reduced_code_is_a_new_padded_entry(first, monkeypatch):
     monkeypatch.setattr(derived, "derived_version", lambda: "edited reduced sources")
     with pytest.raises(Reached):
         fe_padded(scene, Cache(tmp / "cache"), {})
+
+
+def test_an_edit_of_the_build_is_a_new_padded_entry(first, monkeypatch):
+    # the build (calibration.pipeline, pad, coupled, padded_codec) enters the key by its sources' digest: a changed
+    # build (as the soft tip's replacement by the tip spring) is never served the entry of the previous one
+    from calibration import pad, pipeline
+    from calibration.cache import Cache
+    from calibration.scene import load_scene
+
+    tmp, _, _ = first
+    scene = load_scene(str(tmp / "scene.toml"))
+    assert pipeline.fe_padded(scene, Cache(tmp / "cache"), {}).junction_seconds >= 0  # the stored entry, read
+
+    class Reached(Exception):
+        pass
+
+    def build(*args, **kwargs):
+        raise Reached
+
+    monkeypatch.setattr(pad, "linear_pad_response", build)
+    monkeypatch.setattr(pipeline, "_sources_digest", lambda *names: "edited build")
+    with pytest.raises(Reached):
+        pipeline.fe_padded(scene, Cache(tmp / "cache"), {})
 
 
 @pytest.mark.parametrize("extra, match", [
