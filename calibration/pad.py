@@ -266,13 +266,50 @@ def junction_settings(seta, contact, linear, settings=None):
     if not isinstance(linear, LinearPad):
         raise validate.expected("linear", "a fem.continuum.influence.LinearPad (linear_pad_response)",
                                 type(linear).__name__)
+    _seta_and_contact(seta, contact)
     L0, Fu = float(seta.chord_length), float(contact.force_scale)
-    s_aa = float(stiffness(seta, order=max(settings.order, 2), n_elements=settings.n_elements).compliance[2, 2])
+    S = np.array(stiffness(seta, order=max(settings.order, 2), n_elements=settings.n_elements).compliance, float)
+    s_aa = float(S[2, 2])
     extra = float(linear.rotational_compliance) / (L0 * Fu) - s_aa
     if not extra > 0:
         raise validate.expected("linear.rotational_compliance", f"more than the beam's own {s_aa * L0 * Fu:.6g} (a "
                                 "junction in series with this seta)", linear.rotational_compliance)
+    _check_own_junction(seta, contact, linear, S, extra)
     return dataclasses.replace(settings, tip_spring=1.0 / extra)
+
+
+def _seta_and_contact(seta, contact) -> None:
+    """``seta`` a ``fem.Seta`` and ``contact`` a ``fem.Contact``, or one line naming the one that is not."""
+    from common import validate
+    from fem import Contact, Seta
+
+    if not isinstance(seta, Seta):
+        raise validate.expected("seta", "a fem.Seta", type(seta).__name__)
+    if not isinstance(contact, Contact):
+        raise validate.expected("contact", "a fem.Contact", type(contact).__name__)
+
+
+def _check_own_junction(seta, contact, linear, S, extra: float) -> None:
+    """``linear`` is the 2-D junction of this seta on this contact: its fixed-root compliance and pad-moment gain
+    within :data:`reduced.padded.JUNCTION_TOL` of the beam's (3 x 3 compliance ``S``, rad/(N m) in its rotation
+    entry) with ``extra`` (rad/(N m)) in series with its tip rotation — the seta's identity as the junction's
+    linear response shows it (measured 0.06-0.7 % for the seta's own, 25 % and more for another of the four setae
+    of examples/pad_comparison.py, whose angles and chords are the same). Refused in one line otherwise."""
+    from common import validate
+    from reduced.padded import JUNCTION_TOL, Junction, junction_mismatch
+
+    from .coupled import linear_guided
+
+    sprung = np.array(S, float)
+    sprung[2, 2] += extra
+    C, a = linear_guided(sprung, seta.theta0, float(seta.chord_length), float(contact.force_scale))
+    j = Junction(linear.moment_gain, linear.compliance, linear.rotational_compliance)
+    d_c, d_a = junction_mismatch(C, a, 0.0, 1.0, j)
+    if max(d_c, d_a) > JUNCTION_TOL:
+        raise validate.expected("linear", f"the 2-D junction of this seta and contact (linear_pad_response(seta, "
+                                f"contact, ...): its root compliance and pad moment within {JUNCTION_TOL:.0%} of the "
+                                f"beam's with the junction's rotation; they are {d_c:.1%} and {d_a:.1%} off: another "
+                                f"seta's?)", "a LinearPad")
 
 
 def matched_padded_seta(coupled, geometry: PadGeometry, linear, measure: str = "averaged",
@@ -299,7 +336,7 @@ def matched_padded_seta(coupled, geometry: PadGeometry, linear, measure: str = "
     from common import validate
     from reduced import CoupledSeta
     from reduced.pad import InfluenceCriterion
-    from reduced.padded import Junction, PaddedSeta
+    from reduced.padded import Junction, PaddedSeta, carried_junction
 
     from fem.continuum.influence import LinearPad
 
@@ -310,16 +347,15 @@ def matched_padded_seta(coupled, geometry: PadGeometry, linear, measure: str = "
                                 type(linear).__name__)
     if not isinstance(coupled, CoupledSeta):
         raise validate.expected("coupled", "a reduced.CoupledSeta", type(coupled).__name__)
-    tip = coupled.source.get("tip_spring") or coupled.source.get("soft_tip")
+    tip = carried_junction(coupled.source)  # a number > 0, or None (one line for a record without one)
     if soft_tip and tip is None:
         raise validate.expected("soft_tip", "False for a coupled seta calibrated without the junction (True needs "
                                 "one calibrated with junction_settings or on junction_seta)", soft_tip)
     if not soft_tip and tip is not None:
         raise validate.expected("soft_tip", "True for a coupled seta calibrated with the junction (its tip already "
                                 "carries it)", soft_tip)
-    if tip is not None and not math.isclose(tip["rotational_compliance"], linear.rotational_compliance,
-                                            rel_tol=1e-9):
-        raise validate.expected("linear.rotational_compliance", f"the {tip['rotational_compliance']:.10g} the "
+    if tip is not None and not math.isclose(tip, linear.rotational_compliance, rel_tol=1e-9):
+        raise validate.expected("linear.rotational_compliance", f"the {tip:.10g} the "
                                 "coupled seta's table carries (a junction of the same seta, mesh and pad)",
                                 linear.rotational_compliance)
     law = None if measure == "eq2" else InfluenceCriterion(

@@ -580,10 +580,28 @@ def _parser(name: str, description: str):
 
     ap = Parser(prog=f"examples/pad_comparison.py{name}", description=description)
     ap.add_argument("--cache", type=Path, default=Path("/tmp/seta-pad-cache"))
-    ap.add_argument("--mesh", type=count(1), nargs=3, default=(60, 6, 6), metavar=("N_ALONG", "N_ACROSS", "N_PAD"))
-    ap.add_argument("--setae", nargs="*", default=list(SETAE), choices=SETAE, metavar="NAME",
+    ap.add_argument("--mesh", type=count(1), nargs=3, default=(60, 6, 6), metavar=("N_ALONG", "N_ACROSS", "N_PAD"),
+                    help="the 2-D mesh (fem.continuum.MeshSpec: N_ALONG >= 4, N_ACROSS >= 1, N_PAD >= 1)")
+    ap.add_argument("--setae", nargs="+", default=list(SETAE), choices=SETAE, metavar="NAME",
                     help="setae to compare (default all): " + "; ".join(f"'{n}'" for n in SETAE))
     return ap
+
+
+def _parse(ap, argv, meshes=("mesh",)):
+    """``ap.parse_args(argv)`` with each of ``meshes`` (option names) a mesh :class:`fem.continuum.MeshSpec`
+    takes (its own minimums: one line and exit code 2 otherwise, before any work)."""
+    from fem.continuum import MeshSpec
+
+    args = ap.parse_args(argv)
+    for name in meshes:
+        value = getattr(args, name.replace("-", "_"))
+        if value is None:
+            continue
+        try:
+            MeshSpec(*value)
+        except ValueError as exc:
+            ap.error(f"argument --{name}: {' '.join(map(str, value))}: {exc}")
+    return args
 
 
 def _non_negative(text: str) -> float:
@@ -609,7 +627,7 @@ def main(argv=None) -> list:
                     help="compare the 2-D regions with those on this mesh where they are in the cache")
     ap.add_argument("--compute-fine", action="store_true", help="compute the --fine-mesh regions that are not cached")
     ap.add_argument("--joint-height", type=_non_negative, default=0.5)
-    args = ap.parse_args(argv)
+    args = _parse(ap, argv, ("mesh", "fine-mesh"))
     results = []
     for name in args.setae:
         t0 = time.perf_counter()
@@ -640,8 +658,8 @@ def main(argv=None) -> list:
 def _cli_fe(argv=None):
     """``python examples/pad_comparison.py fe [--setae ...]``: only the 2-D regions, into the cache."""
     ap = _parser(" fe", "only the 2-D regions, into the cache")
-    ap.add_argument("--measures", nargs="*", default=["averaged", "eq2"], choices=("averaged", "eq2"))
-    args = ap.parse_args(argv)
+    ap.add_argument("--measures", nargs="+", default=["averaged", "eq2"], choices=("averaged", "eq2"))
+    args = _parse(ap, argv)
     for name in args.setae:
         s, c = seta_contact(name)
         for m in args.measures:

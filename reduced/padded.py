@@ -49,6 +49,30 @@ _REFINE = 60
 #: by 0.1-0.2 % with a rigid pad; a junction 2 % stiffer belongs to another seta
 _JUNCTION_SLACK = 0.02
 
+#: how far the junction's linear root compliance and pad moment may be (relative, 2-norm) from the ones the table and
+#: its tip compliance give with the junction's rotation in series (:func:`junction_mismatch`): measured
+#: 0.06-0.7 % for the 2-D junction of the seta itself (the four setae of examples/pad_comparison.py on the 2-D mesh
+#: 20 x 2 + 2) and 25-1600 % for another of the four's
+JUNCTION_TOL = 0.05
+
+#: the records of a junction the table's own tip carries (calibration.coupled.calibrate_coupled's ``source``): the
+#: concentrated tip spring, or the soft tip of the seta it replaced
+_CARRIED = ("tip_spring", "soft_tip")
+
+
+def carried_junction(source: dict) -> float | None:
+    """The rotational compliance (rad per unit dimensionless moment) of the junction a coupled seta's table already
+    carries at its tip — ``source["tip_spring"]`` or ``source["soft_tip"]``, as :func:`calibration.coupled.
+    calibrate_coupled` records it — or None for a table of the seta alone. A record without a number > 0 is refused
+    in one line (it could not be checked against the junction)."""
+    for name in _CARRIED:
+        rec = source.get(name) if isinstance(source, dict) else None
+        if rec is None:
+            continue
+        value = rec.get("rotational_compliance") if isinstance(rec, dict) else None
+        return _validate.positive(f"seta.source[{name!r}]['rotational_compliance']", value)
+    return None
+
 
 @dataclass(frozen=True)
 class Junction:
@@ -93,6 +117,17 @@ class Junction:
         return cls(d["moment_gain"], d["compliance"], d["rotational_compliance"])
 
 
+def junction_mismatch(C, a, s: float, rho: float, j: Junction) -> tuple[float, float]:
+    """Relative 2-norm distances of the junction's root compliance and pad-moment gain from the ones of a table
+    ``(C, a)`` whose tip compliance ``s`` is in series with the junction's remaining rotation (``rho = s / c_r``:
+    ``C + (1 - rho) s a a^T`` and ``rho a``, the Schur complement of the 3 x 3 compliance, as the tip spring)."""
+    c_pred = np.asarray(C, float) + (1.0 - rho) * s * np.outer(a, a)
+    a_pred = rho * np.asarray(a, float)
+    d_c = float(np.linalg.norm(j.compliance - c_pred, 2) / np.linalg.norm(c_pred, 2))
+    d_a = float(np.linalg.norm(j.moment_gain - a_pred) / max(np.linalg.norm(a_pred), 1e-300))
+    return d_c, d_a
+
+
 @dataclass(frozen=True, eq=False)
 class PaddedSeta:
     """A coupled seta whose pad sits on a compliant layer (module docstring).
@@ -110,8 +145,16 @@ class PaddedSeta:
         part is (default); False leaves it as the guided beam's (a bound on what this choice costs)
     junction : :class:`Junction` or None: the linear response on the pad as the 2-D level solves it, in place of the
         tip spring (``tip_stiffness`` must then be ``inf``; ``tip_compliance`` is the tip compliance of the seta the
-        table was calibrated on: its own ``S_aa``, or the junction's ``c_r`` when that seta's tip already carries
-        the junction — a soft tip, ``rho = 1``)
+        table was calibrated on: its own ``S_aa``, or the junction's ``c_r`` when the table's tip already carries
+        the junction — calibrated with the junction's tip spring, ``rho = 1``)
+
+    The table's own record of a junction at its tip (``seta.source["tip_spring"]``, or ``["soft_tip"]`` of the
+    tables calibrated on a soft tip before the spring replaced it: :func:`carried_junction`) is checked: with it the
+    junction must be that one and ``tip_compliance`` its ``c_r``, and no finite ``tip_stiffness`` is taken (the pad
+    would count twice); without it ``tip_compliance`` cannot be the junction's ``c_r`` (the junction would be
+    missing). And the junction must be this seta's: its root compliance and pad-moment gain within
+    :data:`JUNCTION_TOL` of the table's with the junction's rotation in series (0.06-0.7 % measured for the seta's
+    own 2-D junction, 25 % and more for another seta's). Each refused in one line.
     """
 
     seta: CoupledSeta
@@ -142,6 +185,11 @@ class PaddedSeta:
         _validate.flag("scale_remainder", self.scale_remainder)
         a = self.seta.moment_gain
         j = self.junction
+        carried = carried_junction(self.seta.source)
+        if carried is not None and math.isfinite(k):
+            raise _validate.expected("tip_stiffness", f"inf for a table whose tip already carries a junction "
+                                     f"(rotational compliance {carried:.6g}, seta.source): a tip spring on it counts "
+                                     f"the pad twice", self.tip_stiffness)
         if j is not None:
             if not isinstance(j, Junction):
                 raise _validate.expected("junction", "a Junction or None", type(j).__name__)
@@ -151,19 +199,35 @@ class PaddedSeta:
             if s == 0.0:
                 raise _validate.expected("tip_compliance", "a number > 0 with a junction (the seta's own tip "
                                          "compliance S_aa L0 sigma_ad w b)", self.tip_compliance)
-            rho = s / j.rotational_compliance
+            c_r = j.rotational_compliance
+            if carried is not None:
+                # the table's tip carries a junction: it must be this one, and the tip compliance its (rho = 1;
+                # the seta's own S_aa here would count the junction twice)
+                if not math.isclose(c_r, carried, rel_tol=1e-9):
+                    raise _validate.expected("junction", f"the junction the table carries (rotational compliance "
+                                             f"{carried:.10g}, seta.source)", f"one of {c_r:.10g}")
+                if not math.isclose(s, carried, rel_tol=1e-9):
+                    raise _validate.expected("tip_compliance", f"the table's tip compliance {carried:.10g} (its tip "
+                                             "already carries the junction: rho = 1)", self.tip_compliance)
+            elif math.isclose(s, c_r, rel_tol=1e-9):
+                raise _validate.expected("tip_compliance", f"the seta's own S_aa (the table's tip carries no "
+                                         f"junction: its source records no tip_spring), not the junction's "
+                                         f"{c_r:.10g}", self.tip_compliance)
+            rho = s / c_r
             # the junction is the seta in series with the pad: it can only add compliance (to the 2-D strip's
             # difference from the beam, 0.1-0.2 % with a rigid pad; docs/detachment.md §1): a junction of another
             # seta, or a tip compliance that is not this seta's, is refused rather than giving rho > 1
             if rho > 1.0 + _JUNCTION_SLACK:
                 raise _validate.expected("tip_compliance", f"at most the junction's rotational compliance "
-                                         f"{j.rotational_compliance:.6g} (the seta's own S_aa, in series with the pad)",
+                                         f"{c_r:.6g} (the seta's own S_aa, in series with the pad)",
                                          self.tip_compliance)
             extra = j.compliance - self.seta.compliance
-            if np.linalg.eigvalsh(extra).min() < -_JUNCTION_SLACK * np.linalg.norm(self.seta.compliance, 2):
-                raise _validate.expected("junction", "the linear response of this seta on its pad (its root "
-                                         "compliance at least the seta's own; got one that is stiffer: another "
-                                         "seta's?)", "a Junction")
+            d_c, d_a = junction_mismatch(self.seta.compliance, a, s, rho, j)
+            if max(d_c, d_a) > JUNCTION_TOL:
+                raise _validate.expected("junction", f"the linear response of this seta on its pad (its root "
+                                         f"compliance and pad moment within {JUNCTION_TOL:.0%} of the table's with "
+                                         f"the junction's rotation; they are {d_c:.1%} and {d_a:.1%} off: another "
+                                         f"seta's?)", "a Junction")
             scale = rho if self.scale_remainder else 1.0
             shift = j.moment_gain - scale * a
         else:

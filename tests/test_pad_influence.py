@@ -277,3 +277,58 @@ def test_the_matched_padded_seta_keeps_work_equal_to_stored_energy(linear_setae)
     assert path.work[k] == pytest.approx(path.energy[k], rel=1e-6)
     assert padded.criterion(*path.detach_load) == pytest.approx(1.0, abs=1e-6)
     np.testing.assert_allclose(padded.extra_compliance, padded.extra_compliance.T, atol=1e-15)
+
+
+def test_the_tip_spring_is_the_junction_in_series_with_its_own_seta(linear_setae):
+    """calibration.pad.junction_settings: ``k = 1 / (c_r - S_aa)`` on the table's mesh, so that the beam's linear tip
+    compliance with the spring is the 2-D level's c_r (to round-off), and its linear root compliance and pad moment
+    are the 2-D junction's to the strip-against-beam difference (measured 0.24-0.71 % and 0.06-0.39 % on these
+    strips): well inside the 5 % by which another seta's junction is told from the seta's own."""
+    from calibration.coupled import CoupledSettings, linear_guided
+    from calibration.pad import junction_settings
+    from fem import stiffness
+    from reduced.padded import JUNCTION_TOL, Junction, junction_mismatch
+
+    for seta, contact, _, _, lp in linear_setae:
+        L0, Fu = seta.chord_length, contact.force_scale
+        settings = junction_settings(seta, contact, lp, CoupledSettings(n_elements=8))
+        S = np.array(stiffness(seta, order=3, n_elements=8).compliance)
+        S[2, 2] += 1.0 / settings.tip_spring
+        assert S[2, 2] * L0 * Fu == pytest.approx(lp.rotational_compliance, rel=1e-12)
+        C, a = linear_guided(S, seta.theta0, L0, Fu)
+        d_c, d_a = junction_mismatch(C, a, 0.0, 1.0, Junction(lp.moment_gain, lp.compliance,
+                                                                lp.rotational_compliance))
+        assert max(d_c, d_a) < 0.01 < JUNCTION_TOL, (d_c, d_a)
+
+
+def test_another_setas_junction_is_refused_in_one_line(linear_setae):
+    """The strips have the same angle and chord, so nothing but the junction's response tells them apart: another
+    seta's junction gives a spring (the slender strip's c_r is 8x the default strip's S_aa: accepted before, and a
+    padded seta with rho = 1 on it) but its linear response is 25 % and more off (it is refused), and a table
+    calibrated by hand with that spring is refused by the padded seta too."""
+    from calibration.coupled import linear_guided
+    from calibration.pad import junction_settings, matched_padded_seta
+    from fem import stiffness
+    from reduced import CoupledSeta
+
+    (seta, contact, _, geo, lp), (_, _, _, _, stubby), (_, _, _, _, slender) = linear_setae
+    with pytest.raises(ValueError, match=r"^linear: expected the 2-D junction of this seta and contact "
+                                         r"\(linear_pad_response\(seta, contact, ...\): .* another seta's\?\), got "
+                                         r"'a LinearPad'$"):
+        junction_settings(seta, contact, slender)
+    with pytest.raises(ValueError, match=r"^linear.rotational_compliance: expected more than the beam's own"):
+        junction_settings(seta, contact, stubby)  # stiffer than the beam: no spring takes compliance away
+    with pytest.raises(ValueError, match=r"^seta: expected a fem.Seta, got 'NoneType'$"):
+        junction_settings(None, contact, lp)
+    with pytest.raises(ValueError, match=r"^contact: expected a fem.Contact, got 'NoneType'$"):
+        junction_settings(seta, None, lp)
+    # the spring of the slender strip's c_r on the default strip, by hand, and its linear table
+    L0, Fu = seta.chord_length, contact.force_scale
+    S = np.array(stiffness(seta, order=3, n_elements=8).compliance)
+    k = 1.0 / (slender.rotational_compliance / (L0 * Fu) - S[2, 2])
+    S[2, 2] += 1.0 / k
+    C, a = linear_guided(S, seta.theta0, L0, Fu)
+    table = CoupledSeta(seta.theta0, L0 / contact.pad_width, C, a,
+                        source={"tip_spring": {"stiffness": k, "rotational_compliance": S[2, 2] * L0 * Fu}})
+    with pytest.raises(ValueError, match=r"^junction: expected the linear response of this seta on its pad"):
+        matched_padded_seta(table, geo, slender, soft_tip=True)
