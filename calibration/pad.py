@@ -149,98 +149,34 @@ def linear_pad_response(seta, contact, mesh=(60, 6, 6), interface=None, pad_thic
                   interface=interface, mesh=spec, pad_thickness=pad_thickness, layout=1)
 
 
-@dataclass(frozen=True)
+#: why the soft tip (the junction's compliance carried by the seta's last element, softened) was retired, and what
+#: replaced it: the one line its names give
+RETIRED_SOFT_TIP = ("the soft tip was retired: the junction is a concentrated rotational spring at the guided tip, "
+                    "exact on every beam mesh (calibration.pad.junction_settings(seta, contact, linear, settings), "
+                    "then calibration.coupled.calibrate_coupled(seta, contact, those settings) and "
+                    "matched_padded_seta(..., soft_tip=True); docs/reduced.md, 'The pad correction')")
+
+
+class RetiredError(RuntimeError):
+    """A name of :mod:`calibration.pad` that was retired (:data:`RETIRED_SOFT_TIP` says what replaced it)."""
+
+
 class SoftTip:
-    """A modulus profile (a callable of ``s``, m -> Pa): ``base`` (a number, ``(root, tip)`` or a callable, as
-    :class:`fem.Seta` takes it) divided by ``1 + kappa`` over the last ``delta`` of the arc length ``length``: the
-    junction's rotational compliance ``rotational_compliance`` (rad per unit dimensionless moment, the 2-D level's
-    ``c_r``) carried by the seta's own beam next to its tip (:func:`junction_seta`). The softening is constant and
-    ``delta`` a whole number of the calibration mesh's elements, so that a mesh with a node at ``length - delta``
-    carries it exactly (the bending compliance of a uniform element is its length over ``EI``) and every finer mesh
-    of that family resolves the same seta. A frozen dataclass, so that a seta with it is keyed by the cache and
-    pickled to workers."""
+    """Retired (:data:`RETIRED_SOFT_TIP`): constructing one raises :class:`RetiredError` in one line."""
 
-    base: object
-    length: float
-    delta: float
-    kappa: float
-    rotational_compliance: float = math.nan
-
-    def __call__(self, s):
-        s = np.asarray(s, dtype=float)
-        b = self.base
-        if callable(b):
-            E = np.broadcast_to(np.asarray(b(s), dtype=float), s.shape)
-        elif isinstance(b, tuple):
-            E = b[0] + (b[1] - b[0]) * (s / self.length)
-        else:
-            E = np.full(s.shape, float(b))
-        return np.where(s > self.length - self.delta, E / (1.0 + self.kappa), E)
-
-    def elements(self) -> int:
-        """The fewest uniform elements that carry the soft tip (``delta / length = k / n`` in lowest terms: ``n``);
-        the meshes that do are its multiples (:meth:`resolved_on`)."""
-        from fractions import Fraction
-
-        return Fraction(self.delta / self.length).limit_denominator(1 << 16).denominator
-
-    def resolved_on(self, n_elements: int) -> bool:
-        """Whether ``n_elements`` uniform elements have a node at ``length - delta`` (to 1e-9 of an element)."""
-        k = n_elements * self.delta / self.length
-        return abs(k - round(k)) <= 1e-9 and round(k) >= 1
-
-    def as_dict(self) -> dict:
-        """What a calibration records of the soft tip (``delta`` over the length)."""
-        return {"delta": self.delta / self.length, "kappa": self.kappa,
-                "rotational_compliance": self.rotational_compliance}
+    def __init__(self, *args, **kwargs):
+        raise RetiredError(f"calibration.pad.SoftTip: {RETIRED_SOFT_TIP}")
 
 
-#: uniform P3 elements of the soft tip's seta and its calibration (:func:`junction_seta`, ``delta`` one of them):
-#: the soft tip's length is the only thing this choice sets (the mesh resolves every length of whole elements
-#: exactly); docs/reduced.md, "The pad correction", measures the region from 8 to 128 elements
-JUNCTION_ELEMENTS = 64
+def junction_seta(*args, **kwargs):
+    """Retired (:data:`RETIRED_SOFT_TIP`): raises :class:`RetiredError` in one line."""
+    raise RetiredError(f"calibration.pad.junction_seta: {RETIRED_SOFT_TIP}")
 
 
-def junction_seta(seta, contact, linear, delta: float | None = None, n_elements: int = JUNCTION_ELEMENTS):
-    """``seta`` (``fem.Seta``) with a soft tip (:class:`SoftTip` over ``delta`` of its length, default one element
-    of ``n_elements``) whose rotational compliance under a tip moment (``fem.stiffness`` on ``n_elements`` uniform
-    P3 elements, the coupled seta's calibration mesh) is the 2-D level's ``linear.rotational_compliance``: the
-    junction's compliance in series with the seta at its tip, so that the guided beam's large-rotation response,
-    tabulated on this seta (:func:`calibration.coupled.calibrate_coupled`, on ``n_elements`` or a multiple), carries
-    the junction's rotation (the tip's moment shed to it changes with the load as the seta's tangent stiffness
-    does). ``delta`` must be a whole number of elements (``k / n_elements``, ``k >= 1``, at most half the length):
-    the soft tip is then resolved exactly, and ``kappa`` is solved exactly (the compliance is linear in it).
-    docs/reduced.md, "The pad correction", gives its convergence in elements and in ``delta``."""
-    import dataclasses
-
-    from common import validate
-    from fem import stiffness
-
-    from fem.continuum.influence import LinearPad
-
-    n = validate.count("n_elements", n_elements, 1)
-    if not isinstance(linear, LinearPad):
-        raise validate.expected("linear", "a fem.continuum.influence.LinearPad (linear_pad_response)",
-                                type(linear).__name__)
-    d = 1.0 / n if delta is None else validate.number("delta", delta, 0.0, 0.5, lo_open=True)
-    k = d * n
-    if abs(k - round(k)) > 1e-9 or round(k) < 1:
-        raise validate.expected("delta", f"a whole number of the n_elements = {n} elements (k / {n}, k = 1.."
-                                f"{max(n // 2, 1)})", delta)
-    L0, Fu, L = float(seta.chord_length), float(contact.force_scale), float(seta.length)
-    c_r = float(linear.rotational_compliance)
-    target = c_r / (L0 * Fu)
-
-    def soft(kappa):
-        return dataclasses.replace(seta, modulus=SoftTip(seta.modulus, L, round(k) * L / n, float(kappa), c_r))
-
-    c0 = float(stiffness(seta, order=3, n_elements=n).compliance[2, 2])
-    c1 = float(stiffness(soft(1.0), order=3, n_elements=n).compliance[2, 2])
-    kappa = (target - c0) / (c1 - c0)
-    if not kappa > -1.0:
-        raise validate.expected("linear.rotational_compliance", f"a junction that a soft tip can carry (kappa > -1; "
-                                f"the beam's own is {c0 * L0 * Fu:.6g})", linear.rotational_compliance)
-    return soft(kappa)
+def __getattr__(name):
+    if name == "JUNCTION_ELEMENTS":  # the soft tip's elements: retired with it
+        raise AttributeError(f"calibration.pad.JUNCTION_ELEMENTS: {RETIRED_SOFT_TIP}")
+    raise AttributeError(f"module 'calibration.pad' has no attribute {name!r}")
 
 
 def junction_settings(seta, contact, linear, settings=None):
@@ -324,10 +260,10 @@ def matched_padded_seta(coupled, geometry: PadGeometry, linear, measure: str = "
     measure : "averaged" (the 2-D level's default), "peak", or "eq2" (Eq. 2 about the tip of the pad moment)
     scale_remainder : see :class:`reduced.padded.PaddedSeta`
     soft_tip : ``coupled``'s table already carries this ``linear``'s junction in series with the seta's tip — with
-        the concentrated spring of :func:`junction_settings` (the default of the comparison) or on the soft-tip seta
-        of :func:`junction_seta`: ``rho = 1``, the remainder is the table's. The table records the rotational
-        compliance it carries (``coupled.source["tip_spring"]`` or ``["soft_tip"]``); a flag that does not match
-        the table (another junction's, or none) is refused
+        the concentrated spring of :func:`junction_settings` (or, for a table stored before it was retired, on a soft
+        tip of the seta): ``rho = 1``, the remainder is the table's. The table records the rotational compliance it
+        carries (``coupled.source["tip_spring"]``, or ``["soft_tip"]``); a flag that does not match the table
+        (another junction's, or none) is refused
     tol : the criterion's forms kept to this relative error (:class:`reduced.pad.InfluenceCriterion`; 0: exact)
 
     In the linear limit its pad moment, root compliance and criterion are the 2-D model's (to round-off, and ``tol``
@@ -350,7 +286,7 @@ def matched_padded_seta(coupled, geometry: PadGeometry, linear, measure: str = "
     tip = carried_junction(coupled.source)  # a number > 0, or None (one line for a record without one)
     if soft_tip and tip is None:
         raise validate.expected("soft_tip", "False for a coupled seta calibrated without the junction (True needs "
-                                "one calibrated with junction_settings or on junction_seta)", soft_tip)
+                                "one calibrated with junction_settings)", soft_tip)
     if not soft_tip and tip is not None:
         raise validate.expected("soft_tip", "True for a coupled seta calibrated with the junction (its tip already "
                                 "carries it)", soft_tip)

@@ -2,8 +2,8 @@
 
 The main job caches the padded seta it builds (:func:`calibration.pipeline.fe_padded`); a cached run must read it
 back without the 2-D model (``fem.continuum`` and scikit-fem stay unloaded, tests/test_startup_imports.py). The
-padded seta is made of reduced-level parts only — the coupled seta calibrated on the soft-tip seta
-(:meth:`reduced.CoupledSeta.as_dict`), the criterion of the 2-D level's influence functions
+padded seta is made of reduced-level parts only — the coupled seta calibrated with the junction's tip spring
+(:meth:`reduced.CoupledSeta.as_dict`, its ``source`` recording the junction it carries), the criterion of the 2-D level's influence functions
 (:class:`reduced.pad.InfluenceCriterion`: its window means and tolerance), the junction's linear response
 (:class:`reduced.padded.Junction`) and the tip compliance — so this codec writes their documents (``as_dict``) and
 rebuilds them with ``reduced`` alone (``from_dict``). A padded seta with another criterion (the closed-form pads) is not encoded

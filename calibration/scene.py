@@ -178,7 +178,7 @@ def parse_scene(data: dict, source: str = "<scene>") -> Scene:
             raise ValueError(f"{w}: key 'padded_elements' sets the padded seta's beam mesh, but 'padded' is not in "
                              "'calibrated'")
         # the P3 elements of the padded seta's table (calibration.pipeline.padded_settings; its tip spring is exact
-        # on every mesh, so the range is the one it had for the soft tip it replaced)
+        # on every mesh; the range is the one the key had when it set the elements of the retired soft tip)
         kw["padded_elements"] = get_number(t, "padded_elements", w, None, lo=2, hi=1024, integer=True)
     want_thesis = validate.flag(f"{w}: key 'thesis'", t.get("thesis", True))
 

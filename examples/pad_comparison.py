@@ -11,9 +11,8 @@ For four setae — the fem/ default strip (``fem.Seta`` rectangle 4.2 x 4.2 µm,
   influence functions and compliance of :func:`fem.continuum.influence.linear_pad` on the same mesh), its table
   calibrated with the junction's rotational compliance as a spring at the guided tip
   (:func:`calibration.pad.junction_settings`), criterion ``"averaged"`` (against the 2-D default) and ``"eq2"``
-  (against the 2-D ``eq2``) — the pad correction; the same compliance carried by a soft tip of the seta instead
-  (:func:`calibration.pad.junction_seta`, one element of 8 to 128); and the same junction with the guided seta's
-  remainder scaled by ``rho`` instead;
+  (against the 2-D ``eq2``) — the pad correction; and the same junction with the guided seta's remainder scaled by
+  ``rho`` instead;
 * the closed forms beside it: the coupled seta with the Winkler pad (:mod:`reduced.pad`) and with Hetényi's, and the
   coupled seta without pad, on the 2-D rays and on its own;
 * the 1-D beam + rigid pad (adaptive rays) and the two springs + extension,
@@ -170,8 +169,8 @@ def compare(seta_name: str, cache: Path, mesh=(60, 6, 6), joint_height: float = 
     from calibration.model_error import reduced_models
     from calibration.cache import Cache
     from calibration.coupled import CoupledSettings
-    from calibration.pad import (JUNCTION_ELEMENTS, junction_seta, junction_settings, linear_pad_response,
-                                 matched_padded_seta, pad_geometry, padded_seta, tip_stiffness, winkler_pad)
+    from calibration.pad import (junction_settings, linear_pad_response, matched_padded_seta, pad_geometry,
+                                 padded_seta, tip_stiffness, winkler_pad)
     from reduced.metrics import compare_regions, reduced_polygon
     from reduced.pad import HetenyiPad
 
@@ -186,15 +185,10 @@ def compare(seta_name: str, cache: Path, mesh=(60, 6, 6), joint_height: float = 
     lin_pad = linear_pad_response(seta, contact, mesh, cache=Cache(None if cache is None else Path(cache) / "fe"))
     lin_seconds = time.perf_counter() - t0
     t0 = time.perf_counter()
-    soft = junction_seta(seta, contact, lin_pad)
-    cs_soft = coupled(soft, contact, cache, n_elements=JUNCTION_ELEMENTS)
-    soft_seconds = time.perf_counter() - t0
-    t0 = time.perf_counter()
     k_j = junction_settings(seta, contact, lin_pad, CoupledSettings(margin=1.6)).tip_spring
     cs_spring = coupled(seta, contact, cache, tip_spring=k_j)
     spring_seconds = time.perf_counter() - t0
     junction_models = {m: matched_padded_seta(cs_spring, geo, lin_pad, m, soft_tip=True) for m in ("averaged", "eq2")}
-    soft_models = {m: matched_padded_seta(cs_soft, geo, lin_pad, m, soft_tip=True) for m in ("averaged", "eq2")}
     scaled = {m: matched_padded_seta(cs, geo, lin_pad, m) for m in ("averaged", "eq2")}
     t0 = time.perf_counter()
     matched_region = junction_models["averaged"].adhesion_region(n=2000)
@@ -202,10 +196,6 @@ def compare(seta_name: str, cache: Path, mesh=(60, 6, 6), joint_height: float = 
     reduced = {
         "coupled + 2-D linear junction (tip spring), averaged": (junction_models["averaged"], "averaged"),
         "coupled + 2-D linear junction (tip spring), Eq. 2 about the tip": (junction_models["eq2"], "eq2"),
-        f"coupled + 2-D linear junction (soft tip, 1 of {JUNCTION_ELEMENTS} elements), averaged":
-            (soft_models["averaged"], "averaged"),
-        f"coupled + 2-D linear junction (soft tip, 1 of {JUNCTION_ELEMENTS} elements), Eq. 2 about the tip":
-            (soft_models["eq2"], "eq2"),
         "coupled + 2-D linear junction (remainder scaled by rho), averaged": (scaled["averaged"], "averaged"),
         "coupled + 2-D linear junction (remainder scaled by rho), Eq. 2 about the tip": (scaled["eq2"], "eq2"),
         "coupled + Winkler pad, averaged, tip spring": (padded_seta(cs, geo, "averaged", joint_height), "averaged"),
@@ -260,13 +250,9 @@ def compare(seta_name: str, cache: Path, mesh=(60, 6, 6), joint_height: float = 
            "beam": {k: beam[k] for k in ("rays", "area", "area_change", "iou_change")},
            "coupled": {k: cs.source[k] for k in ("rays", "fe_rays")}, "rows": rows, "joint_height_study": sens,
            "remainder_scaling_iou": remainder, "tip_stiffness": tip_stiffness(geo, pad),
-           "soft_tip": {"delta": soft.modulus.delta / soft.length, "kappa": soft.modulus.kappa,
-                        "elements": JUNCTION_ELEMENTS, "seconds": soft_seconds, "rays": cs_soft.source.get("rays"),
-                        "calibration_seconds": cs_soft.source.get("seconds"), **beam_error(cs_soft),
-                        "by_elements": soft_tip_study(seta, contact, lin_pad, cache, ref, ref_poly,
-                                                      {m: _on_rays(junction_models[m], ref[m]) for m in ref})},
            "tip_spring": {"stiffness_N_m_per_rad": k_j, "seconds": spring_seconds, "rays": cs_spring.source.get("rays"),
-                          "calibration_seconds": cs_spring.source.get("seconds"), **beam_error(cs_spring)},
+                          "calibration_seconds": cs_spring.source.get("seconds"), **beam_error(cs_spring),
+                          "linear_mismatch": linear_mismatch(cs_spring, lin_pad)},
            "linear_junction": {"rho": scaled["averaged"].rho, "moment_gain": lin_pad.moment_gain.tolist(),
                                "coupled_moment_gain": cs.moment_gain.tolist(),
                                "rotational_compliance": lin_pad.rotational_compliance,
@@ -313,43 +299,14 @@ def beam_error(model) -> dict:
             "held_out_criterion": e["criterion"]}
 
 
-def soft_tip_study(seta, contact, lin_pad, cache, ref, ref_poly, spring, elements=(8, 16, 32, 64, 128)) -> list:
-    """The soft tip (one element of ``n``, delta = 1/n of the length) on ``n`` uniform elements for each of
-    ``elements``: the padded seta's IoU against both 2-D regions, against the previous soft tip's region and against
-    the tip spring's ``spring`` (on the 2-D rays), the beam's error on twice the elements, and the tip compliance on
-    2n and 4n elements against the 2-D junction's c_r; then the first soft tip (1/8) on 16 elements (the same seta
-    on a finer mesh)."""
-    from calibration.pad import junction_seta, matched_padded_seta, pad_geometry
-    from fem import stiffness
-    from reduced.metrics import compare_regions
+def linear_mismatch(table, lin_pad) -> dict:
+    """How far the sprung table's linear root compliance and pad moment are from the 2-D junction's (relative 2-norm,
+    :func:`reduced.padded.junction_mismatch`; what tells a seta's own junction from another's)."""
+    from reduced.padded import Junction, junction_mismatch
 
-    geo = pad_geometry(seta, contact)
-    L0, Fu = seta.chord_length, contact.force_scale
-    out, prev = [], None
-
-    def regions(cs):
-        return {m: _on_rays(matched_padded_seta(cs, geo, lin_pad, m, soft_tip=True), ref[m]) for m in ref}
-
-    for n in elements:
-        soft = junction_seta(seta, contact, lin_pad, n_elements=n)
-        cs = coupled(soft, contact, cache, n_elements=n)
-        regs = regions(cs)
-        row = {"elements": n, "delta": 1.0 / n, "kappa": soft.modulus.kappa, "rays": cs.source.get("rays"),
-               "seconds": cs.source.get("seconds"), **beam_error(cs),
-               "tip_compliance_error": [float(stiffness(soft, order=3, n_elements=k * n).compliance[2, 2] * L0 * Fu
-                                              / lin_pad.rotational_compliance - 1) for k in (2, 4)]}
-        for m in ref:
-            row[m] = compare_regions(regs[m], ref_poly[m])["iou"]
-            row[m + "_vs_previous"] = None if prev is None else compare_regions(regs[m], prev[m])["iou"]
-            row[m + "_vs_spring"] = compare_regions(regs[m], spring[m])["iou"]
-        out.append(row)
-        if n == elements[0]:
-            first = regs
-            fine = regions(coupled(soft, contact, cache, n_elements=2 * n))
-            mesh_iou = {m: compare_regions(fine[m], first[m])["iou"] for m in ref}
-        prev = regs
-    out[0]["mesh_iou"] = mesh_iou
-    return out
+    j = Junction(lin_pad.moment_gain, lin_pad.compliance, lin_pad.rotational_compliance)
+    d_c, d_a = junction_mismatch(table.compliance, table.moment_gain, 0.0, 1.0, j)
+    return {"compliance": d_c, "moment_gain": d_a}
 
 
 def table(results: list) -> list:
@@ -368,7 +325,7 @@ def table(results: list) -> list:
               "the 2-D region's own rays (in brackets: the model's own 848 rays against the 2-D polygon); "
               "**bold**: the criterion-matched pair; beam error: the largest difference of the criterion "
               "`6 lam |m_c|` between the coupled seta's beam on its n elements and on 2n (`table.error"
-              "['fe_criterion']`, two rays) — the soft tip's table on n = 64 against 128, the others on 8 against 16.",
+              "['fe_criterion']`, two rays), 8 against 16 elements.",
               "",
               "| seta | model | rho | beam error | vs 2-D averaged: IoU | area ratio | distance | vs 2-D eq2: IoU | "
               "area ratio | distance |", "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
@@ -411,33 +368,17 @@ def table(results: list) -> list:
     lines += ["", "The junction's rotational compliance as a spring at the guided tip (the default, "
               "`calibration.pad.junction_settings`; the table on 8 elements): its stiffness, the beam's "
               "discretisation error of the table (`fe_criterion`, 8 against 16 elements), the table's largest "
-              "held-out criterion error and its calibration time:", "",
-              "| seta | tip spring (N m/rad) | fe_criterion | held-out criterion | table rays | calibration (s) |",
-              "|---|---:|---:|---:|---:|---:|"]
+              "held-out criterion error, its calibration time, and how far its linear root compliance and pad "
+              "moment are from the 2-D junction's (relative; `reduced.padded.PaddedSeta` refuses a junction more "
+              "than 5 % off as another seta's):", "",
+              "| seta | tip spring (N m/rad) | fe_criterion | held-out criterion | table rays | calibration (s) | "
+              "linear C / a vs 2-D |", "|---|---:|---:|---:|---:|---:|---:|"]
     for r in results:
         x = r["tip_spring"]
+        mm = x["linear_mismatch"]
         lines.append(f"| {r['seta']} | {x['stiffness_N_m_per_rad']:.4g} | {x['fe_criterion']:.1e} | "
-                     f"{x['held_out_criterion']:.1e} | {x['rays']} | {x['calibration_seconds']:.0f} |")
-    lines += ["", "The same compliance carried by a soft tip instead (one element of n, delta = 1/n of the seta's "
-              "length, on n uniform P3 elements): IoU of the padded seta against the 2-D averaged / eq2 regions, "
-              "against the previous n's and against the tip spring's (on the 2-D rays), the beam's discretisation "
-              "error of its table (`fe_criterion`, n against 2n elements) and the table's largest held-out criterion "
-              "error, the tip compliance on 2n and 4n elements against c_r (kappa solved on n):", "",
-              "| seta | n | IoU vs 2-D | IoU vs previous n | IoU vs tip spring | fe_criterion | held-out criterion | "
-              "S_aa / c_r - 1 (2n, 4n) | kappa | table rays | calibration (s) |",
-              "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
-    for r in results:
-        for y in r["soft_tip"]["by_elements"]:
-            vs = ("" if y["averaged_vs_previous"] is None
-                  else f"{y['averaged_vs_previous']:.4f} / {y['eq2_vs_previous']:.4f}")
-            e2, e4 = y["tip_compliance_error"]
-            lines.append(f"| {r['seta']} | {y['elements']} | {y['averaged']:.4f} / {y['eq2']:.4f} | {vs} | "
-                         f"{y['averaged_vs_spring']:.4f} / {y['eq2_vs_spring']:.4f} | "
-                         f"{y['fe_criterion']:.1e} | {y['held_out_criterion']:.1e} | {e2:.1e}, {e4:.1e} | "
-                         f"{y['kappa']:.3f} | {y['rays']} | {y['seconds']:.0f} |")
-    lines += ["", "The same soft tip (n = 8) on 16 elements: IoU against its region on 8 (averaged / eq2): " +
-              "; ".join(f"{r['seta']} {r['soft_tip']['by_elements'][0]['mesh_iou']['averaged']:.5f} / "
-                        f"{r['soft_tip']['by_elements'][0]['mesh_iou']['eq2']:.5f}" for r in results) + "."]
+                     f"{x['held_out_criterion']:.1e} | {x['rays']} | {x['calibration_seconds']:.0f} | "
+                     f"{100 * mm['compliance']:.2f} % / {100 * mm['moment_gain']:.2f} % |")
     lines += ["", "The 2-D linear junction (mesh of the 2-D regions): rho = S_aa / c_r, its moment gain against the guided "
               "beam's, the linear forms kept of the windows, the time of its solves (with the model's build; cached "
               "after) and of the padded seta's region of 2000 samples on 848 rays:", "",

@@ -179,75 +179,25 @@ def _tip_compliance_closed_form(seta):
     """The rotational compliance of the root-clamped seta under a tip moment, ``int_0^L ds / EI(s)`` (rad / (N m)):
     the moment is the same at every section and there is no force, so each section turns by ``M ds / EI``
     (Timoshenko & Gere, *Mechanics of Materials*: the moment-area theorem), whatever the arc's shape. Integrated by
-    scipy's quad with the soft tip's start as a break point."""
+    scipy's quad."""
     from scipy.integrate import quad
 
-    L = float(seta.length)
-    tip = seta.modulus
-    points = [L - tip.delta] if hasattr(tip, "delta") else None
-    value, _ = quad(lambda s: 1.0 / float(seta.EI(np.array([s]))[0]), 0.0, L, points=points, epsabs=0.0,
+    value, _ = quad(lambda s: 1.0 / float(seta.EI(np.array([s]))[0]), 0.0, float(seta.length), epsabs=0.0,
                     epsrel=1e-13, limit=200)
     return value
 
 
-def test_the_soft_tip_carries_the_junctions_rotational_compliance(linear_setae):
-    """calibration.pad.junction_seta: the seta with a soft tip (its last element of 8, modulus over 1 + kappa) whose
-    rotational compliance is the 2-D level's c_r. Checked against the closed form int ds / EI (independent of the
-    beam's mesh, to 1e-9: the uniform strips' beam is exact on every mesh of whole elements; a soft tip that the
-    mesh does not resolve misses it by 0.4-4.6 %) and on 16 and 32 elements (1e-9); the rest of the seta
-    untouched; the padded seta on its linear coupled seta is the 2-D model in the linear limit (criterion to 1e-8),
-    as on the plain seta."""
-    from calibration.coupled import linear_guided
-    from calibration.pad import junction_seta, matched_padded_seta
-    from fem import stiffness
-    from reduced import CoupledSeta
-
-    d = _directions()
-    t = 1e-7
-    for seta, contact, _, geo, lp in linear_setae[:2]:
-        soft = junction_seta(seta, contact, lp, n_elements=8)
-        L0, Fu = seta.chord_length, contact.force_scale
-        assert soft.modulus.delta == pytest.approx(seta.length / 8, rel=1e-15)
-        assert _tip_compliance_closed_form(soft) * L0 * Fu == pytest.approx(lp.rotational_compliance, rel=1e-9)
-        for n in (16, 32):
-            S = stiffness(soft, order=3, n_elements=n).compliance
-            assert S[2, 2] * L0 * Fu == pytest.approx(lp.rotational_compliance, rel=1e-9)
-        s = np.linspace(0, seta.length * (1 - 1 / 8) * (1 - 1e-12), 50)
-        np.testing.assert_allclose(soft.modulus_at(s), seta.modulus_at(s), rtol=1e-15)
-        assert soft.modulus_at(seta.length) < seta.modulus_at(seta.length)
-        C, a = linear_guided(stiffness(soft, order=3, n_elements=8).compliance, seta.theta0, L0, Fu)
-        lin = CoupledSeta(seta.theta0, seta.chord_length / contact.pad_width, C, a,
-                          source={"soft_tip": soft.modulus.as_dict()})
-        padded = matched_padded_seta(lin, geo, lp, soft_tip=True, tol=0.0)
-        assert padded.rho == pytest.approx(1.0, rel=1e-10)
-        model = ContinuumModel(_setup(seta, contact))
-        ref = np.array([model.criterion_rate_at_zero(x) for x in d])
-        np.testing.assert_allclose(padded.criterion(t * d[:, 0], t * d[:, 1]) / t, ref, rtol=1e-8,
-                                   atol=1e-8 * ref.max())
-def test_a_soft_tip_that_does_not_match_is_refused_in_one_line(linear_setae):
-    """junction_seta's mesh and length, a calibration mesh that does not resolve the soft tip, and a soft_tip flag
-    (or a junction) that does not match what the coupled seta's table records."""
-    from calibration.coupled import CoupledSettings, calibrate_coupled
-    from calibration.pad import junction_seta, junction_settings, matched_padded_seta
+def test_a_table_flag_that_does_not_match_is_refused_in_one_line(linear_setae):
+    """matched_padded_seta's soft_tip flag (the table carries the junction) against what the coupled seta's table
+    records (``source["tip_spring"]``), and its inputs."""
+    from calibration.coupled import CoupledSettings
+    from calibration.pad import junction_settings, matched_padded_seta
     from reduced import CoupledSeta
 
     (seta, contact, lin, geo, lp), (_, _, _, _, other) = linear_setae[:2]
-    with pytest.raises(ValueError, match=r"^n_elements: expected an integer >= 1, got 2.5$"):
-        junction_seta(seta, contact, lp, n_elements=2.5)
-    with pytest.raises(ValueError, match=r"^delta: expected a finite number in \(0, 0.5\], got 0.7$"):
-        junction_seta(seta, contact, lp, 0.7)
-    with pytest.raises(ValueError, match=r"^delta: expected a whole number of the n_elements = 8 elements \(k / 8, "
-                                         r"k = 1..4\), got 0.05$"):
-        junction_seta(seta, contact, lp, 0.05, n_elements=8)
-    with pytest.raises(ValueError, match=r"^linear: expected a fem.continuum.influence.LinearPad"):
-        junction_seta(seta, contact, None)
-    soft = junction_seta(seta, contact, lp, 2 / 16, n_elements=16)
-    assert soft.modulus.elements() == 8 and soft.modulus.resolved_on(24) and not soft.modulus.resolved_on(12)
-    with pytest.raises(ValueError, match=r"^settings.n_elements: expected a multiple of 8 for this seta's soft tip "
-                                         r"\(over 1/8 of its length, calibration.pad.junction_seta\), got 12$"):
-        calibrate_coupled(soft, contact, CoupledSettings(n_elements=12))
+    k = junction_settings(seta, contact, lp).tip_spring
     tipped = CoupledSeta(lin.theta0, lin.lam, lin.compliance, lin.moment_gain,
-                         source={"soft_tip": soft.modulus.as_dict()})
+                         source={"tip_spring": {"stiffness": k, "rotational_compliance": lp.rotational_compliance}})
     with pytest.raises(ValueError, match=r"^soft_tip: expected False for a coupled seta calibrated without the "
                                          r"junction .*, got True$"):
         matched_padded_seta(lin, geo, lp, soft_tip=True)
@@ -260,6 +210,8 @@ def test_a_soft_tip_that_does_not_match_is_refused_in_one_line(linear_setae):
         CoupledSettings(tip_spring=-1.0)
     with pytest.raises(ValueError, match=r"^settings: expected a calibration.coupled.CoupledSettings, got 'dict'$"):
         junction_settings(seta, contact, lp, {})
+    with pytest.raises(ValueError, match=r"^linear: expected a fem.continuum.influence.LinearPad"):
+        junction_settings(seta, contact, None)
     with pytest.raises(ValueError, match=r"^coupled: expected a reduced.CoupledSeta, got 'NoneType'$"):
         matched_padded_seta(None, geo, lp)
 
@@ -281,7 +233,8 @@ def test_the_matched_padded_seta_keeps_work_equal_to_stored_energy(linear_setae)
 
 def test_the_tip_spring_is_the_junction_in_series_with_its_own_seta(linear_setae):
     """calibration.pad.junction_settings: ``k = 1 / (c_r - S_aa)`` on the table's mesh, so that the beam's linear tip
-    compliance with the spring is the 2-D level's c_r (to round-off), and its linear root compliance and pad moment
+    compliance with the spring is the 2-D level's c_r (to round-off, and to 1e-9 with the closed form ``int ds / EI``
+    for the seta's own), and its linear root compliance and pad moment
     are the 2-D junction's to the strip-against-beam difference (measured 0.24-0.71 % and 0.06-0.39 % on these
     strips): well inside the 5 % by which another seta's junction is told from the seta's own."""
     from calibration.coupled import CoupledSettings, linear_guided
@@ -295,6 +248,10 @@ def test_the_tip_spring_is_the_junction_in_series_with_its_own_seta(linear_setae
         S = np.array(stiffness(seta, order=3, n_elements=8).compliance)
         S[2, 2] += 1.0 / settings.tip_spring
         assert S[2, 2] * L0 * Fu == pytest.approx(lp.rotational_compliance, rel=1e-12)
+        # and against the closed form int ds / EI of the uniform strip (the P3 beam is exact on it): the spring is
+        # the junction's compliance beyond the seta's own, independent of the mesh
+        exact = _tip_compliance_closed_form(seta) + 1.0 / settings.tip_spring
+        assert exact * L0 * Fu == pytest.approx(lp.rotational_compliance, rel=1e-9)
         C, a = linear_guided(S, seta.theta0, L0, Fu)
         d_c, d_a = junction_mismatch(C, a, 0.0, 1.0, Junction(lp.moment_gain, lp.compliance,
                                                                 lp.rotational_compliance))

@@ -188,9 +188,9 @@ def test_padded_region_against_a_coarse_2d_region():
     * On the 2-D level's own linear junction solved on the same mesh, with the junction's rotational compliance
       as a spring at the guided tip (calibration.pad.junction_settings), the linear limit is the 2-D model's and
       the large-rotation response the beam's with the junction in series: largest relative difference below 0.012
-      and mean below 0.005 (measured 0.0083 and 0.0036). Carried by a soft tip of the seta instead
-      (calibration.pad.junction_seta) it is farther, the more the longer the tip: one element of 16, 0.0251 and
-      0.0058, of 64, 0.0135 and 0.0042 (measured, not asserted: each is a calibration on that many elements).
+      and mean below 0.005 (measured 0.0083 and 0.0036). Carried by a soft tip of the seta instead (retired since,
+      docs/reduced.md) it was farther, the more the longer the tip: one element of 16, 0.0251 and 0.0058, of 64,
+      0.0135 and 0.0042 (measured, not asserted: each was a calibration on that many elements).
     * The same junction with the guided seta's remainder scaled by rho instead (measured 0.039 and 0.017) fails
       that bound and passes 0.06 / 0.022; with the linear seta (no remainder) it is off by up to a factor of 6.
     * The closed-form Winkler pad: largest 0.15 and mean 0.06 (measured 0.120 and 0.034; the coarse mesh is 4-7 %
