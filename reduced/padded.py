@@ -52,7 +52,7 @@ _JUNCTION_SLACK = 0.02
 #: how far the junction's linear root compliance and pad moment may be (relative, 2-norm) from the ones the table and
 #: its tip compliance give with the junction's rotation in series (:func:`junction_mismatch`): measured
 #: 0.06-0.7 % for the 2-D junction of the seta itself (the four setae of examples/pad_comparison.py on the 2-D mesh
-#: 20 x 2 + 2) and 25-1600 % for another of the four's
+#: 20 x 2 + 2; 0.04-0.80 % on (60, 6, 6), docs/bench/pad_comparison.md) and 25-1600 % for another of the four's
 JUNCTION_TOL = 0.05
 
 #: the records of a junction the table's own tip carries (calibration.coupled.calibrate_coupled's ``source``): the
