@@ -5,13 +5,13 @@ For the fem/ default strip (rectangle 4.2 x 4.2 µm, ``fem.Contact()``):
 
 * the 2-D linear junction (:func:`fem.continuum.influence.linear_pad`, mesh ``--mesh``): model build, one
   factorisation and three solves;
-* the region (``--n`` samples, 720 + 128 rays) of the padded seta on it with the soft tip
+* the region (``--n`` samples, 720 + 128 rays) of the padded seta on it with the junction's tip spring
   (:func:`calibration.pad.matched_padded_seta`, the default), of the closed-form Winkler pad with its tip spring
   (:func:`calibration.pad.padded_seta`), and of the coupled seta alone (the baseline), each on a fresh model (no
   polygon kept from an earlier call);
 * the criterion alone on 20,000 loads, with every hull vertex kept (``tol = 0``) and decimated to the default 1e-5.
 
-The calibrations (coupled seta, soft-tip seta, linear junction) go through the calibration cache under
+The calibrations (coupled seta, sprung table, linear junction) go through the calibration cache under
 ``--cache``; they are FE work, timed by their own benchmarks. ``python bench/bench_pad.py [--repeats 7] [--out DIR]``
 writes ``DIR/pad_speed.json`` (default ``docs/bench``).
 """
@@ -41,8 +41,8 @@ def main(argv=None) -> dict:
 
     from calibration.cache import Cache, cached
     from calibration.coupled import CoupledSettings, calibrate_coupled
-    from calibration.pad import (JUNCTION_ELEMENTS, junction_seta, junction_settings, linear_pad_response,
-                                 matched_padded_seta, pad_geometry, padded_seta)
+    from calibration.pad import (junction_settings, linear_pad_response, matched_padded_seta, pad_geometry,
+                                 padded_seta)
     from fem import Contact, Seta
     from fem.continuum import ContinuumSetup, MeshSpec, MicroSeta, micro_contact
     from fem.continuum.influence import linear_pad
@@ -61,7 +61,6 @@ def main(argv=None) -> dict:
     geo = pad_geometry(seta, contact)
     lp = linear_pad_response(seta, contact, tuple(args.mesh), cache=cache)
     plain = coupled(seta)
-    soft = coupled(junction_seta(seta, contact, lp), CoupledSettings(n_elements=JUNCTION_ELEMENTS))
     sprung = coupled(seta, junction_settings(seta, contact, lp, settings))
     setup = ContinuumSetup(MicroSeta(seta), micro_contact(contact), mesh=MeshSpec(*args.mesh))
 
@@ -72,8 +71,6 @@ def main(argv=None) -> dict:
         "coupled region (baseline)": median_time(lambda: fresh(plain).adhesion_region(n=args.n), args.repeats),
         "padded region, 2-D junction + tip spring": median_time(
             lambda: matched_padded_seta(fresh(sprung), geo, lp, soft_tip=True).adhesion_region(n=args.n), args.repeats),
-        "padded region, 2-D junction + soft tip": median_time(
-            lambda: matched_padded_seta(fresh(soft), geo, lp, soft_tip=True).adhesion_region(n=args.n), args.repeats),
         "padded region, closed-form Winkler pad": median_time(
             lambda: padded_seta(fresh(plain), geo).adhesion_region(n=args.n), args.repeats),
         "linear junction: build + 3 solves": median_time(lambda: linear_pad(setup), max(3, args.repeats // 2),
