@@ -513,13 +513,14 @@ def traction_figure(names, path: Path, mesh=(60, 6, 6), joint_height: float = 0.
 
 def _parser(name: str, description: str):
     """The example's command line (one-line errors, exit code 2: ``examples/_output.py``) with ``--cache``,
-    ``--mesh`` and ``--setae`` checked."""
+    ``--mesh`` and ``--setae`` checked; the main one (``name`` empty) is ``_output.parser``'s, with ``--out``."""
     import sys
 
     sys.path.insert(0, str(Path(__file__).resolve().parent))
-    from _output import Parser, count
+    from _output import Parser, count, parser
 
-    ap = Parser(prog=f"examples/pad_comparison.py{name}", description=description)
+    ap = parser("pad_comparison", description) if not name else Parser(prog=f"examples/pad_comparison.py{name}",
+                                                                       description=description)
     ap.add_argument("--cache", type=Path, default=Path("/tmp/seta-pad-cache"))
     ap.add_argument("--mesh", type=count(1), nargs=3, default=(60, 6, 6), metavar=("N_ALONG", "N_ACROSS", "N_PAD"),
                     help="the 2-D mesh (fem.continuum.MeshSpec: N_ALONG >= 4, N_ACROSS >= 1, N_PAD >= 1)")
@@ -563,7 +564,6 @@ def main(argv=None) -> list:
     ap = _parser("", __doc__.splitlines()[0])
     from _output import count  # on the path through _parser
 
-    ap.add_argument("--out", type=Path, default=Path("seta-out") / "pad_comparison")
     ap.add_argument("--fine-mesh", type=count(1), nargs=3, default=None,
                     help="compare the 2-D regions with those on this mesh where they are in the cache")
     ap.add_argument("--compute-fine", action="store_true", help="compute the --fine-mesh regions that are not cached")
@@ -610,19 +610,28 @@ def _cli_fe(argv=None):
                   f"(+-{100 * r['area_change']:.2f} %), {time.perf_counter() - t0:.0f} s", flush=True)
 
 
+def _cli_coupled():
+    """``python examples/pad_comparison.py coupled``: only the coupled tables of the four setae, into the cache."""
+    for name in SETAE:
+        t0 = time.perf_counter()
+        m = coupled(*seta_contact(name), Path("/tmp/seta-pad-cache"))
+        print(name, m.source, f"{time.perf_counter() - t0:.0f} s", flush=True)
+
+
 if __name__ == "__main__":
     import sys
 
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from _output import run
+
+    PROG = "examples/pad_comparison.py"
     if len(sys.argv) == 1 or sys.argv[1].startswith("-"):
-        main()
+        run(PROG, main)
     elif sys.argv[1] == "fe":
-        _cli_fe(sys.argv[2:])
+        run(PROG + " fe", _cli_fe, sys.argv[2:])
     elif sys.argv[1] == "coupled" and len(sys.argv) == 2:
-        for name in SETAE:
-            t0 = time.perf_counter()
-            m = coupled(*seta_contact(name), Path("/tmp/seta-pad-cache"))
-            print(name, m.source, f"{time.perf_counter() - t0:.0f} s", flush=True)
+        run(PROG + " coupled", _cli_coupled)
     else:
-        print(f"examples/pad_comparison.py: error: expected options, 'fe [options]' or 'coupled', got "
-              f"{' '.join(sys.argv[1:])!r}", file=sys.stderr)
+        print(f"{PROG}: error: expected options, 'fe [options]' or 'coupled', got {' '.join(sys.argv[1:])!r}",
+              file=sys.stderr)
         sys.exit(2)
