@@ -272,8 +272,10 @@ def _check_own_junction(seta, contact, linear, S, extra: float) -> None:
     """``linear`` is the 2-D junction of this seta on this contact: its fixed-root compliance and pad-moment gain
     within :data:`reduced.padded.JUNCTION_TOL` of the beam's (3 x 3 compliance ``S``, rad/(N m) in its rotation
     entry) with ``extra`` (rad/(N m)) in series with its tip rotation — the seta's identity as the junction's
-    linear response shows it (measured 0.06-0.7 % for the seta's own, 25 % and more for another of the four setae
-    of examples/pad_comparison.py, whose angles and chords are the same). Refused in one line otherwise."""
+    linear response shows it (measured 0.06-0.7 % for the seta's own on the 2-D mesh 20 x 2 + 2, up to 2.9 % on
+    8 x 1 + 1 and 4.6-9.9 % on the coarsest 4 x 1 + 1, which does not resolve the strip; 25 % and more for another
+    of the four setae of examples/pad_comparison.py, whose angles and chords are the same). Refused in one line
+    otherwise."""
     from common import validate
     from reduced.padded import JUNCTION_TOL, Junction, junction_mismatch
 
@@ -288,7 +290,7 @@ def _check_own_junction(seta, contact, linear, S, extra: float) -> None:
         raise validate.expected("linear", f"the 2-D junction of this seta and contact (linear_pad_response(seta, "
                                 f"contact, ...): its root compliance and pad moment within {JUNCTION_TOL:.0%} of the "
                                 f"beam's with the junction's rotation; they are {d_c:.1%} and {d_a:.1%} off: another "
-                                f"seta's?)", "a LinearPad")
+                                f"seta's, or a 2-D mesh too coarse for the strip?)", "a LinearPad")
 
 
 def matched_padded_seta(coupled, geometry: PadGeometry, linear, measure: str = "averaged",

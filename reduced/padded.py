@@ -52,7 +52,8 @@ _JUNCTION_SLACK = 0.02
 #: how far the junction's linear root compliance and pad moment may be (relative, 2-norm) from the ones the table and
 #: its tip compliance give with the junction's rotation in series (:func:`junction_mismatch`): measured
 #: 0.06-0.7 % for the 2-D junction of the seta itself (the four setae of examples/pad_comparison.py on the 2-D mesh
-#: 20 x 2 + 2; 0.04-0.80 % on (60, 6, 6), docs/bench/pad_comparison.md) and 25-1600 % for another of the four's
+#: 20 x 2 + 2; 0.04-0.80 % on (60, 6, 6), docs/bench/pad_comparison.md; up to 2.9 % on 8 x 1 + 1, but 4.6-9.9 % on
+#: the coarsest 4 x 1 + 1, which does not resolve the strip) and 25-1600 % for another of the four's
 JUNCTION_TOL = 0.05
 
 #: the records of a junction the table's own tip carries (calibration.coupled.calibrate_coupled's ``source``): the
@@ -227,7 +228,7 @@ class PaddedSeta:
                 raise _validate.expected("junction", f"the linear response of this seta on its pad (its root "
                                          f"compliance and pad moment within {JUNCTION_TOL:.0%} of the table's with "
                                          f"the junction's rotation; they are {d_c:.1%} and {d_a:.1%} off: another "
-                                         f"seta's?)", "a Junction")
+                                         f"seta's, or a 2-D mesh too coarse for the strip?)", "a Junction")
             scale = rho if self.scale_remainder else 1.0
             shift = j.moment_gain - scale * a
         else:

@@ -270,7 +270,8 @@ def test_another_setas_junction_is_refused_in_one_line(linear_setae):
 
     (seta, contact, _, geo, lp), (_, _, _, _, stubby), (_, _, _, _, slender) = linear_setae
     with pytest.raises(ValueError, match=r"^linear: expected the 2-D junction of this seta and contact "
-                                         r"\(linear_pad_response\(seta, contact, ...\): .* another seta's\?\), got "
+                                         r"\(linear_pad_response\(seta, contact, ...\): .* another seta's, or a "
+                                         r"2-D mesh too coarse for the strip\?\), got "
                                          r"'a LinearPad'$"):
         junction_settings(seta, contact, slender)
     with pytest.raises(ValueError, match=r"^linear.rotational_compliance: expected more than the beam's own"):
@@ -289,3 +290,16 @@ def test_another_setas_junction_is_refused_in_one_line(linear_setae):
                         source={"tip_spring": {"stiffness": k, "rotational_compliance": S[2, 2] * L0 * Fu}})
     with pytest.raises(ValueError, match=r"^junction: expected the linear response of this seta on its pad"):
         matched_padded_seta(table, geo, slender, soft_tip=True)
+
+
+def test_a_junction_on_the_coarsest_2d_mesh_is_told_from_the_setas_own():
+    """On the coarsest mesh the 2-D model takes (4 x 1 + 1, MeshSpec's minimum) the strip is not resolved: its
+    junction's linear response is 8.2 % off the beam's with the spring (default strip; 2.1 % on 8 x 1 + 1, 0.24 % on
+    20 x 2 + 2), and junction_settings says so in one line instead of building on it."""
+    from calibration.pad import junction_settings, linear_pad_response
+
+    seta, contact = _strip(4.2e-6)
+    assert junction_settings(seta, contact, linear_pad_response(seta, contact, (8, 1, 1))).tip_spring > 0
+    with pytest.raises(ValueError, match=r"^linear: expected the 2-D junction of this seta and contact .* they are "
+                                         r"8\.\d% and 1\.\d% off: another seta's, or a 2-D mesh too coarse"):
+        junction_settings(seta, contact, linear_pad_response(seta, contact, (4, 1, 1)))

@@ -101,5 +101,6 @@ def test_a_junction_whose_linear_response_is_not_the_tables_is_refused():
     # 30 % off the one the table and its tip compliance give
     j = Junction(A * 0.95 * 1.3, C + 0.05 * np.eye(2), S_AA * 1.06)
     with pytest.raises(ValueError, match=r"^junction: expected the linear response of this seta on its pad .* "
-                                         r"they are \d+\.\d% and 3\d\.\d% off: another seta's\?\)"):
+                                         r"they are \d+\.\d% and 3\d\.\d% off: another seta's, or a 2-D mesh "
+                                         r"too coarse for the strip\?\)"):
         PaddedSeta(CoupledSeta(THETA0, LAM, C, A), tip_compliance=S_AA, junction=j)
