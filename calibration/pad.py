@@ -218,15 +218,18 @@ def junction_seta(*args, **kwargs):
 
 def __getattr__(name):
     if name == "JUNCTION_ELEMENTS":  # the soft tip's elements: retired with it
-        raise AttributeError(f"calibration.pad.JUNCTION_ELEMENTS: {RETIRED_SOFT_TIP}")
+        # an ImportError, not an AttributeError: ``from calibration.pad import JUNCTION_ELEMENTS`` then keeps this
+        # line (Python replaces an AttributeError there by its generic one), and getattr with a default fails too
+        raise ImportError(f"calibration.pad.JUNCTION_ELEMENTS: {RETIRED_SOFT_TIP}", name="JUNCTION_ELEMENTS")
     raise AttributeError(f"module 'calibration.pad' has no attribute {name!r}")
 
 
 def junction_settings(seta, contact, linear, settings=None):
     """``settings`` (a :class:`calibration.coupled.CoupledSettings`, default its defaults) with the junction of the
-    2-D level as a concentrated rotational spring at the guided tip: ``tip_spring = 1 / (c_r - S_aa)`` (N m/rad),
-    ``c_r`` the 2-D level's rotational compliance (``linear.rotational_compliance``) and ``S_aa`` the beam's own on
-    the calibration's mesh, so that the table's linear tip compliance is ``c_r`` and the large-rotation response
+    2-D level as a concentrated rotational spring at the guided tip: ``tip_spring = L0 sigma_ad w b / (c_r - S_aa)``
+    (N m/rad), ``c_r`` the 2-D level's rotational compliance (``linear.rotational_compliance``) and ``S_aa`` the
+    beam's own on the calibration's mesh, both in rad per unit dimensionless moment (units of ``L0 sigma_ad w b``), so
+    that the table's linear tip compliance is ``c_r`` and the large-rotation response
     carries the junction with no length to resolve (docs/reduced.md, "The pad correction"). The coupled seta
     calibrated with them (:func:`calibration.coupled.calibrate_coupled` on ``seta`` itself) goes to
     :func:`matched_padded_seta` with ``soft_tip=True``."""

@@ -245,8 +245,8 @@ class Padded:
     junction (the model error's reference mesh); ``rho``: the tip compliance of the seta its table was calibrated on
     over the junction's rotational compliance (1: the table carries the whole junction); ``tip_spring``: the
     junction's concentrated rotational spring at the guided tip (N m/rad, :func:`calibration.pad.junction_settings`:
-    ``1 / (c_r - S_aa)``); ``rotational_compliance``: the 2-D level's ``c_r`` and ``beam_compliance`` the beam's own
-    ``S_aa`` on the table's mesh (rad per unit dimensionless moment); ``elements``: the P3 elements of that mesh;
+    ``L0 sigma_ad w b / (c_r - S_aa)``); ``rotational_compliance``: the 2-D level's ``c_r`` and ``beam_compliance``
+    the beam's own ``S_aa`` on the table's mesh (rad per unit dimensionless moment, units of ``L0 sigma_ad w b``); ``elements``: the P3 elements of that mesh;
     ``junction_seconds``: the 2-D linear solves; ``seconds``: the whole build (of the run that computed it)."""
 
     model: object
@@ -300,7 +300,8 @@ def fe_padded(scene, cache: Cache, counter: dict | None = None) -> Padded:
     """The padded seta of the scene's seta (docs/detachment.md §6.2), through the cache: the 2-D model's linear
     junction on the model error's reference mesh (:func:`calibration.pad.linear_pad_response`, cached as FE work
     of its own), the coupled seta calibrated on the seta with the junction as a concentrated rotational spring at its
-    guided tip (:func:`calibration.pad.junction_settings`: ``k = 1 / (c_r - S_aa)`` on the table's beam mesh,
+    guided tip (:func:`calibration.pad.junction_settings`: ``k = L0 sigma_ad w b / (c_r - S_aa)`` on the table's beam
+    mesh,
     :func:`padded_settings`), and the 2-D level's averaged criterion on its influence functions
     (:func:`calibration.pad.matched_padded_seta`). Stored by :mod:`calibration.padded_codec`, so that a cached run
     reads it without the 2-D model. A seta on which it cannot be built is refused in one line."""

@@ -677,7 +677,7 @@ def report_markdown(doc: dict, *, embed: bool = False, out_dir: str = ".") -> st
                   f"the 2-D model's linear response on the mesh {' x '.join(map(str, ps['mesh'][:2]))} + "
                   f"{ps['mesh'][2]} (rho = {ps['rho']:.4g}), and its coupled seta is tabulated on "
                   f"{ps['tabulated_rays']} rays of the beam (P3 x {ps['elements']}) whose guided tip turns on the "
-                  f"junction as a rotational spring, k = {ps['junction']['stiffness']:.4g} N m/rad = 1 / (c_r - S_aa) "
+                  f"junction as a rotational spring, k = {ps['junction']['stiffness']:.4g} N m/rad = L0 sigma_ad w b / (c_r - S_aa) "
                   f"with the junction's c_r = {ps['junction']['rotational_compliance']:.6g} and the beam's own S_aa = "
                   f"{ps['junction']['beam_compliance']:.6g} (rad per unit moment L0 sigma_ad w b) "
                   f"(docs/detachment.md §6.2; built in {ps['seconds']:.1f} s, cached).", ""]

@@ -53,7 +53,8 @@ _JUNCTION_SLACK = 0.02
 #: its tip compliance give with the junction's rotation in series (:func:`junction_mismatch`): measured
 #: 0.06-0.7 % for the 2-D junction of the seta itself (the four setae of examples/pad_comparison.py on the 2-D mesh
 #: 20 x 2 + 2; 0.04-0.80 % on (60, 6, 6), docs/bench/pad_comparison.md; up to 2.9 % on 8 x 1 + 1, but 4.6-9.9 % on
-#: the coarsest 4 x 1 + 1, which does not resolve the strip) and 25-1600 % for another of the four's
+#: the coarsest 4 x 1 + 1, which does not resolve the strip) and, for another of the four's, 55-1600 % in the root
+#: compliance and 25-6300 % in the pad moment
 JUNCTION_TOL = 0.05
 
 #: the records of a junction the table's own tip carries (calibration.coupled.calibrate_coupled's ``source``): the

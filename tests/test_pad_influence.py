@@ -232,7 +232,7 @@ def test_the_matched_padded_seta_keeps_work_equal_to_stored_energy(linear_setae)
 
 
 def test_the_tip_spring_is_the_junction_in_series_with_its_own_seta(linear_setae):
-    """calibration.pad.junction_settings: ``k = 1 / (c_r - S_aa)`` on the table's mesh, so that the beam's linear tip
+    """calibration.pad.junction_settings: ``k = L0 sigma_ad w b / (c_r - S_aa)`` on the table's mesh, so that the beam's linear tip
     compliance with the spring is the 2-D level's c_r (to round-off, and to 1e-9 with the closed form ``int ds / EI``
     for the seta's own), and its linear root compliance and pad moment
     are the 2-D junction's to the strip-against-beam difference (measured 0.24-0.71 % and 0.06-0.39 % on these

@@ -58,13 +58,16 @@ def test_the_soft_tips_junction_builder_fails_in_one_line_naming_the_tip_spring(
     calls = {"junction_seta": lambda: pad.junction_seta(Seta(), Contact(), None, n_elements=8),
              "JUNCTION_ELEMENTS": lambda: pad.JUNCTION_ELEMENTS}
     for name, call in calls.items():
-        with pytest.raises((pad.RetiredError, AttributeError)) as info:
+        with pytest.raises((pad.RetiredError, ImportError)) as info:
             call()
         message = str(info.value)
         assert message.startswith(f"calibration.pad.{name}: the soft tip was retired") and "\n" not in message
         assert "calibration.pad.junction_settings(seta, contact, linear, settings)" in message
-    with pytest.raises(ImportError):
+    # the from-import (how the name was used) keeps the line too, and a getattr default does not hide it
+    with pytest.raises(ImportError, match="^calibration.pad.JUNCTION_ELEMENTS: the soft tip was retired"):
         from calibration.pad import JUNCTION_ELEMENTS  # noqa: F401
+    with pytest.raises(ImportError, match="retired"):
+        getattr(pad, "JUNCTION_ELEMENTS", 64)
     # the module's other names are untouched
     with pytest.raises(AttributeError, match="has no attribute 'nothing'"):
         pad.nothing  # noqa: B018

@@ -74,7 +74,7 @@ def test_the_padded_region_is_written_and_in_the_manifest(first):
     s = json.loads((out / "summary.json").read_text())
     ps = s["padded_seta"]
     assert ps["mesh"] == [12, 1, 1] and ps["rho"] == pytest.approx(1.0, abs=1e-12) and ps["elements"] == 8
-    # k = 1 / (c_r - S_aa): the spring is what the junction adds to the beam's own tip compliance on the table's
+    # k = L0 sigma_ad w b / (c_r - S_aa): the spring is what the junction adds to the beam's own tip compliance on the table's
     # mesh, recomputed here from fem.stiffness (N m/rad against the dimensionless compliances over L0 sigma_ad w b)
     from fem import stiffness
 
@@ -88,7 +88,7 @@ def test_the_padded_region_is_written_and_in_the_manifest(first):
     assert table["stiffness"] == j["stiffness"]
     assert table["rotational_compliance"] == pytest.approx(j["rotational_compliance"], rel=1e-12)
     report = (out / "report.md").read_text()
-    assert f"rotational spring, k = {j['stiffness']:.4g} N m/rad = 1 / (c_r - S_aa)" in report
+    assert f"rotational spring, k = {j['stiffness']:.4g} N m/rad = L0 sigma_ad w b / (c_r - S_aa)" in report
 
 
 def test_the_headline_gives_the_padded_setas_distance_from_the_2d_level(first):
