@@ -162,9 +162,18 @@ class _Interpolant:
         # the radial pieces of g, g_phi (the displacements) and of dm, dm_phi (the detachment searches) in the power
         # basis (slopes scaled to t), one contiguous row per coefficient: (8, n_phi * (n_r - 1)), rows
         # (field, power), column ray * (n_r - 1) + cell (a gather of whole rows: no strided arithmetic)
-        rows = np.swapaxes(_power(y, m * hs), 0, 1).reshape(4, 4, -1)  # (field, power, column)
-        self.gw_rows = rows[:2].reshape(8, -1)
-        self.dm_rows = rows[2:].reshape(8, -1)
+        rows = _power_rows(y, m * hs)  # (field * power, column)
+        self.gw_rows = rows[:8]
+        # dm's and dm_phi's pieces with their t-derivatives' beside them (c1, 2 c2, 3 c3, 0): one gather gives a
+        # detachment search both the criterion and its slope; rows (kind, field, power), kind 0 the values
+        dm = rows[8:].reshape(2, 4, -1)
+        pieces = np.zeros((2, 2, 4, dm.shape[-1]))
+        pieces[0] = dm
+        pieces[1, :, 0] = dm[:, 1]
+        np.multiply(dm[:, 2], 2.0, out=pieces[1, :, 1])
+        np.multiply(dm[:, 3], 3.0, out=pieces[1, :, 2])
+        self.dm_pieces = pieces.reshape(16, -1)
+        self.dm_rows = self.dm_pieces[:8]
         self.inv_h = 1.0 / self.h
 
     def wrap(self, phi):
@@ -174,7 +183,8 @@ class _Interpolant:
     def bracket(self, phi):
         """The rays ``j0, j1`` on either side of each (wrapped) direction and the fraction ``t`` between them."""
         x = self.wrap(phi)
-        j0 = np.clip(np.searchsorted(self.nodes, x, side="right") - 1, 0, self.n - 1)
+        # x >= nodes[0], so the index is >= 0; x may round up to the last node (phi0 + 2 pi): ray n - 1 then
+        j0 = np.minimum(np.searchsorted(self.nodes, x, side="right") - 1, self.n - 1)
         width = self.nodes[j0 + 1] - self.nodes[j0]
         return j0, (j0 + 1) % self.n, (x - self.nodes[j0]) / width, width
 
@@ -230,12 +240,12 @@ class _Interpolant:
         of ``g`` and ``g_phi`` (what the displacements need: the region's boundary rotations)."""
         j0, j1, t, width = self.bracket(phi)
         top = self.n_r - 1
-        sides = np.stack([j0, j1])
+        sides = np.array([j0, j1])
         x = np.minimum(np.maximum(np.arcsinh(r * (1.0 / self.r_scale)) * self.inv_h[sides], 0.0), top)
         i = x.astype(np.intp)
         np.minimum(i, top - 1, out=i)
         u = x - i
-        c = self.gw_rows[:, sides * top + i].reshape(2, 4, 2, -1)  # field (g, g_phi), power, side, load
+        c = np.take(self.gw_rows, sides * top + i, axis=1).reshape(2, 4, 2, -1)  # field (g, g_phi), power, side, load
         val = ((c[:, 3] * u + c[:, 2]) * u + c[:, 1]) * u + c[:, 0]  # (field, side, load)
         der = (((3.0 * c[:, 3]) * u + 2.0 * c[:, 2]) * u + c[:, 1]) * self.inv_h[sides]  # d/ds
         # the angular cubic Hermite basis (h00 = 1 - h01, d00 = -d01)
@@ -253,12 +263,23 @@ class _Interpolant:
         return g + r * g_s / np.sqrt(r * r + self.r_scale ** 2), g_p, self.r_end[self.reach_ray(j0, j1, t)]
 
 
-def _power(y, m):
+def _power_rows(y, m):
     """Power-basis coefficients ``(c0, c1, c2, c3)`` in ``t`` of the cubic Hermite pieces between consecutive
-    samples ``y`` (last axis) with ``t``-scaled slopes ``m``: shape ``(4,) + y.shape[:-1] + (n - 1,)``."""
-    y0, y1, m0, m1 = y[..., :-1], y[..., 1:], m[..., :-1], m[..., 1:]
+    samples ``y`` (``(fields, rays, n)``) with ``t``-scaled slopes ``m``: shape ``(fields * 4, rays * (n - 1))``,
+    row ``4 field + power``, column ``ray * (n - 1) + cell``.
+
+    The arithmetic runs on each field's samples as one flat array (a piece per pair of consecutive samples, the
+    pairs that straddle two rays dropped at the end): a few long contiguous operations, not one per ray."""
+    n_f, n_rays, n = y.shape
+    y, m = y.reshape(n_f, -1), m.reshape(n_f, -1)
+    y0, y1, m0, m1 = y[:, :-1], y[:, 1:], m[:, :-1], m[:, 1:]
     dy = y1 - y0
-    return np.stack([y0, m0, 3.0 * dy - 2.0 * m0 - m1, m0 + m1 - 2.0 * dy])
+    out = np.empty((n_f, 4, n_rays * n))
+    out[:, 0, :-1] = y0
+    out[:, 1, :-1] = m0
+    out[:, 2, :-1] = 3.0 * dy - 2.0 * m0 - m1
+    out[:, 3, :-1] = m0 + m1 - 2.0 * dy
+    return out.reshape(n_f * 4, n_rays, n)[:, :, :-1].reshape(n_f * 4, -1)
 
 
 @dataclass(frozen=True, eq=False)

@@ -206,7 +206,7 @@ def _home_in_on_top(model, phi, r_det, status, rounds: int = 2, per_round: int =
     step = phi[1] - phi[0]
     lo, hi = phi[k] - step, phi[k] + step
     for _ in range(rounds):
-        p = np.linspace(lo, hi, per_round + 2)[1:-1]
+        p = lo + np.arange(1, per_round + 1) * ((hi - lo) / (per_round + 1))  # linspace(lo, hi, per_round + 2)[1:-1]
         r, st = model.boundary_along(p)
         extra_phi.append(p), extra_r.append(r), extra_s.append(st)
         f = np.where(st == "detached", r * np.sin(p), -np.inf)
@@ -218,11 +218,11 @@ def _home_in_on_top(model, phi, r_det, status, rounds: int = 2, per_round: int =
     return phi[order], r_det[order], status[order]
 
 
-def _scan_rows(poly: np.ndarray, f_n: np.ndarray):
+def _crossings(poly: np.ndarray, f_n: np.ndarray):
     """Crossings of the closed polygon with the lines ``f_n = y`` (``f_n`` ascending), even-odd rule: the row
-    index, ``x`` and polygon edge of every crossing, sorted by row and then ``x``."""
+    index, ``x`` and polygon edge of every crossing, in the order of the edges (each edge's rows ascending)."""
     x0, y0 = poly[:, 0], poly[:, 1]
-    x1, y1 = np.roll(x0, -1), np.roll(y0, -1)
+    x1, y1 = np.concatenate([x0[1:], x0[:1]]), np.concatenate([y0[1:], y0[:1]])
     # an edge crosses the rows with min(y0, y1) <= y < max(y0, y1): a contiguous range of the sorted rows
     i0 = np.searchsorted(f_n, np.minimum(y0, y1), side="left")
     i1 = np.searchsorted(f_n, np.maximum(y0, y1), side="left")
@@ -232,8 +232,47 @@ def _scan_rows(poly: np.ndarray, f_n: np.ndarray):
     row = start + np.arange(edge.size)
     y = f_n[row]
     x = x0[edge] + (y - y0[edge]) * (x1[edge] - x0[edge]) / (y1[edge] - y0[edge])
-    order = np.lexsort((x, row))
-    return row[order], x[order], edge[order]
+    return row, x, edge
+
+
+def _scan_rows(poly: np.ndarray, f_n: np.ndarray):
+    """The polygon's crossings with the rows ``f_n`` (:func:`_crossings`) per row: their number, the smallest and
+    the largest ``x`` with the edge of each (the first edge among equal smallest, the last among equal largest:
+    the crossings sorted by row and then ``x``, stably) and, for the rows with more than two crossings, the
+    sorted ``x`` of each (a dict row -> (k,) array).
+
+    Without a sort where every crossing is finite (a reduction per row; only the rows cut more than twice are
+    sorted); a polygon with non-finite vertices (the linear model's open sides) is sorted whole."""
+    row, x, edge = _crossings(poly, f_n)
+    n = f_n.size
+    count = np.bincount(row, minlength=n)
+    if not np.all(np.isfinite(x)):
+        order = np.lexsort((x, row))
+        row, x, edge = row[order], x[order], edge[order]
+        first = np.minimum(np.concatenate([[0], np.cumsum(count)[:-1]]), max(x.size - 1, 0))
+        last = np.maximum(np.cumsum(count) - 1, 0)
+        if x.size == 0:
+            return count, np.full(n, np.nan), np.full(n, np.nan), np.zeros(n, np.intp), np.zeros(n, np.intp), {}
+        multi = {int(i): x[first[i]:last[i] + 1] for i in np.flatnonzero(count > 2)}
+        return count, x[first], x[last], edge[first], edge[last], multi
+    lo, hi = np.full(n, np.inf), np.full(n, -np.inf)
+    np.minimum.at(lo, row, x)
+    np.maximum.at(hi, row, x)
+    e_lo, e_hi = np.full(n, poly.shape[0]), np.full(n, -1)
+    at_lo, at_hi = x == lo[row], x == hi[row]
+    np.minimum.at(e_lo, row[at_lo], edge[at_lo])
+    np.maximum.at(e_hi, row[at_hi], edge[at_hi])
+    none = count == 0
+    lo[none], hi[none], e_lo[none], e_hi[none] = np.nan, np.nan, 0, 0
+    multi = {}
+    cut = count[row] > 2
+    if cut.any():
+        r, xs = row[cut], x[cut]
+        order = np.lexsort((xs, r))
+        r, xs = r[order], xs[order]
+        bounds = np.flatnonzero(np.diff(r)) + 1
+        multi = {int(rr[0]): xx for rr, xx in zip(np.split(r, bounds), np.split(xs, bounds))}
+    return count, lo, hi, e_lo, e_hi, multi
 
 
 def region_from_rays(model, n: int, f_n_min: float, rays: int | str | None = None) -> AdhesionRegion:
@@ -261,27 +300,20 @@ def region_from_rays(model, n: int, f_n_min: float, rays: int | str | None = Non
     # as the two-spring regions' collapse side; one that ran out of table or failed leaves the region uncertified
     uncertified = (status == "window") | (status == "failed")
     f_n = normal_load_samples(n, f_n_min)
-    row, x, edge = _scan_rows(poly, f_n)
-    rows = np.arange(f_n.size)
-    first, end = np.searchsorted(row, rows, side="left"), np.searchsorted(row, rows, side="right")
-    count = end - first
+    count, x_lo, x_hi, edge_lo, edge_hi, multi = _scan_rows(poly, f_n)
     ok = (count >= 2) & (f_n < 1.0)
-    last = np.maximum(end - 1, 0)
-    first_c = np.minimum(first, max(x.size - 1, 0))
-    lo = np.where(ok, x[first_c] if x.size else np.nan, np.nan)
-    hi = np.where(ok, x[last] if x.size else np.nan, np.nan)
-    edge_bad = uncertified | np.roll(uncertified, -1)  # an edge touching an uncertified vertex
-    open_lo = ok & (edge_bad[edge[first_c]] if x.size else False)
-    open_hi = ok & (edge_bad[edge[last]] if x.size else False)
+    lo = np.where(ok, x_lo, np.nan)
+    hi = np.where(ok, x_hi, np.nan)
+    edge_bad = uncertified | np.concatenate([uncertified[1:], uncertified[:1]])  # an edge touching an uncertified vertex
+    open_lo = ok & edge_bad[edge_lo]
+    open_hi = ok & edge_bad[edge_hi]
     intervals = ()
     many = ok & (count > 2)
     if many.any():  # a row cut into several stuck intervals: list them all (one interval elsewhere)
-        rows_iv = list(zip(zip(lo.tolist(), hi.tolist())))  # ((lo, hi),) per row
-        for i in np.flatnonzero(~ok).tolist():
-            rows_iv[i] = ()
-        for i in np.flatnonzero(many):
-            a, b = first[i], end[i]
-            rows_iv[i] = tuple(zip(x[a:b:2].tolist(), x[a + 1:b:2].tolist()))
+        rows_iv = [((a, b),) if k else () for a, b, k in zip(lo.tolist(), hi.tolist(), ok.tolist())]
+        for i in np.flatnonzero(many).tolist():
+            xs = multi[i]
+            rows_iv[i] = tuple(zip(xs[0::2].tolist(), xs[1::2].tolist()))
         intervals = tuple(rows_iv)
     dth_lo, dth_hi = np.split(_rotation(model, np.concatenate([lo, hi]), np.concatenate([f_n, f_n])), 2)
     counts = {s: int(np.sum(status == s)) for s in sorted(set(status.tolist())) if s != "detached"}

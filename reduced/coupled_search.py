@@ -50,9 +50,13 @@ class RaySearch:
     ``lam``.
 
     Attributes: ``reach`` (n,) the computed magnitude of each ray and ``first`` (n,) the tabulated ray that sets it
-    (as :meth:`reduced.coupled._Interpolant.reach`); ``weights`` (2, 2, n) the angular Hermite weights of ``dm`` and
-    of ``dm_phi`` (first axis) on the two sides (ray ``j0``, ray ``j1``), ``inv_h`` (2, n) and ``base`` (2, n) each
-    side's inverse radial step and the offset of its pieces in ``sp.dm_rows``.
+    (as :meth:`reduced.coupled._Interpolant.reach`); ``weights`` (2, 2, 2, n) the angular Hermite weights of ``dm``
+    and of ``dm_phi`` (second axis) on the two sides (ray ``j0``, ray ``j1``) for the value (first axis 0) and,
+    divided by each side's radial step, for the ``s``-derivative (1); ``inv_h`` (2, n) and ``base`` (2, n) each
+    side's inverse radial step and the offset of its pieces in ``sp.dm_pieces``.
+
+    Every pass is a fixed handful of array operations whatever the number of rays (a search of a few rays costs
+    about what their count of array operations costs), so the passes keep that count small.
     """
 
     def __init__(self, sp, gain_ab, lam: float, phi):
@@ -66,15 +70,19 @@ class RaySearch:
         self.first = np.where(t <= 1e-12, j0, np.where(t >= 1 - 1e-12, j1, first))
         self.reach = sp.r_end[self.first]
         h00, h10, h01, h11 = hermite_weights(t)
-        self.weights = np.array([[h00, h01], [h10 * width, h11 * width]])
-        self.j0 = j0
-        sides = np.stack([j0, j1])
+        sides = np.array([j0, j1])
         self.inv_h = 1.0 / sp.h[sides]
+        w = np.empty((2, 2, 2, t.size))
+        w[0, 0, 0], w[0, 0, 1], w[0, 1, 0], w[0, 1, 1] = h00, h01, h10 * width, h11 * width
+        np.multiply(w[0], self.inv_h, out=w[1])
+        self.weights = w
+        self.j0 = j0
         self.base = sides * self.top
 
     # --- pass 1: the scan ------------------------------------------------------------------------------
     def scan(self):
-        """The nodes in ``s`` of every ray and the criterion less 1 there, each (n, NODES)."""
+        """The criterion less 1 at the nodes of every ray (n, NODES), and the nodes in ``s`` and in ``r`` of the
+        groups of rays that share them ((g, NODES) each) with each ray's group (n,)."""
         sp, n_phi, top = self.sp, self.sp.n, self.top
         # the rays between the same two tabulated rays whose reach the same one sets share their nodes: one group each
         key = 2 * self.j0 + (self.first != self.j0)
@@ -83,55 +91,75 @@ class RaySearch:
         groups = np.flatnonzero(mark)
         inv = (np.cumsum(mark) - 1)[key]
         ja = groups >> 1
-        sides = np.stack([ja, (ja + 1) % n_phi])  # (2, g)
+        sides = np.array([ja, (ja + 1) % n_phi])  # (2, g)
         s_nodes = sp.s_end[sides[groups & 1, np.arange(groups.size)]][:, None] * _FRAC  # (g, NODES)
         x = np.minimum(s_nodes * (1.0 / sp.h[sides])[:, :, None], top)  # (2, g, NODES)
         i = x.astype(np.intp)
         np.minimum(i, top - 1, out=i)
         u = x - i
-        c = sp.dm_rows[:, sides[:, :, None] * top + i].reshape(2, 4, 2, groups.size, NODES)  # field, power, side
+        i += sides[:, :, None] * top
+        c = np.take(sp.dm_rows, i, axis=1).reshape(2, 4, 2, groups.size, NODES)  # field, power, side
         v = c[:, 3] * u + c[:, 2]
         v = v * u + c[:, 1]
         v = v * u + c[:, 0]  # (field, side, g, NODES): dm and dm_phi of both sides at the group's nodes
-        dm = np.einsum("qnk,qn->nk", v.reshape(4, groups.size, NODES)[:, inv], self.weights.reshape(4, -1))
-        r = (self.r_scale * np.sinh(s_nodes))[inv]
-        return s_nodes[inv], r * self.sin[:, None] + self.six_lam * np.abs(r * self.gain[:, None] + dm) - 1.0
+        dm = np.einsum("qnk,qn->nk", np.take(v.reshape(4, groups.size, NODES), inv, axis=1),
+                       self.weights[0].reshape(4, -1))
+        r_nodes = self.r_scale * np.sinh(s_nodes)
+        r = np.take(r_nodes, inv, axis=0)
+        return r * self.sin[:, None] + self.six_lam * np.abs(r * self.gain[:, None] + dm) - 1.0, s_nodes, r_nodes, inv
 
     # --- the criterion at one magnitude per ray ------------------------------------------------------
     def on(self, sel):
-        """The per-ray data of the rays ``sel`` for :meth:`criterion`."""
-        return (self.inv_h[:, sel], self.base[:, sel], self.weights[:, :, sel], self.gain[sel], self.sin[sel])
+        """The per-ray data of the rays ``sel`` for :meth:`criterion` (all rays where ``sel`` is None)."""
+        data = (self.inv_h, self.base, self.weights, self.gain, self.sin)
+        return data if sel is None else tuple(d[..., sel] for d in data)
 
     def criterion(self, s, data, deriv: bool = True):
         """At ``s`` (m,) on the rays of ``data`` (:meth:`on`): the criterion less 1, its ``s``-derivative, the
         load ``r`` and ``dr/ds``, and the pad moment; without ``deriv``, the pad moment only.
 
         On the radial cell ``i`` of each side ``dm = w_m P(u) + w_p Q(u)`` with ``u = s / h - i`` and ``P``, ``Q``
-        the cell's cubics of ``dm`` and ``dm_phi``: the coefficients are gathered and weighed once, then one Horner
-        step gives the value and the slope. A side can pass its ray's end only on a tabulated ray (the reach is the
-        other side's end there): its value is held at the end, and its weight there is below 1e-24."""
+        the cell's cubics of ``dm`` and ``dm_phi``: one gather fetches the cells' coefficients and those of their
+        derivatives, weighed once, then one Horner step on both gives the value and the slope. A side can pass its
+        ray's end only on a tabulated ray (the reach is the other side's end there): its value is held at the end,
+        and its weight there is below 1e-24."""
         inv_h, base, w, gain, sin = data
-        x = np.minimum(s * inv_h, self.top)
+        x = s * inv_h
+        np.minimum(x, self.top, out=x)
         i = x.astype(np.intp)
         np.minimum(i, self.top - 1, out=i)
         u = x - i
-        g = self.sp.dm_rows[:, base + i]  # (8, 2, m)
-        c = g[:4] * w[0] + g[4:] * w[1]  # (power, side, m)
-        val = ((c[3] * u + c[2]) * u + c[1]) * u + c[0]
-        r = self.r_scale * np.sinh(s)
-        m = r * gain + val[0] + val[1]
+        i += base
+        g = np.take(self.sp.dm_pieces, i, axis=1).reshape(2, 2, 4, 2, -1)  # kind, field, power, side, ray
+        c = g[:, 0] * w[:, 0, None]
+        c += g[:, 1] * w[:, 1, None]  # (kind, power, side, ray)
+        v = c[:, 3] * u
+        v += c[:, 2]
+        v *= u
+        v += c[:, 1]
+        v *= u
+        v += c[:, 0]
+        d = v[:, 0] + v[:, 1]  # dm and its s-derivative
+        rr = np.empty(d.shape)  # r = r_s sinh s and dr/ds
+        np.sinh(s, out=rr[0])
+        np.cosh(s, out=rr[1])
+        rr *= self.r_scale
+        mm = rr * gain
+        mm += d  # m_c and its s-derivative
         if not deriv:
-            return m
-        der = (((3.0 * c[3]) * u + 2.0 * c[2]) * u + c[1]) * inv_h
-        dr = self.r_scale * np.cosh(s)
-        sg = self.six_lam * np.sign(m)
-        return r * sin + sg * m - 1.0, dr * (sin + sg * gain) + sg * (der[0] + der[1]), r, dr, m
+            return mm[0]
+        sg = np.sign(mm[0])
+        sg *= self.six_lam
+        f = rr * sin
+        f += sg * mm
+        f[0] -= 1.0
+        return f[0], f[1], rr[0], rr[1], mm[0]
 
     # --- pass 2: Newton ------------------------------------------------------------------------------
-    def newton(self, data, s_lo, s_hi, f_lo, f_hi):
-        """Crossings inside the brackets ``[s_lo, s_hi]`` (criterion less 1: ``f_lo < 0 <= f_hi``) on the rays of
-        ``data``: ``(r, m, ok)``, the load at or just above each crossing, the pad moment there and whether Newton
-        converged inside the bracket (where not, ``r`` and ``m`` are meaningless).
+    def newton(self, data, s_lo, s_hi, f_lo, f_hi, r_hi):
+        """Crossings inside the brackets ``[s_lo, s_hi]`` (criterion less 1: ``f_lo < 0 <= f_hi``; ``r_hi`` the
+        load at ``s_hi``) on the rays of ``data``: ``(r, m, ok)``, the load at or just above each crossing, the pad
+        moment there and whether Newton converged inside the bracket (where not, ``r`` and ``m`` are meaningless).
 
         All rays step together until nearly all have converged (a converged ray's further steps stay at its
         crossing), then the few left on their own; a ray is converged where its step is below :data:`RTOL` of the
@@ -142,6 +170,7 @@ class RaySearch:
             s = s_hi - f_hi * (s_hi - s_lo) / (f_hi - f_lo)  # false position in s
         s = np.where((s > s_lo) & (s < s_hi), s, 0.5 * (s_lo + s_hi))
         idx = None  # all rays
+        lo, hi, top = s_lo, s_hi, r_hi
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
             for it in range(NEWTON):
                 f, df, r, dr, m = self.criterion(s, data)
@@ -153,10 +182,9 @@ class RaySearch:
                     # the point, where it is at or above the crossing; else the Newton point plus its step (the
                     # crossing lies within it at quadratic convergence), never past the bracket: a stuck load lies
                     # below the value returned
-                    lo, hi = (s_lo, s_hi) if idx is None else (s_lo[idx], s_hi[idx])
                     rn = self.r_scale * np.sinh(sn)
-                    res = np.where(f >= 0.0, r, np.minimum(self.r_scale * np.sinh(hi), rn + np.abs(rn - r) + 1e-15 * rn))
-                    good = conv & (s > lo) & (s < hi) & (sn > lo) & (sn < hi)
+                    res = np.where(f >= 0.0, r, np.minimum(top, rn + np.abs(rn - r) + 1e-15 * rn))
+                    good = conv & (np.minimum(s, sn) > lo) & (np.maximum(s, sn) < hi)
                     where = slice(None) if idx is None else idx
                     out[where], m_out[where], ok[where] = res, m, good
                     if count == conv.size:
@@ -164,7 +192,7 @@ class RaySearch:
                     rest = np.flatnonzero(~conv)
                     idx = rest if idx is None else idx[rest]
                     data = tuple(d[..., rest] for d in data)
-                    sn = sn[rest]
+                    sn, lo, hi, top = sn[rest], lo[rest], hi[rest], top[rest]
                 s = sn
         return out, m_out, ok
 
@@ -212,20 +240,24 @@ class RaySearch:
         criterion stays below 1 up to the reach), whether there is one, and the sign of the pad moment there (0
         where none)."""
         n = self.sin.size
-        s_nodes, values = self.scan()
+        values, s_nodes, r_nodes, inv = self.scan()
         hit = values >= 0.0
         found = hit.any(axis=1)
         r_det = np.full(n, np.inf)
         sign = np.zeros(n)
-        sel = np.flatnonzero(found)
-        if sel.size == 0:
+        every = bool(found.all())
+        sel = None if every else np.flatnonzero(found)
+        if not every and sel.size == 0:
             return r_det, found, sign
-        k = np.argmax(hit[sel], axis=1)
-        km = np.maximum(k - 1, 0)
-        s_lo, s_hi = s_nodes[sel, km], s_nodes[sel, k]
-        f_lo, f_hi = values[sel, km], values[sel, k]
+        k = np.argmax(hit if every else hit[sel], axis=1)
+        km = k - (k > 0)
+        at = np.arange(n) * NODES if every else sel * NODES  # the first node of each ray in the flat values
+        grp = (inv if every else inv[sel]) * NODES  # and of its group's nodes
+        s_nodes, r_nodes, values = s_nodes.ravel(), r_nodes.ravel(), values.ravel()
+        lo, hi = grp + km, grp + k
+        s_lo, s_hi, f_lo, f_hi = s_nodes[lo], s_nodes[hi], values[at + km], values[at + k]
         data = self.on(sel)
-        r, m, ok = self.newton(data, s_lo, s_hi, f_lo, f_hi)
+        r, m, ok = self.newton(data, s_lo, s_hi, f_lo, f_hi, r_nodes[hi])
         # the sign at the returned load itself where the pad moment is near zero (the tongue's tip) or the fast pass
         # did not converge (those rays: the safeguarded search from the same bracket)
         near = ~ok | (np.abs(m) <= 1e-9 * r * (np.abs(data[3]) + 1.0))
@@ -237,6 +269,8 @@ class RaySearch:
                 b = j[bad]
                 r[b] = self.safeguarded(tuple(d[..., b] for d in data), s_lo[b], s_hi[b], f_lo[b], f_hi[b])
             m[j] = self.criterion(np.arcsinh(r[j] / self.r_scale), sub, deriv=False)
+        if every:
+            return r, found, np.sign(m)
         r_det[sel] = r
         sign[sel] = np.sign(m)
         return r_det, found, sign
