@@ -4,7 +4,7 @@ against a dense sampling of the same model, over the family of bench_coupled.py.
 For each seta: the coupled seta calibrated as in ``bench_coupled.py``; its region's ray polygon by
 
 * the adaptive rays (:func:`reduced.coupled_region.adaptive_polygon`): rays, the stated sampling error;
-* 720 uniform rays + 2 x 64 homing on the tongue's tip (:func:`reduced.coupled_region.ray_polygon`, ``rays=720``);
+* 720 uniform rays + 128 homing on the tongue's tip (:func:`reduced.coupled_region.ray_polygon`, ``rays=720``);
 * the reference: 23,040 uniform rays offset half a step (never on a tabulated ray) + 3 x 64 homing;
 
 and IoU (:func:`reduced.metrics.compare_regions`, 4,000 lines) and the largest boundary distance (symmetric
@@ -30,7 +30,7 @@ def _dense(model, n=23040):
 
     phi = -math.pi + (np.arange(n) + 0.5) * 2 * math.pi / n
     r, status = model.boundary_along(phi)
-    phi, r, status = _home_in_on_top(model, phi, r, status, rounds=3)
+    phi, r, status = _home_in_on_top(model, phi, r, status, rounds=3, per_round=64)
     return np.column_stack([r * np.cos(phi), r * np.sin(phi)])
 
 

@@ -195,9 +195,13 @@ def ray_polygon(model, rays: int) -> tuple[np.ndarray, np.ndarray]:
     return np.column_stack([r_det * np.cos(phi), r_det * np.sin(phi)]), status
 
 
-def _home_in_on_top(model, phi, r_det, status, rounds: int = 2, per_round: int = 64):
-    """Add rays around the boundary point of largest ``f_n`` (``rounds`` zooms of ``per_round`` rays each): the
-    tongue's tip is narrower than any uniform ray spacing."""
+def _home_in_on_top(model, phi, r_det, status, rounds: int = 1, per_round: int = 128):
+    """Add rays around the boundary point of largest ``f_n`` (``rounds`` zooms of ``per_round`` rays each, over
+    the two ray gaps either side of it): the tongue's tip is narrower than any uniform ray spacing.
+
+    The default, one round of 128 (a spacing of 1/129 of the uniform rays' around the tip), places the tip within
+    3e-5 of ``f_n = 1`` on the default seta; two rounds of 64 (the default before) within 1.2e-6, at twice the
+    searches' fixed cost, and the same IoU against a dense sampling to 1e-6 (docs/reduced.md)."""
     extra_phi, extra_r, extra_s = [phi], [r_det], [status]
     f_n = np.where(status == "detached", r_det * np.sin(phi), -np.inf)
     k = int(np.argmax(f_n))
