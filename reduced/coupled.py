@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -129,16 +130,6 @@ def _hermite(t):
             (6 * t2 - 6 * t, 3 * t2 - 4 * t + 1, -6 * t2 + 6 * t, 3 * t2 - 2 * t))
 
 
-def _fd_slopes(y, h):
-    """Derivative estimates along the last axis of samples ``y`` with spacing ``h`` (broadcast): centred inside,
-    second-order one-sided at the ends."""
-    d = np.empty_like(y)
-    d[..., 1:-1] = (y[..., 2:] - y[..., :-2]) / (2 * h)
-    d[..., 0] = (-3 * y[..., 0] + 4 * y[..., 1] - y[..., 2]) / (2 * h[..., 0] if np.ndim(h) else 2 * h)
-    d[..., -1] = (3 * y[..., -1] - 4 * y[..., -2] + y[..., -3]) / (2 * h[..., 0] if np.ndim(h) else 2 * h)
-    return d
-
-
 class _Interpolant:
     """Evaluation of a :class:`ResponseTable`: cubic Hermite in ``s`` along each ray, then in ``phi`` between the
     two rays on either side of the load."""
@@ -151,30 +142,37 @@ class _Interpolant:
         self.nodes = np.append(table.phi, table.phi[0] + 2 * math.pi)
         self.s_end = np.arcsinh(table.r_end / table.r_scale)
         self.h = self.s_end / (self.n_r - 1)  # (n_phi,) radial step of each ray, in s
-        hs = self.h[:, None]
-        # slopes in s: g's exact ones from the beam, the others' finite differences (all four fields at once)
-        y = np.stack([table.gw, table.gw_p, table.dm, table.dm_p])
-        m = np.empty_like(y)
-        m[0] = table.gw_s
-        m[1:] = _fd_slopes(y[1:], hs)
-        m[:, :, 0] = 0.0  # every remainder is O(r^2) at zero load: no slope there (the exact linear limit)
-        self.slope = dict(zip(("gw", "gw_p", "dm", "dm_p"), m))
         # the radial pieces of g, g_phi (the displacements) and of dm, dm_phi (the detachment searches) in the power
-        # basis (slopes scaled to t), one contiguous row per coefficient: (8, n_phi * (n_r - 1)), rows
-        # (field, power), column ray * (n_r - 1) + cell (a gather of whole rows: no strided arithmetic)
-        rows = _power_rows(y, m * hs)  # (field * power, column)
-        self.gw_rows = rows[:8]
-        # dm's and dm_phi's pieces with their t-derivatives' beside them (c1, 2 c2, 3 c3, 0): one gather gives a
-        # detachment search both the criterion and its slope; rows (kind, field, power), kind 0 the values
-        dm = rows[8:].reshape(2, 4, -1)
-        pieces = np.zeros((2, 2, 4, dm.shape[-1]))
-        pieces[0] = dm
-        pieces[1, :, 0] = dm[:, 1]
-        np.multiply(dm[:, 2], 2.0, out=pieces[1, :, 1])
-        np.multiply(dm[:, 3], 3.0, out=pieces[1, :, 2])
+        # basis, one contiguous row per coefficient: (8, n_phi * (n_r - 1)), rows (field, power), column
+        # ray * (n_r - 1) + cell (a gather of whole rows: no strided arithmetic). The tables are each model's own
+        # memory (0.9 MB on the default seta): built once, with no other copy kept (a first region's time includes
+        # the pages it touches)
+        y = _samples(table)
+        n_phi, n_r = y.shape[1:]
+        cells = n_phi * (n_r - 1)
+        # g's and g_phi's pieces; dm's and dm_phi's with their t-derivatives' beside them (c1, 2 c2, 3 c3, 0): one
+        # gather gives a detachment search both the criterion and its slope; rows (kind, field, power), kind 0 the
+        # values
+        self.gw_rows = np.empty((8, cells))
+        pieces = np.empty((2, 2, 4, cells))
+        pw = _power_pieces(y, _t_slopes(y, table.gw_s, self.h))  # (16, n_phi, n_r); each ray's last column unused
+        self.gw_rows.reshape(8, n_phi, n_r - 1)[...] = pw[:8, :, :-1]
+        pieces[0].reshape(8, n_phi, n_r - 1)[...] = pw[8:, :, :-1]
+        del pw
+        pieces[1, :, 0] = pieces[0, :, 1]
+        np.multiply(pieces[0, :, 2], 2.0, out=pieces[1, :, 1])
+        np.multiply(pieces[0, :, 3], 3.0, out=pieces[1, :, 2])
+        pieces[1, :, 3] = 0.0
         self.dm_pieces = pieces.reshape(16, -1)
         self.dm_rows = self.dm_pieces[:8]
         self.inv_h = 1.0 / self.h
+
+    @cached_property
+    def slope(self) -> dict:
+        """The radial slopes in ``s`` of ``gw``, ``gw_p``, ``dm``, ``dm_p`` (the Hermite-basis evaluation of
+        :meth:`fields`; each (n_phi, n_r)), the same as the pieces'."""
+        y = _samples(self.table)
+        return dict(zip(("gw", "gw_p", "dm", "dm_p"), _t_slopes(y, self.table.gw_s, self.h) / self.h[:, None]))
 
     def wrap(self, phi):
         """Directions mapped into ``[phi0, phi0 + 2 pi)``."""
@@ -241,13 +239,26 @@ class _Interpolant:
         j0, j1, t, width = self.bracket(phi)
         top = self.n_r - 1
         sides = np.array([j0, j1])
-        x = np.minimum(np.maximum(np.arcsinh(r * (1.0 / self.r_scale)) * self.inv_h[sides], 0.0), top)
+        q = r * (1.0 / self.r_scale)
+        x = np.log(q + np.sqrt(q * q + 1.0))  # asinh(q) for q >= 0 (to rounding in s: the cell's position)
+        x = x * self.inv_h[sides]
+        np.minimum(x, top, out=x)
         i = x.astype(np.intp)
         np.minimum(i, top - 1, out=i)
         u = x - i
         c = np.take(self.gw_rows, sides * top + i, axis=1).reshape(2, 4, 2, -1)  # field (g, g_phi), power, side, load
-        val = ((c[:, 3] * u + c[:, 2]) * u + c[:, 1]) * u + c[:, 0]  # (field, side, load)
-        der = (((3.0 * c[:, 3]) * u + 2.0 * c[:, 2]) * u + c[:, 1]) * self.inv_h[sides]  # d/ds
+        val = c[:, 3] * u  # Horner in place: (field, side, load)
+        val += c[:, 2]
+        val *= u
+        val += c[:, 1]
+        val *= u
+        val += c[:, 0]
+        der = c[:, 3] * (3.0 * u)  # d/ds
+        der += 2.0 * c[:, 2]
+        der *= u
+        der += c[:, 1]
+        der *= self.inv_h[sides]
+        del c, x, i, u  # (the gathered pieces are the largest arrays here: their memory is reused below)
         # the angular cubic Hermite basis (h00 = 1 - h01, d00 = -d01)
         t2 = t * t
         t3 = t2 * t
@@ -263,13 +274,34 @@ class _Interpolant:
         return g + r * g_s / np.sqrt(r * r + self.r_scale ** 2), g_p, self.r_end[self.reach_ray(j0, j1, t)]
 
 
-def _power_rows(y, m):
+def _samples(table) -> np.ndarray:
+    """The four interpolated fields ``gw``, ``gw_p``, ``dm``, ``dm_p`` of a table, (4, n_phi, n_r)."""
+    return np.stack([table.gw, table.gw_p, table.dm, table.dm_p])
+
+
+def _t_slopes(y, gw_s, h) -> np.ndarray:
+    """Radial slopes per step (in ``t = s / h``) of the fields ``y`` (:func:`_samples`): ``g``'s exact ones from
+    the beam (``gw_s h``), the others' finite differences (centred inside, second-order one-sided at a ray's end),
+    all fields at once on flat arrays; none at zero load (every remainder is ``O(r^2)`` there: the exact linear
+    limit)."""
+    flat = y.reshape(y.shape[0], -1)
+    mt = np.empty_like(flat)
+    np.subtract(flat[:, 2:], flat[:, :-2], out=mt[:, 1:-1])
+    mt *= 0.5
+    mt = mt.reshape(y.shape)
+    mt[1:, :, -1] = 0.5 * (3.0 * y[1:, :, -1] - 4.0 * y[1:, :, -2] + y[1:, :, -3])
+    np.multiply(gw_s, h[:, None], out=mt[0])
+    mt[:, :, 0] = 0.0
+    return mt
+
+
+def _power_pieces(y, m):
     """Power-basis coefficients ``(c0, c1, c2, c3)`` in ``t`` of the cubic Hermite pieces between consecutive
-    samples ``y`` (``(fields, rays, n)``) with ``t``-scaled slopes ``m``: shape ``(fields * 4, rays * (n - 1))``,
-    row ``4 field + power``, column ``ray * (n - 1) + cell``.
+    samples ``y`` (``(fields, rays, n)``) with ``t``-scaled slopes ``m``: shape ``(fields * 4, rays, n)``, row
+    ``4 field + power``, the piece of cell ``i`` at column ``i`` (column ``n - 1`` of each ray holds no piece).
 
     The arithmetic runs on each field's samples as one flat array (a piece per pair of consecutive samples, the
-    pairs that straddle two rays dropped at the end): a few long contiguous operations, not one per ray."""
+    pairs that straddle two rays left in the unused columns): a few long contiguous operations, not one per ray."""
     n_f, n_rays, n = y.shape
     y, m = y.reshape(n_f, -1), m.reshape(n_f, -1)
     y0, y1, m0, m1 = y[:, :-1], y[:, 1:], m[:, :-1], m[:, 1:]
@@ -279,7 +311,7 @@ def _power_rows(y, m):
     out[:, 1, :-1] = m0
     out[:, 2, :-1] = 3.0 * dy - 2.0 * m0 - m1
     out[:, 3, :-1] = m0 + m1 - 2.0 * dy
-    return out.reshape(n_f * 4, n_rays, n)[:, :, :-1].reshape(n_f * 4, -1)
+    return out.reshape(n_f * 4, n_rays, n)
 
 
 @dataclass(frozen=True, eq=False)
@@ -317,7 +349,7 @@ class CoupledSeta:
         if abs(C[0, 1] - C[1, 0]) > 1e-9 * np.abs(C).max():
             raise _validate.expected("compliance", "a symmetric matrix (Maxwell-Betti)", C.tolist())
         C = 0.5 * (C + C.T)
-        if np.linalg.eigvalsh(C).min() <= 0:
+        if not (C[0, 0] > 0 and C[0, 0] * C[1, 1] - C[0, 1] * C[1, 0] > 0):  # Sylvester's criterion
             raise _validate.expected("compliance", "a positive definite matrix", C.tolist())
         a = np.asarray(self.moment_gain, dtype=float)
         if a.shape != (2,) or not np.all(np.isfinite(a)):
@@ -394,7 +426,7 @@ class CoupledSeta:
         u_n = C[1, 0] * ft + C[1, 1] * fn
         if self._splines is None:
             return u_t, u_n, np.ones(ft.shape, bool)
-        r = np.hypot(ft, fn)
+        r = np.sqrt(ft * ft + fn * fn)
         dw_r, d_t, reach = self._splines.gradient(r, np.arctan2(fn, ft))
         # the polar unit vectors from the load itself (the remainder vanishes at zero load, where they are moot)
         with np.errstate(invalid="ignore", divide="ignore"):

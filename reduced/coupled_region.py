@@ -4,6 +4,7 @@ is the state at each sample; what depends on the path is where the pad first let
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -279,6 +280,45 @@ def _scan_rows(poly: np.ndarray, f_n: np.ndarray):
     return count, lo, hi, e_lo, e_hi, multi
 
 
+class RowIntervals(Sequence):
+    """The stuck intervals of each row of a ray polygon's region (:attr:`reduced.AdhesionRegion.intervals`): the
+    tuple, one per row, of its ``(f_t_lo, f_t_hi)`` intervals — ``((lo, hi),)`` on a row with one interval, ``()``
+    on a row with none, the sorted crossings paired on a row cut more than twice — built from the rows' arrays on
+    first use (it equals, compares and hashes as that tuple of tuples). Some 2,000 rows are ~8,000 Python objects:
+    as long to build as the rest of the rows, and only the area, the robustness and the exports read them."""
+
+    __slots__ = ("_lo", "_hi", "_multi", "_rows")
+
+    def __init__(self, lo, hi, multi):
+        self._lo, self._hi, self._multi, self._rows = lo, hi, multi, None
+
+    def _tuple(self) -> tuple:
+        if self._rows is None:
+            rows = [((a, b),) if a == a else () for a, b in zip(self._lo.tolist(), self._hi.tolist())]
+            for i, xs in self._multi.items():
+                rows[i] = tuple(zip(xs[0::2].tolist(), xs[1::2].tolist()))
+            self._rows = tuple(rows)
+        return self._rows
+
+    def __len__(self) -> int:
+        return self._lo.size
+
+    def __getitem__(self, i):
+        return self._tuple()[i]
+
+    def __iter__(self):
+        return iter(self._tuple())
+
+    def __eq__(self, other):
+        return self._tuple() == (tuple(other) if isinstance(other, Sequence) else other)
+
+    def __hash__(self):
+        return hash(self._tuple())
+
+    def __repr__(self) -> str:
+        return repr(self._tuple())
+
+
 def region_from_rays(model, n: int, f_n_min: float, rays: int | str | None = None) -> AdhesionRegion:
     """The :class:`reduced.AdhesionRegion` of ``model`` from the first detachment along rays: placed adaptively
     (:func:`adaptive_polygon`) when ``rays`` is None or ``"adaptive"``, else ``rays`` uniform directions and the rays that home in on
@@ -311,14 +351,9 @@ def region_from_rays(model, n: int, f_n_min: float, rays: int | str | None = Non
     edge_bad = uncertified | np.concatenate([uncertified[1:], uncertified[:1]])  # an edge touching an uncertified vertex
     open_lo = ok & edge_bad[edge_lo]
     open_hi = ok & edge_bad[edge_hi]
-    intervals = ()
     many = ok & (count > 2)
-    if many.any():  # a row cut into several stuck intervals: list them all (one interval elsewhere)
-        rows_iv = [((a, b),) if k else () for a, b, k in zip(lo.tolist(), hi.tolist(), ok.tolist())]
-        for i in np.flatnonzero(many).tolist():
-            xs = multi[i]
-            rows_iv[i] = tuple(zip(xs[0::2].tolist(), xs[1::2].tolist()))
-        intervals = tuple(rows_iv)
+    # a row cut into several stuck intervals: list them all (one interval elsewhere)
+    intervals = RowIntervals(lo, hi, {i: multi[i] for i in np.flatnonzero(many).tolist()}) if many.any() else ()
     dth_lo, dth_hi = np.split(_rotation(model, np.concatenate([lo, hi]), np.concatenate([f_n, f_n])), 2)
     counts = {s: int(np.sum(status == s)) for s in sorted(set(status.tolist())) if s != "detached"}
     words = {"inadmissible": "the seta lies flat before its pad lets go", "fold": "the seta snaps first",

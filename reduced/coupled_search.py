@@ -99,14 +99,29 @@ class RaySearch:
         u = x - i
         i += sides[:, :, None] * top
         c = np.take(sp.dm_rows, i, axis=1).reshape(2, 4, 2, groups.size, NODES)  # field, power, side
-        v = c[:, 3] * u + c[:, 2]
-        v = v * u + c[:, 1]
-        v = v * u + c[:, 0]  # (field, side, g, NODES): dm and dm_phi of both sides at the group's nodes
-        dm = np.einsum("qnk,qn->nk", np.take(v.reshape(4, groups.size, NODES), inv, axis=1),
-                       self.weights[0].reshape(4, -1))
+        v = c[:, 3] * u
+        v += c[:, 2]
+        v *= u
+        v += c[:, 1]
+        v *= u
+        v += c[:, 0]  # (field, side, g, NODES): dm and dm_phi of both sides at the group's nodes
+        del c, x, i, u  # (the gathered pieces are the largest arrays of the scan: their memory is reused below)
+        # each ray weighs its group's four fields: dm at its nodes, one (n, NODES) array at a time
+        v = v.reshape(4, groups.size, NODES)
+        w = self.weights[0].reshape(4, -1, 1)
         r_nodes = self.r_scale * np.sinh(s_nodes)
         r = np.take(r_nodes, inv, axis=0)
-        return r * self.sin[:, None] + self.six_lam * np.abs(r * self.gain[:, None] + dm) - 1.0, s_nodes, r_nodes, inv
+        crit = r * self.gain[:, None]
+        for q in range(4):
+            part = np.take(v[q], inv, axis=0)
+            part *= w[q]
+            crit += part
+        np.abs(crit, out=crit)
+        crit *= self.six_lam
+        r *= self.sin[:, None]
+        crit += r
+        crit -= 1.0
+        return crit, s_nodes, r_nodes, inv
 
     # --- the criterion at one magnitude per ray ------------------------------------------------------
     def on(self, sel):
