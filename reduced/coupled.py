@@ -518,8 +518,15 @@ class CoupledSeta:
             r, status = self._linear_detachment(c, s, 20.0, phi.shape)
             a = self.moment_gain
             return r, status, np.where(np.isfinite(r), np.sign(a[0] * c + a[1] * s), 0.0)
-        search = RaySearch(self._splines, self.moment_gain, self.lam, phi)
-        r_det, found, sign = search.first_detachment()
+        search = self._search(phi)
+        return self._outcome(search, *search.first_detachment(), detached_only)
+
+    def _search(self, phi) -> RaySearch:
+        """The detachment search along the directions ``phi`` (flat; a model with a table)."""
+        return RaySearch(self._splines, self.moment_gain, self.lam, phi)
+
+    def _outcome(self, search, r_det, found, sign, detached_only: bool = False):
+        """:meth:`_boundary` from a search and its :meth:`RaySearch.first_detachment`."""
         status = self._splines.ends_array[search.first]
         status[found] = "detached"
         if not detached_only:

@@ -11,6 +11,7 @@ import numpy as np
 from common import validate as _validate
 from .errors import NoEquilibriumError
 from .path import LoadPath, _at, _vertices
+from .coupled_search import first_detachments
 from .region import AdhesionRegion, normal_load_samples
 
 _METHOD = ("first detachment along {rays} load rays on the tabulated guided-beam response (false position to 1e-12"
@@ -191,9 +192,52 @@ def ray_polygon(model, rays: int) -> tuple[np.ndarray, np.ndarray]:
     A ray on which the pad does not let go within the computed part contributes the last computed load (the
     polygon is then uncertified there: its status says why)."""
     phi = np.linspace(-math.pi, math.pi, rays, endpoint=False)
-    r_det, status = model.boundary_along(phi)
-    phi, r_det, status = _home_in_on_top(model, phi, r_det, status)
+    if model._splines is None:
+        r_det, status = model.boundary_along(phi)
+        phi, r_det, status = _home_in_on_top(model, phi, r_det, status)
+    else:
+        phi, r_det, status = _homed_rays(model, phi)
     return np.column_stack([r_det * np.cos(phi), r_det * np.sin(phi)]), status
+
+
+def _homed_rays(model, phi, per_round: int = 128):
+    """The rays ``phi`` and those of :func:`_home_in_on_top` (one round of ``per_round``), their boundary loads and
+    statuses, with one Newton pass for both sets: the homing rays are placed around the uniform ray whose scan
+    bracket (by false position) has the largest ``f_n`` and refined with the uniform rays; where the detachment
+    loads put the top on another uniform ray (a near tie of the estimates), the rays around that one are searched
+    afresh. So the same rays and statuses as the uniform search followed by :func:`_home_in_on_top`, and each
+    load within the search's tolerance of its crossing either way (a pass stops on the slowest ray, so the two
+    differ by up to that tolerance, 1e-11 relative)."""
+    search = model._search(phi)
+    first = search.brackets()
+    f_n = first.estimate() * np.sin(phi)
+    k_est = int(np.argmax(np.where(np.isfinite(f_n), f_n, -np.inf)))
+    home = model._search(_homing_rays(phi, k_est, per_round)) if first.size else None
+    both = first_detachments([first] if home is None else [first, home.brackets()])
+    r_det, status, _ = model._outcome(search, *both[0])
+    f = np.where(status == "detached", r_det * np.sin(phi), -np.inf)
+    k = int(np.argmax(f))
+    if not np.isfinite(f[k]):
+        return phi, r_det, status
+    if home is None or k != k_est:  # the estimate missed the top: home in on the one found
+        home = model._search(_homing_rays(phi, k, per_round))
+        both = [None, home.first_detachment()]
+    r_h, status_h, _ = model._outcome(home, *both[1])
+    return _merged(phi, r_det, status, [home.phi], [r_h], [status_h])
+
+
+def _homing_rays(phi, k: int, count: int):
+    """``count`` rays evenly inside the two gaps of the uniform rays ``phi`` either side of ray ``k``."""
+    step = phi[1] - phi[0]
+    lo, hi = phi[k] - step, phi[k] + step
+    return lo + np.arange(1, count + 1) * ((hi - lo) / (count + 1))  # linspace(lo, hi, count + 2)[1:-1]
+
+
+def _merged(phi, r_det, status, extra_phi, extra_r, extra_s):
+    """The rays ``phi`` and the extra rays, with their loads and statuses, in order of direction from -pi."""
+    phi, r_det, status = (np.concatenate([a, *b]) for a, b in ((phi, extra_phi), (r_det, extra_r), (status, extra_s)))
+    order = np.argsort(np.mod(phi + math.pi, 2 * math.pi))
+    return phi[order], r_det[order], status[order]
 
 
 def _home_in_on_top(model, phi, r_det, status, rounds: int = 1, per_round: int = 128):
@@ -203,24 +247,19 @@ def _home_in_on_top(model, phi, r_det, status, rounds: int = 1, per_round: int =
     The default, one round of 128 (a spacing of 1/129 of the uniform rays' around the tip), places the tip within
     3e-5 of ``f_n = 1`` on the default seta; two rounds of 64 (the default before) within 1.2e-6, at twice the
     searches' fixed cost, and the same IoU against a dense sampling to 1e-6 (docs/reduced.md)."""
-    extra_phi, extra_r, extra_s = [phi], [r_det], [status]
+    extra_phi, extra_r, extra_s = [], [], []
     f_n = np.where(status == "detached", r_det * np.sin(phi), -np.inf)
     k = int(np.argmax(f_n))
     if not np.isfinite(f_n[k]):
         return phi, r_det, status
-    step = phi[1] - phi[0]
-    lo, hi = phi[k] - step, phi[k] + step
+    around, at = phi, k
     for _ in range(rounds):
-        p = lo + np.arange(1, per_round + 1) * ((hi - lo) / (per_round + 1))  # linspace(lo, hi, per_round + 2)[1:-1]
+        p = _homing_rays(around, at, per_round)
         r, st = model.boundary_along(p)
         extra_phi.append(p), extra_r.append(r), extra_s.append(st)
         f = np.where(st == "detached", r * np.sin(p), -np.inf)
-        j = int(np.argmax(f))
-        d = p[1] - p[0]
-        lo, hi = p[j] - d, p[j] + d
-    phi, r_det, status = (np.concatenate(x) for x in (extra_phi, extra_r, extra_s))
-    order = np.argsort(np.mod(phi + math.pi, 2 * math.pi))
-    return phi[order], r_det[order], status[order]
+        around, at = p, int(np.argmax(f))
+    return _merged(phi, r_det, status, extra_phi, extra_r, extra_s)
 
 
 def _crossings(poly: np.ndarray, f_n: np.ndarray):

@@ -60,7 +60,7 @@ class RaySearch:
     """
 
     def __init__(self, sp, gain_ab, lam: float, phi):
-        self.sp, self.top, self.r_scale = sp, sp.n_r - 1, sp.r_scale
+        self.phi, self.sp, self.top, self.r_scale = phi, sp, sp.n_r - 1, sp.r_scale
         self.sin = np.sin(phi)
         self.gain = gain_ab[0] * np.cos(phi) + gain_ab[1] * self.sin
         self.six_lam = 6.0 * lam
@@ -250,29 +250,31 @@ class RaySearch:
         return out
 
     # --- both passes ---------------------------------------------------------------------------------
-    def first_detachment(self):
-        """``(r_det, found, sign)`` per ray: the load at or just above the first crossing (``inf`` where the
-        criterion stays below 1 up to the reach), whether there is one, and the sign of the pad moment there (0
-        where none)."""
+    def brackets(self) -> "Brackets":
+        """Pass 1: the bracket of each ray's first crossing (:class:`Brackets`)."""
         n = self.sin.size
         values, s_nodes, r_nodes, inv = self.scan()
         hit = values >= 0.0
         found = hit.any(axis=1)
-        r_det = np.full(n, np.inf)
-        sign = np.zeros(n)
         every = bool(found.all())
         sel = None if every else np.flatnonzero(found)
         if not every and sel.size == 0:
-            return r_det, found, sign
+            return Brackets(self, found, sel, None, *(np.empty(0),) * 5)
         k = np.argmax(hit if every else hit[sel], axis=1)
         km = k - (k > 0)
         at = np.arange(n) * NODES if every else sel * NODES  # the first node of each ray in the flat values
         grp = (inv if every else inv[sel]) * NODES  # and of its group's nodes
         s_nodes, r_nodes, values = s_nodes.ravel(), r_nodes.ravel(), values.ravel()
         lo, hi = grp + km, grp + k
-        s_lo, s_hi, f_lo, f_hi = s_nodes[lo], s_nodes[hi], values[at + km], values[at + k]
-        data = self.on(sel)
-        r, m, ok = self.newton(data, s_lo, s_hi, f_lo, f_hi, r_nodes[hi])
+        return Brackets(self, found, sel, self.on(sel), s_nodes[lo], s_nodes[hi], values[at + km], values[at + k],
+                        r_nodes[hi])
+
+    def refine(self, b: "Brackets"):
+        """Pass 2 on the bracketed rays of ``b`` (which may hold the rays of several searches of this interpolant,
+        :func:`first_detachments`): ``(r, sign)``, the load at or just above each crossing and the sign of the
+        pad moment there."""
+        data = b.data
+        r, m, ok = self.newton(data, b.s_lo, b.s_hi, b.f_lo, b.f_hi, b.r_hi)
         # the sign at the returned load itself where the pad moment is near zero (the tongue's tip) or the fast pass
         # did not converge (those rays: the safeguarded search from the same bracket)
         near = ~ok | (np.abs(m) <= 1e-9 * r * (np.abs(data[3]) + 1.0))
@@ -281,11 +283,70 @@ class RaySearch:
             sub = tuple(d[..., j] for d in data)
             bad = ~ok[j]
             if bad.any():
-                b = j[bad]
-                r[b] = self.safeguarded(tuple(d[..., b] for d in data), s_lo[b], s_hi[b], f_lo[b], f_hi[b])
+                c = j[bad]
+                r[c] = self.safeguarded(tuple(d[..., c] for d in data), b.s_lo[c], b.s_hi[c], b.f_lo[c], b.f_hi[c])
             m[j] = self.criterion(np.arcsinh(r[j] / self.r_scale), sub, deriv=False)
-        if every:
-            return r, found, np.sign(m)
-        r_det[sel] = r
-        sign[sel] = np.sign(m)
-        return r_det, found, sign
+        return r, np.sign(m)
+
+    def first_detachment(self):
+        """``(r_det, found, sign)`` per ray: the load at or just above the first crossing (``inf`` where the
+        criterion stays below 1 up to the reach), whether there is one, and the sign of the pad moment there (0
+        where none)."""
+        return first_detachments([self.brackets()])[0]
+
+
+class Brackets:
+    """What pass 1 of a :class:`RaySearch` leaves for pass 2: ``found`` (n,) whether the scan brackets a crossing
+    on each ray, ``sel`` the bracketed rays (None: all), their criterion data (:meth:`RaySearch.on`), the bracket
+    ``[s_lo, s_hi]`` in ``s`` with the criterion less 1 at its ends (``f_lo < 0 <= f_hi``) and the load ``r_hi``
+    at its upper end."""
+
+    def __init__(self, search, found, sel, data, s_lo, s_hi, f_lo, f_hi, r_hi):
+        self.search, self.found, self.sel, self.data = search, found, sel, data
+        self.s_lo, self.s_hi, self.f_lo, self.f_hi, self.r_hi = s_lo, s_hi, f_lo, f_hi, r_hi
+
+    @property
+    def size(self) -> int:
+        return self.s_lo.size
+
+    def estimate(self):
+        """The false-position estimate of each bracketed ray's crossing (n,), ``inf`` where there is none: good to
+        about the scan's resolution (where to place further rays, never a result)."""
+        n = self.found.size
+        out = np.full(n, np.inf)
+        if self.size:
+            with np.errstate(invalid="ignore", divide="ignore"):
+                s = self.s_hi - self.f_hi * (self.s_hi - self.s_lo) / (self.f_hi - self.f_lo)
+            s = np.where((s > self.s_lo) & (s < self.s_hi), s, self.s_hi)
+            out[slice(None) if self.sel is None else self.sel] = self.search.r_scale * np.sinh(s)
+        return out
+
+
+def first_detachments(brackets):
+    """:meth:`RaySearch.first_detachment` of the searches (of one interpolant) whose pass 1 gave ``brackets``,
+    with their pass 2 together (one Newton pass costs about its count of array operations, whatever its number of
+    rays): ``[(r_det, found, sign), ...]``, one per search."""
+    live = [b for b in brackets if b.size]
+    r_all = sign_all = np.empty(0)
+    if live:
+        search = live[0].search
+        if len(live) == 1:
+            joint = live[0]
+        else:
+            joint = Brackets(search, None, None,
+                             tuple(np.concatenate(d, axis=-1) for d in zip(*(b.data for b in live))),
+                             *(np.concatenate([getattr(b, k) for b in live]) for k in ("s_lo", "s_hi", "f_lo", "f_hi", "r_hi")))
+        r_all, sign_all = search.refine(joint)
+    out, start = [], 0
+    for b in brackets:
+        n = b.found.size
+        r, sign = r_all[start:start + b.size], sign_all[start:start + b.size]
+        start += b.size
+        if b.sel is None and b.size == n:
+            out.append((r, b.found, sign))
+            continue
+        r_det, sg = np.full(n, np.inf), np.zeros(n)
+        if b.size:
+            r_det[b.sel], sg[b.sel] = r, sign
+        out.append((r_det, b.found, sg))
+    return out
