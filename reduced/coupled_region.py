@@ -192,11 +192,14 @@ def ray_polygon(model, rays: int) -> tuple[np.ndarray, np.ndarray]:
     A ray on which the pad does not let go within the computed part contributes the last computed load (the
     polygon is then uncertified there: its status says why)."""
     phi = np.linspace(-math.pi, math.pi, rays, endpoint=False)
-    if model._splines is None:
-        r_det, status = model.boundary_along(phi)
-        phi, r_det, status = _home_in_on_top(model, phi, r_det, status)
-    else:
+    if getattr(model, "_splines", None) is not None:  # a tabulated CoupledSeta
         phi, r_det, status = _homed_rays(model, phi)
+    else:
+        # the linear coupled beam, and models with their own searches (reduced.PaddedSeta): the uniform rays and
+        # then the homing ones; the padded seta keeps the two rounds of 64 of its published regions
+        r_det, status = model.boundary_along(phi)
+        homing = {} if hasattr(model, "_splines") else {"rounds": 2, "per_round": 64}
+        phi, r_det, status = _home_in_on_top(model, phi, r_det, status, **homing)
     return np.column_stack([r_det * np.cos(phi), r_det * np.sin(phi)]), status
 
 

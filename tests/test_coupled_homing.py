@@ -78,3 +78,18 @@ def test_row_intervals_are_the_tuple_of_tuples(analytic):
             assert np.isnan(lo) and np.isnan(hi)
             continue
         assert row[0][0] == lo and row[-1][1] == hi and all(a <= b for a, b in row), fn
+
+
+def test_a_padded_seta_keeps_its_two_homing_rounds_of_64(analytic):
+    """reduced.PaddedSeta has its own searches: its ray polygon is its uniform rays and then two rounds of 64 homing
+    rays (those of its published regions), as before the coupled seta's homing became one round of 128."""
+    from reduced.padded import PaddedSeta
+
+    padded = PaddedSeta(analytic)
+    poly, status = cr.ray_polygon(padded, 100)
+    phi = np.linspace(-math.pi, math.pi, 100, endpoint=False)
+    expect_phi, expect_r, expect_status = cr._home_in_on_top(padded, phi, *padded.boundary_along(phi), rounds=2,
+                                                            per_round=64)
+    assert poly.shape == (228, 2)
+    np.testing.assert_array_equal(status, expect_status)
+    np.testing.assert_allclose(np.hypot(poly[:, 0], poly[:, 1]), expect_r, rtol=1e-15, atol=0)  # (the polygon's rounding)
