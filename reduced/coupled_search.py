@@ -35,6 +35,11 @@ SAFEGUARDED = 30
 #: relative step (in the load) at which a crossing is converged
 RTOL = 1e-11
 
+#: the rounding of an evaluation of the criterion (a value near 1; two evaluations of the same interpolant, in the
+#: power basis here and in the Hermite basis of reduced.coupled, differ by up to 4e-15): a returned load lies above
+#: its crossing by at least the load this change of the criterion moves
+ROUNDING = 1e-14
+
 _FRAC = np.linspace(0.0, 1.0, NODES)
 
 
@@ -198,7 +203,11 @@ class RaySearch:
                     # crossing lies within it at quadratic convergence), never past the bracket: a stuck load lies
                     # below the value returned
                     rn = self.r_scale * np.sinh(sn)
-                    res = np.where(f >= 0.0, r, np.minimum(top, rn + np.abs(rn - r) + 1e-15 * rn))
+                    # and above it by the load a change of the criterion by its evaluations' rounding moves
+                    # (another evaluation of the same interpolant may differ by a few ulp: on a shallow crossing
+                    # that is 1e-13 of the load)
+                    pad = ROUNDING * dr / np.abs(df)
+                    res = np.minimum(top, np.where(f >= 0.0, r, rn + np.abs(rn - r) + 1e-15 * rn) + pad)
                     good = conv & (np.minimum(s, sn) > lo) & (np.maximum(s, sn) < hi)
                     where = slice(None) if idx is None else idx
                     out[where], m_out[where], ok[where] = res, m, good
@@ -243,7 +252,9 @@ class RaySearch:
             # (a point at or above the crossing within rounding of it is the crossing: Newton from below lands on it
             # and is refused as leaving the bracket, and false position would only creep up to it)
             done = (np.abs(xn - x) <= RTOL * x) | (hi - lo <= RTOL * hi) | (f == 0.0) | (up & (f <= 1e-14))
-            out[idx[done]] = np.where(up, x, np.minimum(hi, xn + np.abs(xn - x) + 1e-15 * xn))[done]
+            with np.errstate(divide="ignore"):
+                pad = ROUNDING / np.abs(df)  # (as in newton)
+            out[idx[done]] = np.minimum(hi, np.where(up, x, xn + np.abs(xn - x) + 1e-15 * xn) + pad)[done]
             going = ~done
             idx, lo, hi, x, f_lo, f_hi, side = (v[going] for v in (idx, lo, hi, xn, f_lo, f_hi, side))
         out[idx] = hi  # still going after SAFEGUARDED steps: the bracket's upper end
