@@ -17,7 +17,7 @@ operations whatever the number of rays:
    Illinois false position, :func:`safeguarded`) from the same bracket.
 
 Both return a load at or just above the crossing (within ``1e-11`` of it, relative): every stuck load of the ray
-lies below it.
+lies below it, also to the rounding of another evaluation of the criterion (:data:`ROUNDING`).
 """
 from __future__ import annotations
 
