@@ -54,7 +54,7 @@ def test_an_example_that_takes_arguments_reports_errors_in_one_line(name):
     assert "argparse.ArgumentParser(" not in text, f"{name} builds its own parser: use _output.parser"
     main = _main_block(ast.parse(text))
     if "parse_args(" in main or "main(" in main:
-        guarded = "run(" in main or "guarded(" in main or name == "pad_comparison.py"
+        guarded = "run(" in main or "guarded(" in main
         assert guarded, f"{name}: its work does not run through _output.run"
 
 
