@@ -198,8 +198,7 @@ def ray_polygon(model, rays: int) -> tuple[np.ndarray, np.ndarray]:
         # the linear coupled beam, and models with their own searches (reduced.PaddedSeta): the uniform rays and
         # then the homing ones; the padded seta keeps the two rounds of 64 of its published regions
         r_det, status = model.boundary_along(phi)
-        homing = {} if hasattr(model, "_splines") else {"rounds": 2, "per_round": 64}
-        phi, r_det, status = _home_in_on_top(model, phi, r_det, status, **homing)
+        phi, r_det, status = _home_in_on_top(model, phi, r_det, status, rounds=2, per_round=64)
     return np.column_stack([r_det * np.cos(phi), r_det * np.sin(phi)]), status
 
 

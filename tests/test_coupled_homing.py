@@ -93,3 +93,15 @@ def test_a_padded_seta_keeps_its_two_homing_rounds_of_64(analytic):
     assert poly.shape == (228, 2)
     np.testing.assert_array_equal(status, expect_status)
     np.testing.assert_allclose(np.hypot(poly[:, 0], poly[:, 1]), expect_r, rtol=1e-15, atol=0)  # (the polygon's rounding)
+
+
+def test_the_linear_coupled_beam_keeps_two_homing_rounds_of_64(analytic):
+    """Only a tabulated seta homes in with one round of 128: the linear coupled guided beam (``CoupledSeta.linear``,
+    no table: ``_splines`` is None) keeps the uniform rays and then two rounds of 64, as its published regions."""
+    lin = analytic.linear
+    phi = np.linspace(-math.pi, math.pi, 720, endpoint=False)
+    phi, r, status = cr._home_in_on_top(lin, phi, *lin.boundary_along(phi), rounds=2, per_round=64)
+    poly, st = cr.ray_polygon(lin, 720)
+    np.testing.assert_array_equal(st, status)
+    np.testing.assert_array_equal(np.arctan2(poly[:, 1], poly[:, 0]), np.arctan2(r * np.sin(phi), r * np.cos(phi)))
+    np.testing.assert_allclose(np.hypot(poly[:, 0], poly[:, 1]), r, rtol=1e-15, atol=0)
