@@ -152,17 +152,61 @@ def _through(r: np.ndarray, bound: float) -> float:
     return float(r[past[0]] if past.size else r[-1])
 
 
+def _knots(name: str, x) -> np.ndarray:
+    """``x`` as a 1-D float array of at least two finite, strictly increasing knots; else one line naming ``name``
+    and the first entry that is not (scipy's ``CubicSpline`` checks, which these pieces replace)."""
+    x = np.asarray(x, dtype=float)
+    # strictly increasing with finite ends is finite throughout (a comparison with NaN is false): one pass
+    if x.ndim == 1 and x.size >= 2 and math.isfinite(x[0]) and math.isfinite(x[-1]) and (x[1:] > x[:-1]).all():
+        return x
+    if x.ndim != 1 or x.size < 2:
+        raise ValueError(f"{name}: expected a 1-D array of at least 2 knots, got shape {x.shape}")
+    if not np.isfinite(x).all():
+        i = int(np.flatnonzero(~np.isfinite(x))[0])
+        raise ValueError(f"{name}: expected finite knots, got {name}[{i}] = {float(x[i])!r}")
+    i = int(np.flatnonzero(x[1:] <= x[:-1])[0])
+    raise ValueError(f"{name}: expected strictly increasing knots, got {name}[{i + 1}] = {float(x[i + 1])!r} "
+                     f"after {name}[{i}] = {float(x[i])!r}")
+
+
+def _samples(name: str, y, n: int, ndim: int = 2) -> np.ndarray:
+    """``y`` as a float array of ``ndim`` dimensions with ``n`` finite rows; else one line naming ``name``."""
+    y = np.asarray(y, dtype=float)
+    if y.ndim != ndim or y.shape[0] != n:
+        want = "(n,)" if ndim == 1 else "(n, k)"
+        raise ValueError(f"{name}: expected shape {want} with n = {n} (one row per knot), got shape {y.shape}")
+    if not np.isfinite(y).all():
+        i = np.argwhere(~np.isfinite(y))[0]
+        raise ValueError(f"{name}: expected finite values, got {name}[{', '.join(map(str, i))}] = "
+                         f"{float(y[tuple(i)])!r}")
+    return y
+
+
 def spline_slopes(x: np.ndarray, y: np.ndarray, flat_start: np.ndarray) -> np.ndarray:
     """Knot slopes (n, k) of the cubic interpolating splines through the columns of ``y`` (n, k) at the knots
     ``x`` (n,): not-a-knot at the end, and at the start too, or a zero first derivative where ``flat_start``
     (k,) is set. The same tridiagonal system as scipy's ``CubicSpline`` (``bc_type=((1, 0.0), 'not-a-knot')`` or
     ``'not-a-knot'``), solved once for all the columns that share a start condition; fewer than four knots are
-    handed to ``CubicSpline`` itself (its special cases)."""
+    handed to ``CubicSpline`` itself (its special cases). Knots not strictly increasing or not finite, samples not
+    finite or of another shape are refused in one line (``ValueError``), as ``CubicSpline`` refuses them."""
+    x = _knots("x", x)
+    y = _samples("y", y, x.size)
+    return _slopes(x, y, _flat_start(flat_start, y.shape[1]))
+
+
+def _flat_start(flat_start, k: int) -> np.ndarray:
+    flat_start = np.asarray(flat_start)
+    if flat_start.dtype != bool or flat_start.shape != (k,):
+        raise ValueError(f"flat_start: expected {k} booleans (one per column of y), got {flat_start.dtype} of shape "
+                         f"{flat_start.shape}")
+    return flat_start
+
+
+def _slopes(x: np.ndarray, y: np.ndarray, flat_start: np.ndarray) -> np.ndarray:
+    """:func:`spline_slopes` of inputs it has checked."""
     from scipy.interpolate import CubicSpline
     from scipy.linalg import solve_banded
 
-    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
-    flat_start = np.asarray(flat_start, dtype=bool)
     n = x.size
     out = np.empty_like(y)
     if n < 4:
@@ -197,13 +241,34 @@ def spline_slopes(x: np.ndarray, y: np.ndarray, flat_start: np.ndarray) -> np.nd
 
 
 class HermitePieces:
-    """The piecewise cubic through the columns of ``y`` (n, k) with the knot slopes ``slopes`` at the knots ``x``
-    (n,), increasing: scipy's ``CubicHermiteSpline`` with the same coefficients, for all columns at once; the end
-    pieces extend beyond the knots. ``self(q)`` (m, k) at the points ``q`` (m,)."""
+    """The piecewise cubic through the columns of ``y`` (n, k) with the knot slopes ``slopes`` (n, k) at the knots
+    ``x`` (n,), strictly increasing: scipy's ``CubicHermiteSpline`` with the same coefficients, for all columns at
+    once; the end pieces extend beyond the knots. ``self(q)`` has shape ``q.shape + (k,)`` (``(k,)`` for a number
+    ``q``), as scipy's. Knots, values or slopes that scipy refuses are refused in one line (``ValueError``)."""
 
     def __init__(self, x: np.ndarray, y: np.ndarray, slopes: np.ndarray):
-        self.x = np.asarray(x, dtype=float)
-        y, s = np.asarray(y, dtype=float), np.asarray(slopes, dtype=float)
+        x = _knots("x", x)
+        y = _samples("y", y, x.size)
+        s = np.asarray(slopes, dtype=float)
+        if s.shape != y.shape:
+            raise ValueError(f"slopes: expected the shape of y, {y.shape}, got shape {s.shape}")
+        self._set(x, y, _samples("slopes", s, x.size))
+
+    @classmethod
+    def spline(cls, x: np.ndarray, y: np.ndarray, flat_start: np.ndarray) -> "HermitePieces":
+        """The cubic interpolating splines of :func:`spline_slopes` (same arguments, checked once) as pieces."""
+        x = _knots("x", x)
+        y = _samples("y", y, x.size)
+        return cls._checked(x, y, _slopes(x, y, _flat_start(flat_start, y.shape[1])))
+
+    @classmethod
+    def _checked(cls, x, y, s) -> "HermitePieces":
+        pieces = cls.__new__(cls)
+        pieces._set(x, y, s)
+        return pieces
+
+    def _set(self, x, y, s):
+        self.x = x
         dx = np.diff(self.x)[:, None]
         slope = np.diff(y, axis=0) / dx
         t = (s[:-1] + s[1:] - 2.0 * slope) / dx
@@ -212,30 +277,45 @@ class HermitePieces:
 
     def __call__(self, q) -> np.ndarray:
         q = np.asarray(q, dtype=float)
-        i = np.clip(np.searchsorted(self.x, q, side="right") - 1, 0, self.x.size - 2)
-        t = (q - self.x[i])[:, None]
+        flat = q.reshape(-1)
+        i = np.clip(np.searchsorted(self.x, flat, side="right") - 1, 0, self.x.size - 2)
+        t = (flat - self.x[i])[:, None]
         c = self.c[:, i]
-        return ((c[0] * t + c[1]) * t + c[2]) * t + c[3]
+        return (((c[0] * t + c[1]) * t + c[2]) * t + c[3]).reshape(q.shape + (self.c.shape[2],))
+
+    def _integral(self, i, t) -> np.ndarray:
+        """``int`` of piece ``i`` (its own coefficients, continued past its ends) from its left knot over ``t``."""
+        c = self.c[:, i]
+        return (((c[0] * t / 4.0 + c[1] / 3.0) * t + c[2] / 2.0) * t + c[3]) * t
 
     def integral_at_knots(self) -> np.ndarray:
         """``int_{x_0}^{x_i}`` of each column at the knots, (n, k) (exact for the cubic pieces)."""
         h = np.diff(self.x)[:, None]
-        c = self.c
-        pieces = (((c[0] * h / 4.0 + c[1] / 3.0) * h + c[2] / 2.0) * h + c[3]) * h
-        return np.concatenate([np.zeros((1, c.shape[2])), np.cumsum(pieces, axis=0)])
+        pieces = self._integral(slice(None), h)
+        return np.concatenate([np.zeros((1, self.c.shape[2])), np.cumsum(pieces, axis=0)])
+
+    def integral_from_first_knot(self, q: float) -> np.ndarray:
+        """``int_{x_0}^{q}`` of each column, (k,), for one number ``q`` anywhere (the end pieces continued)."""
+        i = int(np.clip(np.searchsorted(self.x, q, side="right") - 1, 0, self.x.size - 2))
+        return self.integral_at_knots()[i] + self._integral(i, q - self.x[i])
 
 
 def complementary_energy(r: np.ndarray, u_r: np.ndarray) -> np.ndarray:
-    """``W*(r) = int_0^r u . phi_hat dr'`` along a ray from the radial displacement samples at the loads ``r``
-    (increasing, from 0): the integral of their not-a-knot cubic spline (fourth order in the step)."""
-    if r.size < 3:
-        return np.concatenate([[0.0], np.cumsum(0.5 * (u_r[1:] + u_r[:-1]) * np.diff(r))])
-    y = np.asarray(u_r, dtype=float)[:, None]
-    pieces = HermitePieces(r, y, spline_slopes(r, y, np.zeros(1, bool)))
+    """``W*(r) = int_0^r u . phi_hat dr'`` along a ray from the radial displacement samples ``u_r`` at the loads
+    ``r`` (strictly increasing, at least two; from 0 in the calibration): the integral of their not-a-knot cubic
+    spline (fourth order in the step), scipy's ``CubicSpline(r, u_r).antiderivative()`` taken from 0 wherever 0
+    lies (before the samples, between them or after: the end pieces continued). Two samples: the line through
+    them. Loads or samples that scipy refuses are refused in one line (``ValueError``)."""
+    r = _knots("r", r)
+    y = _samples("u_r", u_r, r.size, ndim=1)
+    if r.size == 2:  # CubicSpline's line through the two samples; its integral from 0
+        slope = (y[1] - y[0]) / (r[1] - r[0])
+        return y[0] * r + 0.5 * slope * (r - r[0]) ** 2 - 0.5 * slope * r[0] ** 2
+    y = y[:, None]
+    pieces = HermitePieces._checked(r, y, _slopes(r, y, np.zeros(1, bool)))
     w = pieces.integral_at_knots()[:, 0]
-    if r[0] != 0.0:  # from 0, on the first piece continued to it
-        t, c = -float(r[0]), pieces.c[:, 0, 0]
-        w = w - (((c[0] * t / 4.0 + c[1] / 3.0) * t + c[2] / 2.0) * t + c[3]) * t
+    if r[0] != 0.0:  # from 0: the integral from the first knot to 0, on the piece that holds 0
+        w = w - pieces.integral_from_first_knot(0.0)[0]
     return w
 
 
@@ -266,15 +346,15 @@ class RayFit:
         g = np.where(r > 0, (w - 0.5 * r * r * ece) / rr, 0.0)
         y = np.stack([ray.m_c - r * float(a @ e), g, np.where(r > 0, (u_r - r * ece - g) / rr, 0.0),
                       u_p - r * ecp], axis=1)
-        self.pieces = HermitePieces(r, y, spline_slopes(r, y, np.array([True, True, False, True])))
+        self.pieces = HermitePieces.spline(r, y, np.array([True, True, False, True]))
 
     def __call__(self, r) -> np.ndarray:
         """The remainders at the loads ``r`` (m,), (m, 4) in the order of :attr:`FIELDS`."""
         return self.pieces(r)
 
     def dm(self, r) -> np.ndarray:
-        """The pad moment's remainder at the loads ``r``."""
-        return self.pieces(r)[:, 0]
+        """The pad moment's remainder at the loads ``r`` (its shape; a number for a number)."""
+        return self.pieces(r)[..., 0]
 
     def covers(self, r) -> np.ndarray:
         return np.asarray(r) <= self.r_end * (1 + 1e-12)
