@@ -26,7 +26,7 @@ from calibration.array import array_spec, build_array, main_vertices, make_surfa
 from calibration.scene import default_array_scene
 from common.io import write_text
 from reduced.array import SetalArray, TwoSpringSetae, drive
-from timing import median_time
+from timing import at_least, median_time
 
 
 def setup(n: int, steps: int):
@@ -44,11 +44,11 @@ def one(arr: SetalArray, i: int) -> SetalArray:
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--setae", type=int, default=10_000)
-    p.add_argument("--steps", type=int, default=1000)
-    p.add_argument("--repeat", type=int, default=3)
-    p.add_argument("--subset", type=int, default=20, help="setae driven one by one for the baseline")
-    p.add_argument("--scaling", type=int, nargs="*", default=[1000, 3000, 10000, 30000])
+    p.add_argument("--setae", type=at_least(1), default=10_000)
+    p.add_argument("--steps", type=at_least(1), default=1000)
+    p.add_argument("--repeat", type=at_least(1), default=3)
+    p.add_argument("--subset", type=at_least(1), default=20, help="setae driven one by one for the baseline")
+    p.add_argument("--scaling", type=at_least(1), nargs="*", default=[1000, 3000, 10000, 30000])
     p.add_argument("--json", default=None)
     p.add_argument("--png", default=None)
     a = p.parse_args(argv)

@@ -23,6 +23,9 @@ import sys
 import time
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from timing import at_least  # noqa: E402
+
 OUT = Path(__file__).resolve().parents[1] / "docs" / "bench"
 
 
@@ -55,8 +58,8 @@ def main(argv=None) -> dict:
     from reduced.metrics import ray_targets, reduced_polygon
 
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--repeats", type=int, default=7)
-    p.add_argument("--baseline-rays", type=int, default=6)
+    p.add_argument("--repeats", type=at_least(1), default=7)
+    p.add_argument("--baseline-rays", type=at_least(1), default=6)
     args = p.parse_args(argv)
     seta, contact = Seta(section="rectangle", depth=4.2e-6, height=4.2e-6), Contact()
     models, _ = reduced_models(seta, contact)

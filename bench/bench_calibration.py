@@ -10,12 +10,12 @@ import dataclasses
 import os
 import tempfile
 
-from timing import median_time
+from timing import at_least, median_time
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--repeat", type=at_least(1), default=5)
     args = ap.parse_args()
     from calibration.cache import Cache
     from calibration.pipeline import compute

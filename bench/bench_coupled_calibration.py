@@ -40,6 +40,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from timing import at_least  # noqa: E402
 
 #: reference times on the 2026-12-15 machine (s, wall), with where they are recorded
 ON_RECORD = {
@@ -194,7 +195,7 @@ def family_markdown(data: dict) -> str:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--repeat", type=at_least(1), default=5)
     ap.add_argument("--family", action="store_true", help="every family seta's calibration once")
     ap.add_argument("--json", default=None, help="also write the figures to this JSON file")
     args = ap.parse_args(argv)

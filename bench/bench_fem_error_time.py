@@ -24,7 +24,7 @@ import sys
 
 import numpy as np
 from peers import ALPHA, EA_RATIO, load_opensees, opensees_elastica
-from timing import timed
+from timing import at_least, timed
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 OUT = os.path.join(os.path.dirname(HERE), "docs", "bench")
@@ -185,7 +185,7 @@ def plot(rows):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--repeats", type=int, default=7)
+    p.add_argument("--repeats", type=at_least(1), default=7)
     args = p.parse_args(argv)
     # warm-up: imports and first-call costs are not part of any timing
     stiffness_rows(1)

@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 from peers import ALPHA, EA_RATIO, load_opensees, opensees_elastica
-from timing import timed
+from timing import at_least, timed
 
 OUT = Path(__file__).resolve().parents[1] / "docs" / "bench"
 
@@ -266,7 +266,7 @@ def bench_scaling(repeats):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--repeats", type=int, default=21)
+    p.add_argument("--repeats", type=at_least(1), default=21)
     p.add_argument("--scan", action="store_true", help="scan OpenSeesPy's settings (slow: ~5 minutes)")
     args = p.parse_args(argv)
     from common.io import json_text, write_text

@@ -27,14 +27,14 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
-from timing import median_time  # noqa: E402
+from timing import at_least, median_time  # noqa: E402
 
 
 def main(argv=None) -> dict:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeats", type=int, default=7)
-    ap.add_argument("--n", type=int, default=2000)
-    ap.add_argument("--mesh", type=int, nargs=3, default=(60, 6, 6))
+    ap.add_argument("--repeats", type=at_least(1), default=7)
+    ap.add_argument("--n", type=at_least(2), default=2000)
+    ap.add_argument("--mesh", type=at_least(1), nargs=3, default=(60, 6, 6))
     ap.add_argument("--cache", type=Path, default=Path("/tmp/seta-pad-bench-cache"))
     ap.add_argument("--out", type=Path, default=Path("docs/bench"))
     args = ap.parse_args(argv)

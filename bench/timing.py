@@ -26,3 +26,21 @@ def timed(fn, repeats: int):
         out = fn()
         times.append(time.perf_counter() - t0)
     return statistics.median(times), out
+
+
+def at_least(minimum: int):
+    """An ``argparse`` ``type``: an integer ``>= minimum``; anything else is refused by argparse in one line naming
+    the option (``argument --repeat: expected an integer >= 1, got '0'``), before any work starts."""
+    import argparse
+
+    def integer(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            value = None
+        if value is None or value < minimum:
+            raise argparse.ArgumentTypeError(f"expected an integer >= {minimum}, got {text!r}")
+        return value
+
+    integer.__name__ = f"integer >= {minimum}"
+    return integer
