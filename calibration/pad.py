@@ -161,54 +161,11 @@ class RetiredError(RuntimeError):
     """A name of :mod:`calibration.pad` that was retired (:data:`RETIRED_SOFT_TIP` says what replaced it)."""
 
 
-@dataclass(frozen=True)
 class SoftTip:
-    """A modulus profile (a callable of ``s``, m -> Pa): ``base`` (a number, ``(root, tip)`` or a callable, as
-    :class:`fem.Seta` takes it) divided by ``1 + kappa`` over the last ``delta`` of the arc length ``length``: the
-    junction's rotational compliance ``rotational_compliance`` (rad per unit dimensionless moment, the 2-D level's
-    ``c_r``) carried by the seta's own beam next to its tip (:func:`junction_seta`). The softening is constant and
-    ``delta`` a whole number of the calibration mesh's elements, so that a mesh with a node at ``length - delta``
-    carries it exactly (the bending compliance of a uniform element is its length over ``EI``) and every finer mesh
-    of that family resolves the same seta. A frozen dataclass, so that a seta with it is keyed by the cache and
-    pickled to workers.
+    """Retired (:data:`RETIRED_SOFT_TIP`): constructing one raises :class:`RetiredError` in one line."""
 
-    Retired with :func:`junction_seta` (:data:`RETIRED_SOFT_TIP`): kept constructible only while
-    :func:`calibration.coupled.calibrate_coupled` still recognises it; the junction is built with
-    :func:`junction_settings`."""
-
-    base: object
-    length: float
-    delta: float
-    kappa: float
-    rotational_compliance: float = math.nan
-
-    def __call__(self, s):
-        s = np.asarray(s, dtype=float)
-        b = self.base
-        if callable(b):
-            E = np.broadcast_to(np.asarray(b(s), dtype=float), s.shape)
-        elif isinstance(b, tuple):
-            E = b[0] + (b[1] - b[0]) * (s / self.length)
-        else:
-            E = np.full(s.shape, float(b))
-        return np.where(s > self.length - self.delta, E / (1.0 + self.kappa), E)
-
-    def elements(self) -> int:
-        """The fewest uniform elements that carry the soft tip (``delta / length = k / n`` in lowest terms: ``n``);
-        the meshes that do are its multiples (:meth:`resolved_on`)."""
-        from fractions import Fraction
-
-        return Fraction(self.delta / self.length).limit_denominator(1 << 16).denominator
-
-    def resolved_on(self, n_elements: int) -> bool:
-        """Whether ``n_elements`` uniform elements have a node at ``length - delta`` (to 1e-9 of an element)."""
-        k = n_elements * self.delta / self.length
-        return abs(k - round(k)) <= 1e-9 and round(k) >= 1
-
-    def as_dict(self) -> dict:
-        """What a calibration records of the soft tip (``delta`` over the length)."""
-        return {"delta": self.delta / self.length, "kappa": self.kappa,
-                "rotational_compliance": self.rotational_compliance}
+    def __init__(self, *args, **kwargs):
+        raise RetiredError(f"calibration.pad.SoftTip: {RETIRED_SOFT_TIP}")
 
 
 def junction_seta(*args, **kwargs):
