@@ -712,7 +712,6 @@ def calibrate_coupled(seta, contact, settings: CoupledSettings = CoupledSettings
     from reduced.coupled import CoupledSeta
 
     t0 = time.perf_counter()
-    soft_tip = _soft_tip(seta, settings)
     L0, Fu = seta.chord_length, contact.force_scale
     lam = L0 / contact.pad_width
     st = stiffness(seta, order=max(settings.order, 2), n_elements=settings.n_elements)
@@ -780,8 +779,6 @@ def calibrate_coupled(seta, contact, settings: CoupledSettings = CoupledSettings
     n_fe += 2
     source = {"f_n_min": settings.f_n_min, "rays": len(rays), "fe_rays": n_fe, "steps": settings.steps,
               "order": settings.order, "n_elements": settings.n_elements, "seconds": time.perf_counter() - t0}
-    if soft_tip is not None:
-        source["soft_tip"] = soft_tip
     if settings.tip_spring is not None:
         # what the padded seta checks its junction against: the rotational compliance in series, dimensionless
         source["tip_spring"] = {"stiffness": settings.tip_spring,
@@ -795,29 +792,6 @@ def _midpoints(phis) -> dict:
     keys = sorted(phis)
     pairs = list(zip(keys, keys[1:] + [keys[0] + 2 * math.pi]))
     return {math.atan2(math.sin(0.5 * (p + q)), math.cos(0.5 * (p + q))): q - p for p, q in pairs}
-
-
-def _soft_tip(seta, settings) -> dict | None:
-    """What the table records of a seta with a soft tip (:class:`calibration.pad.SoftTip`: the junction's rotational
-    compliance it carries), None for any other seta; a soft tip that the calibration mesh does not resolve (no node
-    at its start: a uniform mesh of the wrong count, or ``n_elements=None``, fem's graded mesh) or whose recorded
-    compliance is not a number > 0 is refused in one line."""
-    tip = getattr(seta, "modulus", None)
-    # a calibration.pad.SoftTip, recognised by what it offers (calibration.pad imports this module, not back)
-    if not (callable(getattr(tip, "resolved_on", None)) and callable(getattr(tip, "as_dict", None))):
-        return None
-    from common import validate
-
-    n, k = settings.n_elements, tip.elements()
-    if n is None:  # fem's adaptive graded mesh (the linear part's), which has no node at the soft tip's start
-        raise validate.expected("settings.n_elements", f"a multiple of {k} uniform elements for this seta's soft tip "
-                                "(None is fem's graded mesh, which does not resolve it)", n)
-    if not tip.resolved_on(n):
-        raise validate.expected("settings.n_elements", f"a multiple of {k} for this seta's soft tip (over 1/{k} of its "
-                                "length, calibration.pad.junction_seta)", n)
-    validate.positive("the soft tip's rotational_compliance (calibration.pad.junction_seta sets it)",
-                      tip.rotational_compliance)
-    return tip.as_dict()
 
 
 def _discretisation_error(rays: list, memo: dict, seta, contact, settings, lam, a) -> dict:

@@ -57,23 +57,29 @@ _JUNCTION_SLACK = 0.02
 #: compliance and 25-6300 % in the pad moment
 JUNCTION_TOL = 0.05
 
-#: the records of a junction the table's own tip carries (calibration.coupled.calibrate_coupled's ``source``): the
-#: concentrated tip spring, or the soft tip of the seta it replaced
-_CARRIED = ("tip_spring", "soft_tip")
+#: what a table calibrated on the retired soft tip records in its ``source`` (its tip's junction, 7.1 % and 2.2 % off
+#: the 2-D junction's root compliance and pad moment on the default strip: never read as the tip spring's record)
+_RETIRED = "soft_tip"
 
 
 def carried_junction(source: dict) -> float | None:
     """The rotational compliance (rad per unit dimensionless moment) of the junction a coupled seta's table already
-    carries at its tip — ``source["tip_spring"]`` or ``source["soft_tip"]``, as :func:`calibration.coupled.
-    calibrate_coupled` records it — or None for a table of the seta alone. A record without a number > 0 is refused
-    in one line (it could not be checked against the junction)."""
-    for name in _CARRIED:
-        rec = source.get(name) if isinstance(source, dict) else None
-        if rec is None:
-            continue
-        value = rec.get("rotational_compliance") if isinstance(rec, dict) else None
-        return _validate.positive(f"seta.source[{name!r}]['rotational_compliance']", value)
-    return None
+    carries at its tip — ``source["tip_spring"]``, as :func:`calibration.coupled.calibrate_coupled` records it — or
+    None for a table of the seta alone. A record without a number > 0 is refused in one line (it could not be
+    checked against the junction), and so is a table calibrated on the retired soft tip (``source["soft_tip"]``:
+    recalibrate it with the tip spring)."""
+    if not isinstance(source, dict):
+        return None
+    if source.get(_RETIRED) is not None:
+        raise _validate.expected(f"seta.source[{_RETIRED!r}]", "no record: the soft tip was retired, and a table "
+                                 "calibrated on it is not read (recalibrate with the junction's tip spring: "
+                                 "calibration.pad.junction_settings, then calibration.coupled.calibrate_coupled)",
+                                 "a soft tip's record")
+    rec = source.get("tip_spring")
+    if rec is None:
+        return None
+    value = rec.get("rotational_compliance") if isinstance(rec, dict) else None
+    return _validate.positive("seta.source['tip_spring']['rotational_compliance']", value)
 
 
 @dataclass(frozen=True)
@@ -150,8 +156,8 @@ class PaddedSeta:
         table was calibrated on: its own ``S_aa``, or the junction's ``c_r`` when the table's tip already carries
         the junction — calibrated with the junction's tip spring, ``rho = 1``)
 
-    The table's own record of a junction at its tip (``seta.source["tip_spring"]``, or ``["soft_tip"]`` of the
-    tables calibrated on a soft tip before the spring replaced it: :func:`carried_junction`) is checked: with it the
+    The table's own record of a junction at its tip (``seta.source["tip_spring"]``: :func:`carried_junction`; a
+    table calibrated on the retired soft tip, ``["soft_tip"]``, is refused) is checked: with it the
     junction must be that one and ``tip_compliance`` its ``c_r``, and no finite ``tip_stiffness`` is taken (the pad
     would count twice); without it ``tip_compliance`` cannot be the junction's ``c_r`` (the junction would be
     missing). And the junction must be this seta's: its root compliance and pad-moment gain within

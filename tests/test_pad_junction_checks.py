@@ -50,22 +50,20 @@ def _junction(c_r=C_R):
     return Junction(rho * A, C + (1 - rho) * S_AA * np.outer(A, A), c_r)
 
 
-@pytest.mark.parametrize("record", ["tip_spring", "soft_tip"])
-def test_a_table_carrying_the_junction_takes_it_once(record):
-    padded = PaddedSeta(_carrying(record), tip_compliance=C_R, junction=_junction())
+def test_a_table_carrying_the_junction_takes_it_once():
+    padded = PaddedSeta(_carrying(), tip_compliance=C_R, junction=_junction())
     assert padded.rho == 1.0
     np.testing.assert_allclose(padded.extra_compliance, 0.0, atol=1e-15)  # the table's is the junction's
     np.testing.assert_allclose(padded.response(np.array([0.01]), np.array([0.0]))["m_c"],
                                0.01 * _junction().moment_gain[0], rtol=1e-12)
 
 
-@pytest.mark.parametrize("record", ["tip_spring", "soft_tip"])
-def test_the_seta_s_own_tip_compliance_on_a_table_that_carries_the_junction_is_refused(record):
+def test_the_seta_s_own_tip_compliance_on_a_table_that_carries_the_junction_is_refused():
     # S_aa with a table that already carries c_r counts the junction twice (rho = S_aa / c_r applied again: accepted
     # before, rho 0.9414 on the default strip's soft tip, a review found)
     with pytest.raises(ValueError, match=r"^tip_compliance: expected the table's tip compliance .* \(its tip already "
                                          r"carries the junction: rho = 1\), got 0.9$"):
-        PaddedSeta(_carrying(record), tip_compliance=S_AA, junction=_junction())
+        PaddedSeta(_carrying(), tip_compliance=S_AA, junction=_junction())
 
 
 def test_another_junction_than_the_one_the_table_carries_is_refused():
@@ -91,9 +89,46 @@ def test_a_tip_spring_on_a_table_that_carries_the_junction_is_refused():
 
 @pytest.mark.parametrize("value", [None, math.nan, 0.0, -1.0, "13.6"])
 def test_a_record_without_a_compliance_is_refused(value):
-    # a hand-built soft tip's default nan is stored as null: a TypeError in matched_padded_seta before
-    with pytest.raises(ValueError, match=r"^seta.source\['soft_tip'\]\['rotational_compliance'\]: expected a "):
-        PaddedSeta(_carrying("soft_tip", c_r=value), tip_compliance=C_R, junction=_junction())
+    # a nan is stored as null: a TypeError in matched_padded_seta before
+    with pytest.raises(ValueError, match=r"^seta.source\['tip_spring'\]\['rotational_compliance'\]: expected a "):
+        PaddedSeta(_carrying(c_r=value), tip_compliance=C_R, junction=_junction())
+
+
+SOFT_TIP_REFUSED = (r"^seta.source\['soft_tip'\]: expected no record: the soft tip was retired, and a table calibrated "
+                    r"on it is not read \(recalibrate with the junction's tip spring: "
+                    r"calibration.pad.junction_settings, then calibration.coupled.calibrate_coupled\), got "
+                    r"\"a soft tip's record\"$")
+
+
+@pytest.mark.parametrize("junction", [True, False])
+def test_a_table_calibrated_on_the_retired_soft_tip_is_refused_in_one_line(junction):
+    # read as a carried junction before (the soft tip's: 7.1 % and 2.2 % off the 2-D junction's root compliance
+    # and pad moment on the default strip), with or without the 2-D junction
+    table = _carrying("soft_tip")
+    with pytest.raises(ValueError, match=SOFT_TIP_REFUSED):
+        PaddedSeta(table, tip_compliance=C_R, junction=_junction() if junction else None)
+
+
+def test_a_stored_padded_seta_on_the_soft_tip_is_refused_and_a_cache_recomputes_it(tmp_path):
+    # the padded seta's document as calibration.padded_codec stores it (the main job's cache, a run folder): its
+    # coupled seta's source records the soft tip; the codec refuses it in one line, and the cache, which
+    # recomputes what does not decode, says why
+    from calibration import padded_codec
+    from calibration.cache import Cache, cached
+
+    good = PaddedSeta(_carrying(), tip_compliance=C_R, junction=_junction())
+    doc = padded_codec.as_dict(good)
+    doc["seta"]["source"] = {"soft_tip": doc["seta"]["source"].pop("tip_spring") | {"delta": 0.125, "kappa": 0.5}}
+    with pytest.raises(ValueError, match=SOFT_TIP_REFUSED):
+        padded_codec.from_dict(doc)
+    cache = Cache(tmp_path)
+    key = {"seta": "the same inputs"}
+    cached(cache, "padded_test", PaddedSeta, lambda: good, encode=lambda m: doc, decode=padded_codec.from_dict, **key)
+    calls = []
+    again = cached(cache, "padded_test", PaddedSeta, lambda: calls.append(1) or good, encode=padded_codec.as_dict,
+                   decode=padded_codec.from_dict, **key)
+    assert calls == [1] and again is good  # recomputed, not read
+    assert any("soft tip was retired" in line for line in cache.rejected["padded_test"]), cache.rejected
 
 
 def test_a_junction_whose_linear_response_is_not_the_tables_is_refused():
