@@ -271,7 +271,7 @@ def family_markdown(data: dict) -> str:
                        f"{_seconds(r['record_wall_s'])})" for k, r in refs.items()), "",
              "The calibration times on the 2026-12-15 machine are ESTIMATES by translation (not measured; s of wall "
              "time there): each seta's CPU time over the reference's CPU time today, times the reference's wall time "
-             f"on record. The docs read them through the {TRUSTED} region; "
+             f"on record. The docs read them through the reference '{TRUSTED}' (the inextensible two-spring region); "
              + "; ".join(f"{k}: {refs[k]['why']}" for k in names if k != TRUSTED) + ".", "",
              f"| seta | CPU; wall (s) | FE rays (tabulated) | held-out criterion error | beam discretisation | "
              f"estimate on the 2026-12-15 machine by the CPU ratio to: {head} | range |",
