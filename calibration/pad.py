@@ -157,8 +157,10 @@ RETIRED_SOFT_TIP = ("the soft tip was retired: the junction is a concentrated ro
                     "matched_padded_seta(..., soft_tip=True); docs/reduced.md, 'The pad correction')")
 
 
-class RetiredError(RuntimeError):
-    """A name of :mod:`calibration.pad` that was retired (:data:`RETIRED_SOFT_TIP` says what replaced it)."""
+class RetiredError(ValueError):
+    """A name of :mod:`calibration.pad` that was retired (:data:`RETIRED_SOFT_TIP` says what replaced it): a
+    ``ValueError``, so that the ``seta`` command line and the examples report it as bad input in one line (exit code
+    2, ``calibration.cli.classify``), not as an internal error."""
 
 
 class SoftTip:
@@ -236,8 +238,7 @@ def _check_own_junction(seta, contact, linear, S, extra: float) -> None:
     8 x 1 + 1 and 4.6-9.9 % on the coarsest 4 x 1 + 1, which does not resolve the strip; 25 % and more for another
     of the four setae of examples/pad_comparison.py, whose angles and chords are the same). Refused in one line
     otherwise."""
-    from common import validate
-    from reduced.padded import JUNCTION_TOL, Junction, junction_mismatch
+    from reduced.padded import Junction, check_own_junction
 
     from .coupled import linear_guided
 
@@ -245,12 +246,8 @@ def _check_own_junction(seta, contact, linear, S, extra: float) -> None:
     sprung[2, 2] += extra
     C, a = linear_guided(sprung, seta.theta0, float(seta.chord_length), float(contact.force_scale))
     j = Junction(linear.moment_gain, linear.compliance, linear.rotational_compliance)
-    d_c, d_a = junction_mismatch(C, a, 0.0, 1.0, j)
-    if max(d_c, d_a) > JUNCTION_TOL:
-        raise validate.expected("linear", f"the 2-D junction of this seta and contact (linear_pad_response(seta, "
-                                f"contact, ...): its root compliance and pad moment within {JUNCTION_TOL:.0%} of the "
-                                f"beam's with the junction's rotation; they are {d_c:.1%} and {d_a:.1%} off: another "
-                                f"seta's, or a 2-D mesh too coarse for the strip?)", "a LinearPad")
+    check_own_junction(C, a, 0.0, 1.0, j, "linear", "the 2-D junction of this seta and contact "
+                       "(linear_pad_response(seta, contact, ...))", "the beam's", "a LinearPad")
 
 
 def matched_padded_seta(coupled, geometry: PadGeometry, linear, measure: str = "averaged",

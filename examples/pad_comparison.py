@@ -22,7 +22,8 @@ compared by :func:`reduced.metrics.compare_regions` (IoU, largest boundary dista
 ``python examples/pad_comparison.py [--out DIR] [--cache DIR] [--mesh 60 6 6] [--setae NAME ...]`` writes
 ``DIR/pad_comparison.md`` and ``.json`` (default ``./seta-out/pad_comparison``; ``--out docs/bench`` regenerates the
 docs' copy) and ``pad_comparison.png``. The 2-D regions are cached as JSON under ``--cache`` (default
-``/tmp/seta-pad-cache``), keyed by the setup, the first rays and the refinement settings.
+``/tmp/seta-pad-cache``), keyed by the setup, the first rays and the refinement settings, and by the code that
+computed them (:func:`code_version`: the package version and the sources' digests).
 Importing it is cheap.
 """
 from __future__ import annotations
@@ -40,6 +41,34 @@ SETAE = ("default strip (h = 4.2 µm)", "stubby (h = 8.4 µm)", "slender (h = 2.
 
 #: adaptive-ray settings of every region (:func:`fem.rays.adaptive_rays`)
 ADAPTIVE = {"load_tol": 0.05, "tol": 0.01, "max_rays": 400}
+
+#: the layout of this example's cache entries (what a file holds; a change of it is a new layout)
+CACHE_LAYOUT = 2
+
+
+def code_version(kind: str) -> str:
+    """What a cached result of ``kind`` (``"fe"``, ``"beam"``: FE regions; ``"coupled"``: a calibrated table)
+    depends on beside its inputs, in its cache key: the package version and the ``fem`` sources' digest
+    (:func:`calibration.cache.code_version`, as the project's cache keys them), for a table also the ``reduced`` and
+    ``common`` sources (:func:`calibration.derived.derived_version`) and ``calibration/coupled.py``'s, and
+    :data:`CACHE_LAYOUT`: an edited solver or calibration is never served a result of the code before it."""
+    from calibration.cache import code_version as fe_code
+
+    parts = [f"layout {CACHE_LAYOUT}", fe_code()]
+    if kind == "coupled":
+        import calibration.coupled
+        from calibration.derived import derived_version
+
+        parts += [derived_version(), hashlib.sha256(Path(calibration.coupled.__file__).read_bytes()).hexdigest()[:16]]
+    elif kind not in ("fe", "beam"):
+        raise ValueError(f"kind: expected 'fe', 'beam' or 'coupled', got {kind!r}")
+    return "; ".join(parts)
+
+
+def cache_key(kind: str, **inputs) -> str:
+    """The cache key of a result of ``kind``: a digest of its inputs (``repr`` or JSON) and :func:`code_version`."""
+    text = json.dumps({**inputs, "code": code_version(kind)}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:24]
 
 
 def seta_contact(name: str):
@@ -76,9 +105,7 @@ def continuum_setup(seta, contact, measure: str, mesh=(60, 6, 6)):
 
 
 def _key(setup, directions, adaptive) -> str:
-    text = json.dumps({"setup": repr(setup), "rays": np.round(directions, 12).tolist(), "adaptive": adaptive},
-                      sort_keys=True)
-    return hashlib.sha256(text.encode()).hexdigest()[:24]
+    return cache_key("fe", setup=repr(setup), rays=np.round(directions, 12).tolist(), adaptive=adaptive)
 
 
 def fe_region(seta, contact, measure: str, mesh=(60, 6, 6), cache: Path | None = None, workers: int = 2,
@@ -115,8 +142,8 @@ def coupled(seta, contact, cache: Path | None = None, margin: float = 1.6, n_ele
     from reduced import CoupledSeta
 
     settings = CoupledSettings(margin=margin, n_elements=n_elements, tip_spring=tip_spring)
-    text = json.dumps({"seta": repr(seta), "contact": repr(contact), "settings": repr(settings)}, sort_keys=True)
-    path = None if cache is None else Path(cache) / f"coupled_{hashlib.sha256(text.encode()).hexdigest()[:24]}.json"
+    key = cache_key("coupled", seta=repr(seta), contact=repr(contact), settings=repr(settings))
+    path = None if cache is None else Path(cache) / f"coupled_{key}.json"
     if path is not None and path.exists():
         return CoupledSeta.from_dict(json.loads(path.read_text()))
     model = calibrate_coupled(seta, contact, settings)
@@ -140,9 +167,8 @@ def beam_region(seta, contact, cache: Path | None = None) -> dict:
 
     adaptive = dict(ADAPTIVE)
     d = first_rays(seta, contact)
-    text = json.dumps({"seta": repr(seta), "contact": repr(contact), "rays": np.round(d, 12).tolist(),
-                       "adaptive": adaptive}, sort_keys=True)
-    path = None if cache is None else Path(cache) / f"beam_{hashlib.sha256(text.encode()).hexdigest()[:24]}.json"
+    key = cache_key("beam", seta=repr(seta), contact=repr(contact), rays=np.round(d, 12).tolist(), adaptive=adaptive)
+    path = None if cache is None else Path(cache) / f"beam_{key}.json"
     if path is not None and path.exists():
         return json.loads(path.read_text())
     t0 = time.perf_counter()

@@ -136,6 +136,19 @@ def junction_mismatch(C, a, s: float, rho: float, j: Junction) -> tuple[float, f
     return d_c, d_a
 
 
+def check_own_junction(C, a, s: float, rho: float, j: Junction, name: str, what: str, against: str, got) -> None:
+    """Refuse ``j`` in one line (``ValueError`` naming ``name``, ``"{name}: expected {what}, ..., got {got!r}"``)
+    unless its root compliance and pad-moment gain are within :data:`JUNCTION_TOL` of the table ``(C, a)``'s with
+    the junction's rotation in series (:func:`junction_mismatch` with ``s`` and ``rho``): the seta's identity as
+    the junction's linear response shows it. ``against`` names what ``(C, a)`` is (the beam's, the table's). The
+    one check of :class:`PaddedSeta` and ``calibration.pad.junction_settings``."""
+    d_c, d_a = junction_mismatch(C, a, s, rho, j)
+    if max(d_c, d_a) > JUNCTION_TOL:
+        raise _validate.expected(name, f"{what}, its root compliance and pad moment within {JUNCTION_TOL:.0%} of "
+                                 f"{against} with the junction's rotation (they are {d_c:.1%} and {d_a:.1%} off: "
+                                 f"another seta's, or a 2-D mesh too coarse for the strip?)", got)
+
+
 @dataclass(frozen=True, eq=False)
 class PaddedSeta:
     """A coupled seta whose pad sits on a compliant layer (module docstring).
@@ -230,12 +243,8 @@ class PaddedSeta:
                                          f"{c_r:.6g} (the seta's own S_aa, in series with the pad)",
                                          self.tip_compliance)
             extra = j.compliance - self.seta.compliance
-            d_c, d_a = junction_mismatch(self.seta.compliance, a, s, rho, j)
-            if max(d_c, d_a) > JUNCTION_TOL:
-                raise _validate.expected("junction", f"the linear response of this seta on its pad (its root "
-                                         f"compliance and pad moment within {JUNCTION_TOL:.0%} of the table's with "
-                                         f"the junction's rotation; they are {d_c:.1%} and {d_a:.1%} off: another "
-                                         f"seta's, or a 2-D mesh too coarse for the strip?)", "a Junction")
+            check_own_junction(self.seta.compliance, a, s, rho, j, "junction", "the linear response of this seta on "
+                               "its pad", "the table's", "a Junction")
             scale = rho if self.scale_remainder else 1.0
             shift = j.moment_gain - scale * a
         else:

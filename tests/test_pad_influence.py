@@ -270,8 +270,8 @@ def test_another_setas_junction_is_refused_in_one_line(linear_setae):
 
     (seta, contact, _, geo, lp), (_, _, _, _, stubby), (_, _, _, _, slender) = linear_setae
     with pytest.raises(ValueError, match=r"^linear: expected the 2-D junction of this seta and contact "
-                                         r"\(linear_pad_response\(seta, contact, ...\): .* another seta's, or a "
-                                         r"2-D mesh too coarse for the strip\?\), got "
+                                         r"\(linear_pad_response\(seta, contact, ...\)\), its root compliance .* "
+                                         r"another seta's, or a 2-D mesh too coarse for the strip\?\), got "
                                          r"'a LinearPad'$"):
         junction_settings(seta, contact, slender)
     with pytest.raises(ValueError, match=r"^linear.rotational_compliance: expected more than the beam's own"):
@@ -300,6 +300,6 @@ def test_a_junction_on_the_coarsest_2d_mesh_is_told_from_the_setas_own():
 
     seta, contact = _strip(4.2e-6)
     assert junction_settings(seta, contact, linear_pad_response(seta, contact, (8, 1, 1))).tip_spring > 0
-    with pytest.raises(ValueError, match=r"^linear: expected the 2-D junction of this seta and contact .* they are "
+    with pytest.raises(ValueError, match=r"^linear: expected the 2-D junction of this seta and contact .* \(they are "
                                          r"8\.\d% and 1\.\d% off: another seta's, or a 2-D mesh too coarse"):
         junction_settings(seta, contact, linear_pad_response(seta, contact, (4, 1, 1)))

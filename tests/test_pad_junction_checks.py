@@ -135,7 +135,26 @@ def test_a_junction_whose_linear_response_is_not_the_tables_is_refused():
     # another seta's junction that is more compliant (not caught by the stiffer-than-the-seta rule): its pad moment
     # 30 % off the one the table and its tip compliance give
     j = Junction(A * 0.95 * 1.3, C + 0.05 * np.eye(2), S_AA * 1.06)
-    with pytest.raises(ValueError, match=r"^junction: expected the linear response of this seta on its pad .* "
-                                         r"they are \d+\.\d% and 3\d\.\d% off: another seta's, or a 2-D mesh "
-                                         r"too coarse for the strip\?\)"):
+    with pytest.raises(ValueError, match=r"^junction: expected the linear response of this seta on its pad, its root "
+                                         r"compliance and pad moment within 5% of the table's with the junction's "
+                                         r"rotation \(they are \d+\.\d% and 3\d\.\d% off: another seta's, or a "
+                                         r"2-D mesh too coarse for the strip\?\), got 'a Junction'$"):
         PaddedSeta(CoupledSeta(THETA0, LAM, C, A), tip_compliance=S_AA, junction=j)
+
+
+def test_the_junction_check_is_one_function_for_the_padded_seta_and_the_junction_settings():
+    # reduced.padded.check_own_junction: what PaddedSeta and calibration.pad.junction_settings both refuse with,
+    # the same measure (junction_mismatch) and tolerance (JUNCTION_TOL), and the same line but for the names
+    from reduced.padded import JUNCTION_TOL, check_own_junction, junction_mismatch
+
+    rho = S_AA / C_R
+    own = _junction()
+    check_own_junction(C, A, S_AA, rho, own, "junction", "x", "y", "z")  # the seta's own: taken
+    off = Junction(own.moment_gain * (1 + 1.2 * JUNCTION_TOL), own.compliance, own.rotational_compliance)
+    d_c, d_a = junction_mismatch(C, A, S_AA, rho, off)
+    assert d_c < 1e-12 and JUNCTION_TOL < d_a < 1.3 * JUNCTION_TOL
+    with pytest.raises(ValueError, match=r"^linear: expected the 2-D junction, its root compliance and pad moment "
+                                         r"within 5% of the beam's with the junction's rotation \(they are 0\.0% "
+                                         r"and 6\.0% off: another seta's, or a 2-D mesh too coarse for the strip\?\), "
+                                         r"got 'a LinearPad'$"):
+        check_own_junction(C, A, S_AA, rho, off, "linear", "the 2-D junction", "the beam's", "a LinearPad")

@@ -28,3 +28,30 @@ def test_the_soft_tips_names_fail_in_one_line_naming_the_tip_spring():
     # the module's other names are untouched
     with pytest.raises(AttributeError, match="has no attribute 'nothing'"):
         pad.nothing  # noqa: B018
+
+
+def test_a_retired_name_is_bad_input_through_the_command_lines_error_path(capsys):
+    # a RuntimeError before: the seta command and the examples reported it as "internal error: ... (a bug in seta)"
+    # with exit code 1; now bad input, one line, exit code 2 (calibration.cli.classify, examples/_output.run)
+    import sys
+    from pathlib import Path
+
+    from calibration import pad
+    from calibration.cli import EXIT_CODES, classify
+
+    try:
+        pad.SoftTip(1.0, 1.0, 0.125, 0.5)
+    except pad.RetiredError as exc:
+        kind, message = classify(exc)
+    assert kind == "bad input" and message.startswith("calibration.pad.SoftTip: the soft tip was retired")
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "examples"))
+    from _output import run
+
+    with pytest.raises(SystemExit) as stop:
+        run("examples/pad_comparison.py", pad.junction_seta)
+    assert stop.value.code == EXIT_CODES["bad input"] == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("examples/pad_comparison.py: error: calibration.pad.junction_seta: "
+                                               "the soft tip was retired"), err
+    assert "internal error" not in err[0]
+
