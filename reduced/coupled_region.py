@@ -264,6 +264,152 @@ def _home_in_on_top(model, phi, r_det, status, rounds: int = 1, per_round: int =
     return _merged(phi, r_det, status, extra_phi, extra_r, extra_s)
 
 
+#: most rays that refine the tongue's tip of one polygon (each one detachment search, placed only while a row lies
+#: between the polygon's top and the bound of the tip: Illinois false position on the signed gap converges in 2-5 on
+#: the family's setae)
+TIP_STEPS = 24
+
+#: the bound of the tip above the higher of its two rays is this many times the steeper side's slope in ``f_n`` per
+#: radian times the angle between them (the tongue's sides are straight to first order near the tip: 1 would do)
+TIP_SLOPE_SAFETY = 2.0
+
+
+class _TipLadder:
+    """The rays that refine the tongue's tip of a ray polygon, in the order they are searched (each depends on the
+    last), and after each how high the boundary between them may reach.
+
+    The tip lies between two adjacent detached rays whose pad moments at detachment have opposite signs (for Eq. 2
+    it reaches ``f_n = 1`` on the ray where the moment vanishes; any crossing there is a corner of the boundary
+    that the polygon's chord cuts off). Along the rays between them ``g = sign(m_c) (1 - f_n)`` at detachment
+    changes sign (for Eq. 2, ``6 lam m_c``: smooth through the tip), so the rays step by Illinois false position on
+    ``g``. After each ray: ``top``, the highest detachment load's ``f_n``, and ``bound``, the most the boundary between
+    the bracket's two rays can reach (``f_n = 1``, since no load at ``f_n >= 1`` sticks, or, once the bracket is
+    narrow, the higher end plus :data:`TIP_SLOPE_SAFETY` times the steeper side's slope times its angle).
+
+    Deterministic: the ``k``-th ray is the same whatever rows asked for it, so a region uses the first rays its rows
+    need and its result does not depend on which regions came before."""
+
+    def __init__(self, model, poly, status):
+        self.model, self.phi, self.r, self.status = model, [], [], []
+        self.steps_done = False
+        y = poly[:, 1]
+        det = (status == "detached") & np.isfinite(y)
+        f = np.where(det, y, -np.inf)
+        k = int(np.argmax(f)) if f.size else 0
+        self.pair = None
+        self.bounds = [(float(f[k]), float(f[k]), float(f[k]))] if f.size else [(-math.inf,) * 3]
+        n = poly.shape[0]
+        if not f.size or not np.isfinite(f[k]) or n < 4:
+            return
+        near = np.array([(k - 2) % n, (k - 1) % n, k, (k + 1) % n, (k + 2) % n])
+        sign = _vertex_signs(model, poly[near])
+        angle = np.arctan2(poly[near, 1], poly[near, 0])
+        cand = [c for c in (1, 3) if det[near[c]] and sign[c] * sign[2] < 0]
+        if not cand:
+            return  # no sign change beside the top: a smooth top, or one cut by a fold (the rows above are empty)
+        c = max(cand, key=lambda i: y[near[i]])
+        outer_k, outer_j = 4 - c, 2 * c - 2  # the top's other neighbour, and the far neighbour of j
+        slopes = []
+        for a, b in ((2, outer_k), (c, outer_j)):
+            d = abs(math.remainder(angle[a] - angle[b], 2.0 * math.pi))
+            if det[near[b]] and d > 0:
+                slopes.append(abs(y[near[a]] - y[near[b]]) / d)
+        self.slope = TIP_SLOPE_SAFETY * max(slopes) if slopes else math.inf
+        phi_k = float(angle[2])
+        phi_j = phi_k + math.remainder(float(angle[c]) - phi_k, 2.0 * math.pi)
+        self.pair = (int(near[2]), int(near[c]))
+        # bracket ends: (angle, g, f_n), unwrapped about the top's angle
+        self.a = (phi_k, sign[2] * (1.0 - y[near[2]]), float(y[near[2]]))
+        self.b = (phi_j, sign[c] * (1.0 - y[near[c]]), float(y[near[c]]))
+        self.kept = 0
+        self.bounds = [self._state(float(y[near[2]]))]
+
+    def _state(self, top):
+        """``(top, low, bound)``: the highest detachment load's ``f_n``, the lower of the bracket's two ends (the
+        rows between are cut by an edge from the higher end across the tip: off by up to the tongue's width at the
+        higher end) and the bound."""
+        width = abs(self.b[0] - self.a[0])
+        reach = max(self.a[2], self.b[2]) + self.slope * width
+        bound = max(top, min(1.0, reach)) if math.isfinite(reach) else max(top, 1.0)
+        return top, min(self.a[2], self.b[2]), bound
+
+    def _step(self):
+        (pa, ga, ya), (pb, gb, yb) = self.a, self.b
+        x = pb - gb * (pb - pa) / (gb - ga) if gb != ga else 0.5 * (pa + pb)
+        if not (min(pa, pb) < x < max(pa, pb)):
+            x = 0.5 * (pa + pb)
+        if not (min(pa, pb) < x < max(pa, pb)):  # the bracket is down to rounding
+            self.steps_done = True
+            return
+        r, st, sg = _signed_boundary(self.model, np.array([_wrap(x)]))
+        r, st, sg = float(r[0]), st[0], float(sg[0])
+        self.phi.append(_wrap(x)), self.r.append(r), self.status.append(st)
+        top = self.bounds[-1][0]
+        if st != "detached" or not math.isfinite(r):
+            self.steps_done = True  # the tip cannot be refined further: its bound stays
+            self.bounds.append(self.bounds[-1])
+            return
+        y = r * math.sin(x)
+        top = max(top, y)
+        if sg == 0.0:  # the pad moment vanishes at this detachment: the tip itself
+            self.a = self.b = (x, 0.0, y)
+            self.steps_done = True
+        else:
+            g = sg * (1.0 - y)
+            if (g > 0) == (ga > 0):  # Illinois: an end kept twice in a row counts half
+                self.a = (x, g, y)
+                self.b = (pb, 0.5 * gb if self.kept == -1 else gb, yb)
+                self.kept = -1
+            else:
+                self.b = (x, g, y)
+                self.a = (pa, 0.5 * ga if self.kept == 1 else ga, ya)
+                self.kept = 1
+        self.bounds.append(self._state(top))
+
+    def rays_for(self, f_n):
+        """How many of the refinement rays the rows ``f_n`` need (the fewest after which no row lies above the lower
+        end of the tip's bracket and below its bound, searching more as needed, at most :data:`TIP_STEPS`), and
+        ``(top, low, bound)`` after them."""
+        m = 0
+        while True:
+            top, low, bound = self.bounds[m]
+            if self.pair is None or not np.any((f_n > low) & (f_n < bound)):
+                return m, top, low, bound
+            if m + 1 >= len(self.bounds):
+                if self.steps_done or len(self.phi) >= TIP_STEPS:
+                    return m, top, low, bound
+                self._step()
+                if m + 1 >= len(self.bounds):
+                    return m, top, low, bound
+            m += 1
+
+    def polygon(self, poly, status, m: int):
+        """``poly`` and ``status`` with the first ``m`` refinement rays' loads inserted between the tip's two rays."""
+        if m == 0:
+            return poly, status
+        k, j = self.pair
+        n = poly.shape[0]
+        first = k if (k + 1) % n == j else j  # the pair is (first, first + 1) cyclically
+        phi0 = math.atan2(poly[first, 1], poly[first, 0])
+        phi, r, st = np.array(self.phi[:m]), np.array(self.r[:m]), np.array(self.status[:m], dtype=object)
+        order = np.argsort(np.mod(phi - phi0, 2.0 * math.pi))
+        phi, r, st = phi[order], r[order], st[order]
+        extra = np.column_stack([r * np.cos(phi), r * np.sin(phi)])
+        return (np.concatenate([poly[:first + 1], extra, poly[first + 1:]]),
+                np.concatenate([status[:first + 1], st, status[first + 1:]]))
+
+
+def _vertex_signs(model, pts):
+    """The sign of the pad moment at polygon vertices (loads at or just above their crossing), taken a hair inside
+    (as :func:`_signed_boundary`; 0 where not finite)."""
+    ok = np.all(np.isfinite(pts), axis=1)
+    out = np.zeros(pts.shape[0])
+    if ok.any():
+        p = pts[ok] * (1.0 - 1e-12)
+        out[ok] = np.sign(model._response(p[:, 0], p[:, 1])["m_c"])
+    return out
+
+
 def _crossings(poly: np.ndarray, f_n: np.ndarray):
     """Crossings of the closed polygon with the lines ``f_n = y`` (``f_n`` ascending), even-odd rule: the row
     index, ``x`` and polygon edge of every crossing, in the order of the edges (each edge's rows ascending)."""
@@ -381,10 +527,32 @@ def region_from_rays(model, n: int, f_n_min: float, rays: int | str | None = Non
         model._polygons[key] = (poly, status) if info is None else (poly, status, info)
     poly, status = model._polygons[key][:2]
     info = model._polygons[key][2] if rays is None else None
+    f_n = normal_load_samples(n, f_n_min)
+    # the tongue's tip lies between two rays, higher than both (a corner the chord cuts off): while a row lies
+    # between the polygon's top and where the tip may reach, rays refine it (:class:`_TipLadder`, kept with the
+    # polygon); rows left there are uncertified, not empty
+    tip_note, tip_open = "", np.zeros(f_n.shape, dtype=bool)
+    y = poly[:, 1]
+    top0 = np.max(np.where((status == "detached") & np.isfinite(y), y, -np.inf)) if y.size else -np.inf
+    if np.any((f_n > top0) & (f_n < 1.0)):
+        ladder = model._polygons.get(("tip", key))
+        if ladder is None:
+            ladder = model._polygons[("tip", key)] = _TipLadder(model, poly, status)
+        m, top, low, bound = ladder.rays_for(f_n)
+        if ladder.pair is not None:
+            poly, status = ladder.polygon(poly, status, m)
+            tip_open = (f_n > top) & (f_n < bound)
+            tip_note = (f"; the tongue's tip refined by {m} rays: its two sides' rays reach f_n = {low:.10f} and "
+                        f"{top:.10f}, the boundary between them at most {bound:.10f}")
+            rough = int(np.count_nonzero((f_n > low) & (f_n <= top)))
+            if rough:
+                tip_note += (f"; {rough} rows between the first two cut by one edge across the tip (off by up to the "
+                             "tongue's width there)")
+            if tip_open.any():
+                tip_note += f"; uncertified: {int(tip_open.sum())} rows above them"
     # a ray that ends in a fold (the seta snaps) or lies flat ends the stuck states reached from zero: a boundary,
     # as the two-spring regions' collapse side; one that ran out of table or failed leaves the region uncertified
     uncertified = (status == "window") | (status == "failed")
-    f_n = normal_load_samples(n, f_n_min)
     count, x_lo, x_hi, edge_lo, edge_hi, multi = _scan_rows(poly, f_n)
     ok = (count >= 2) & (f_n < 1.0)
     lo = np.where(ok, x_lo, np.nan)
@@ -400,7 +568,7 @@ def region_from_rays(model, n: int, f_n_min: float, rays: int | str | None = Non
     words = {"inadmissible": "the seta lies flat before its pad lets go", "fold": "the seta snaps first",
              "window": "uncertified: beyond the table", "failed": "uncertified: the beam failed"}
     count_rays = status.size
-    notes = "".join(f"; {v} of {count_rays} rays end '{k}' ({words[k]})" for k, v in counts.items())
+    notes = "".join(f"; {v} of {count_rays} rays end '{k}' ({words[k]})" for k, v in counts.items()) + tip_note
     if info is None:
         method = _METHOD.format(rays=rays, notes=notes)
     else:
@@ -408,7 +576,7 @@ def region_from_rays(model, n: int, f_n_min: float, rays: int | str | None = Non
                                   moved=info["moved"], darea=info["area_change"], notes=notes)
     # a row the closed polygon does not cross lies wholly outside it: no stuck load there (the top of a region
     # whose tongue ends below f_n = 1), not a missing boundary point
-    empty = (count == 0) & (f_n < 1.0) & ~_beyond_uncertified(poly, uncertified, f_n)
+    empty = (count == 0) & (f_n < 1.0) & ~_beyond_uncertified(poly, uncertified, f_n) & ~tip_open
     return AdhesionRegion(f_n, lo, hi, dth_lo, dth_hi, method, model, intervals, open_lo, open_hi, empty)
 
 
