@@ -18,16 +18,19 @@ C = np.array([[5.5, -4.1], [-4.1, 3.4]])  # the default seta's linear guided com
 A = np.array([-0.208, 0.112])  # its pad moment per unit load: zero along atan2(0.208, 0.112) = 61.7 deg
 
 
-def tabulated_linear(n_rays: int = 96) -> CoupledSeta:
+def tabulated_linear(n_rays: int = 96, fold_at: float | None = None) -> CoupledSeta:
     """The linear coupled guided beam tabulated on ``n_rays`` rays as the calibration tabulates the beam (each ray to
     ``|f| = 1.5``, past its detachment): its tongue reaches ``f_n = 1`` at ``|f| = 1 / sin(61.7 deg)`` = 1.136, where
-    the seta stands at 80 deg (admissible)."""
+    the seta stands at 80 deg (admissible). With ``fold_at``, the rays within 8 deg of the zero-moment direction end
+    in a fold at that magnitude (the tongue cut short)."""
+    phi0 = math.atan2(-A[0], A[1])
     rays = []
     for phi in np.linspace(-math.pi, math.pi, n_rays, endpoint=False):
-        r = np.linspace(0.0, 1.5, 41)
+        near = fold_at is not None and abs(math.remainder(phi - phi0, 2 * math.pi)) < math.radians(8.0)
+        r = np.linspace(0.0, fold_at if near else 1.5, 41)
         ft, fn = r * math.cos(phi), r * math.sin(phi)
         u = C @ np.vstack([ft, fn])
-        rays.append(RayStates(float(phi), r, A[0] * ft + A[1] * fn, u[0], u[1], "detached"))
+        rays.append(RayStates(float(phi), r, A[0] * ft + A[1] * fn, u[0], u[1], "fold" if near else "detached"))
     return CoupledSeta(THETA0, LAM, C, A, _table(rays, C, A, CoupledSettings(n_r=40, r_scale=0.05), LAM),
                        {"f_n_min": -0.5})
 
@@ -150,9 +153,7 @@ def test_rows_the_tip_rays_could_not_reach_are_uncertified_not_empty(monkeypatch
 
 def test_a_top_cut_by_folds_is_not_a_tip():
     """A tongue cut short by folds has no sign change of the pad moment beside its top: the rows above stay empty and
-    no tip rays are searched (tests/test_region_empty_rows.py)."""
-    from test_region_empty_rows import folded_model
-
-    region = folded_model().adhesion_region(n=400, f_n_min=0.5)
+    no tip rays are searched (as tests/test_region_empty_rows.py)."""
+    region = tabulated_linear(fold_at=0.6).adhesion_region(n=400, f_n_min=0.5)
     assert region.empty[(region.f_n > 0.6) & (region.f_n < 1)].all() and region.closed
     assert "tip refined" not in region.method
