@@ -44,6 +44,15 @@ from .equilibrium import Equilibrium
 #: why a tabulated ray ends (:attr:`ResponseTable.ends`)
 RAY_ENDS = ("detached", "window", "fold", "inadmissible", "failed")
 
+#: loads per ray (uniform in ``s`` from this fraction of its boundary load to it) at which a ray whose boundary load
+#: is inadmissible is scanned for its first inadmissible load (:meth:`CoupledSeta._admissible_part`)
+ADMISSIBLE_NODES = 96
+ADMISSIBLE_FROM = 0.6
+
+#: the Illinois steps that then refine it inside its bracket, and their relative tolerance
+ADMISSIBLE_STEPS = 30
+ADMISSIBLE_RTOL = 1e-12
+
 #: the most load directions of a region (each costs ~20 evaluations of the table and a few refinements;
 #: 1e5 directions take about a second and 100 MB)
 MAX_RAYS = 100_000
@@ -138,6 +147,7 @@ class _Interpolant:
         self.table, self.n, self.n_r = table, table.phi.size, table.n_r
         self.r_scale, self.r_end, self.ends = table.r_scale, table.r_end, table.ends
         self.ends_array = np.asarray(table.ends, dtype=object)
+        self.flat_end = self.ends_array == "inadmissible"  # (the rays whose neighbours' admissibility is checked)
         self.phi0 = float(table.phi[0])
         self.nodes = np.append(table.phi, table.phi[0] + 2 * math.pi)
         self.s_end = np.arcsinh(table.r_end / table.r_scale)
@@ -525,13 +535,94 @@ class CoupledSeta:
         """The detachment search along the directions ``phi`` (flat; a model with a table)."""
         return RaySearch(self._splines, self.moment_gain, self.lam, phi)
 
-    def _outcome(self, search, r_det, found, sign, detached_only: bool = False):
-        """:meth:`_boundary` from a search and its :meth:`RaySearch.first_detachment`."""
+    def _outcome(self, search, r_det, found, sign, detached_only: bool = False, admissible: bool = True):
+        """:meth:`_boundary` from a search and its :meth:`RaySearch.first_detachment`; without ``admissible``, a
+        ray beside a tabulated ray that ends 'inadmissible' is not checked for an earlier inadmissible load
+        (:meth:`_admissible_part`: the default region's uniform rays, whose first region it would slow by a fifth)."""
         status = self._splines.ends_array[search.first]
         status[found] = "detached"
         if not detached_only:
             r_det = np.where(found, r_det, search.reach)
+            if admissible:
+                r_det, status, sign = self._admissible_part(search, r_det, status, sign)
         return r_det, status, sign
+
+    def _admissible_part(self, search, r, status, sign):
+        """The stuck states along the rays of ``search`` end where the interpolated response leaves the admissible
+        chord angles, if that comes before ``r`` (the detachment or the reach), as :meth:`equilibrium` says: the
+        chord angle lies in ``(0, pi)`` exactly where ``sin theta0 + u_n > 0`` (:meth:`_lift`).
+
+        A tabulated ray that ends 'inadmissible' lies flat at its own end, but between it and its neighbour the
+        interpolated response may lie flat earlier, before the reach or the detachment (on the default seta up to
+        6.8 % of the reach before). On the rays beside such a ray whose boundary load is inadmissible, the first
+        inadmissible load is found on :data:`ADMISSIBLE_NODES` loads uniform in ``s`` from :data:`ADMISSIBLE_FROM`
+        ``r`` (from zero load where the seta lies flat there already) to ``r`` and refined inside its bracket by
+        Illinois false position to :data:`ADMISSIBLE_RTOL` (a load at or just beyond it): the ray ends there, 'inadmissible', sign 0. Not checked: rays between two tabulated rays that
+        ended elsewhere (the beam was admissible up to both ends), and a ray whose boundary load is admissible (an
+        inadmissible stretch that closes again before it)."""
+        sp = self._splines
+        j0 = search.j0
+        cand = np.flatnonzero(sp.flat_end[j0] | sp.flat_end[(j0 + 1) % sp.n])
+        if cand.size == 0:
+            return r, status, sign
+        cand = cand[np.isfinite(r[cand])]
+        c, s = np.cos(search.phi[cand]), search.sin[cand]
+        hit = self._lift(r[cand] * c, r[cand] * s) <= 0.0
+        if not hit.any():
+            return r, status, sign
+        bad, c, s = cand[hit], c[hit], s[hit]
+        r_s = sp.r_scale
+        s_end = np.arcsinh(r[bad] / r_s)
+        # the scan over the outer part of the ray (where a flat neighbour's end lies); if the seta lies flat already
+        # at its start, again from zero load
+        start = np.arcsinh(ADMISSIBLE_FROM * r[bad] / r_s)
+        rows = np.arange(bad.size)
+        for _ in range(2):
+            h = (s_end - start) / (ADMISSIBLE_NODES - 1)
+            nodes = start[:, None] + h[:, None] * np.arange(ADMISSIBLE_NODES)
+            rr = r_s * np.sinh(nodes)
+            y = self._lift(rr * c[:, None], rr * s[:, None])
+            y[:, -1] = np.minimum(y[:, -1], 0.0)  # (the boundary load: inadmissible, also to rounding)
+            again = (y[:, 0] <= 0.0) & (start > 0.0)
+            if not again.any():
+                break
+            start = np.where(again, 0.0, start)
+        y[:, 0] = np.where(start > 0.0, y[:, 0], math.sin(self.theta0))  # (from zero load: the unloaded seta)
+        k = np.argmax(y <= 0.0, axis=1)  # >= 1
+        rows = np.arange(bad.size)
+        lo, hi = rr[rows, k - 1], rr[rows, k]
+        y_lo, y_hi = y[rows, k - 1], y[rows, k]
+        lo = np.where(start > 0.0, lo, np.where(k == 1, 0.0, lo))
+        side = np.zeros(bad.size)
+        for _ in range(ADMISSIBLE_STEPS):  # Illinois false position in r inside the bracket
+            going = hi - lo > ADMISSIBLE_RTOL * hi
+            if not going.any():
+                break
+            with np.errstate(invalid="ignore", divide="ignore"):
+                x = hi - y_hi * (hi - lo) / (y_hi - y_lo)
+            x = np.where(np.isfinite(x) & (x > lo) & (x < hi), x, 0.5 * (lo + hi))
+            yx = self._lift(x * c, x * s)
+            up, down = going & (yx <= 0.0), going & (yx > 0.0)
+            lo, y_lo = np.where(down, x, lo), np.where(down, yx, y_lo)
+            hi, y_hi = np.where(up, x, hi), np.where(up, yx, y_hi)
+            y_lo = np.where(up & (side == 1), 0.5 * y_lo, y_lo)  # an end kept twice in a row counts half
+            y_hi = np.where(down & (side == -1), 0.5 * y_hi, y_hi)
+            side = np.where(up, 1, np.where(down, -1, side))
+        r, status, sign = r.copy(), status.copy(), np.array(sign, dtype=float)
+        r[bad], status[bad], sign[bad] = hi, "inadmissible", 0.0
+        return r, status, sign
+
+    def _lift(self, ft, fn):
+        """``sin theta0 + u_n`` at loads (any shape; a model with a table): the chord's height over the surface in
+        units of ``L0`` (the chord angle lies in ``(0, pi)`` where it is positive)."""
+        shape = np.shape(ft)
+        ft, fn = np.ravel(ft), np.ravel(fn)
+        r = np.sqrt(ft * ft + fn * fn)
+        dw_r, d_t, _ = self._splines.gradient(r, np.arctan2(fn, ft))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            inv_r = np.where(r > 0, 1.0 / r, 0.0)  # (the remainder vanishes at zero load)
+        u_n = self.compliance[1, 0] * ft + self.compliance[1, 1] * fn + (dw_r * fn + d_t * ft) * inv_r
+        return (math.sin(self.theta0) + u_n).reshape(shape)
 
     def _linear_detachment(self, c, s, r_max, shape):
         a = self.moment_gain

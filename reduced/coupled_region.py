@@ -4,7 +4,7 @@ is the state at each sample; what depends on the path is where the pad first let
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections import Counter
 
 import numpy as np
 
@@ -12,7 +12,7 @@ from common import validate as _validate
 from .errors import NoEquilibriumError
 from .path import LoadPath, _at, _vertices
 from .coupled_search import first_detachments
-from .region import AdhesionRegion, normal_load_samples
+from .region import AdhesionRegion, LazyIntervals, normal_load_samples
 
 _METHOD = ("first detachment along {rays} load rays on the tabulated guided-beam response (false position to 1e-12"
            "); rows are scan lines of that polygon{notes}")
@@ -184,6 +184,10 @@ def _area(phi, r):
     return 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))) if x.size > 2 else 0.0
 
 
+#: the rays of a tabulated seta's one homing round (:func:`_homed_rays`)
+HOMING_RAYS = 128
+
+
 def ray_polygon(model, rays: int) -> tuple[np.ndarray, np.ndarray]:
     """Boundary ``(m, 2)`` of ``(f_t, f_n)`` from ``rays`` uniform directions, plus rays that home in on the top of
     the region (its tongue along the line where the pad moment vanishes, whose tip reaches ``f_n = 1``), and each
@@ -193,7 +197,7 @@ def ray_polygon(model, rays: int) -> tuple[np.ndarray, np.ndarray]:
     polygon is then uncertified there: its status says why)."""
     phi = np.linspace(-math.pi, math.pi, rays, endpoint=False)
     if getattr(model, "_splines", None) is not None:  # a tabulated CoupledSeta
-        phi, r_det, status = _homed_rays(model, phi)
+        phi, r_det, status = _homed_rays(model, phi, HOMING_RAYS)
     else:
         # the linear coupled beam, and models with their own searches (reduced.PaddedSeta): the uniform rays and
         # then the homing ones; the padded seta keeps the two rounds of 64 of its published regions
@@ -202,21 +206,24 @@ def ray_polygon(model, rays: int) -> tuple[np.ndarray, np.ndarray]:
     return np.column_stack([r_det * np.cos(phi), r_det * np.sin(phi)]), status
 
 
-def _homed_rays(model, phi, per_round: int = 128):
+def _homed_rays(model, phi, per_round: int):
     """The rays ``phi`` and those of :func:`_home_in_on_top` (one round of ``per_round``), their boundary loads and
     statuses, with one Newton pass for both sets: the homing rays are placed around the uniform ray whose scan
     bracket (by false position) has the largest ``f_n`` and refined with the uniform rays; where the detachment
     loads put the top on another uniform ray (a near tie of the estimates), the rays around that one are searched
     afresh. So the same rays and statuses as the uniform search followed by :func:`_home_in_on_top`, and each
     load within the search's tolerance of its crossing either way (a pass stops on the slowest ray, so the two
-    differ by up to that tolerance, 1e-11 relative)."""
+    differ by up to that tolerance, 1e-11 relative), except that a ray beside a tabulated ray that ends
+    'inadmissible' is not checked for an earlier inadmissible load (:meth:`reduced.CoupledSeta._admissible_part`:
+    it would add a fifth to the first region's time; the region's method says so)."""
     search = model._search(phi)
     first = search.brackets()
-    f_n = first.estimate() * np.sin(phi)
+    with np.errstate(invalid="ignore"):  # (inf x 0: a ray along f_t without a crossing, masked below)
+        f_n = first.estimate() * np.sin(phi)
     k_est = int(np.argmax(np.where(np.isfinite(f_n), f_n, -np.inf)))
     home = model._search(_homing_rays(phi, k_est, per_round)) if first.size else None
     both = first_detachments([first] if home is None else [first, home.brackets()])
-    r_det, status, _ = model._outcome(search, *both[0])
+    r_det, status, _ = model._outcome(search, *both[0], admissible=False)
     f = np.where(status == "detached", r_det * np.sin(phi), -np.inf)
     k = int(np.argmax(f))
     if not np.isfinite(f[k]):
@@ -224,7 +231,7 @@ def _homed_rays(model, phi, per_round: int = 128):
     if home is None or k != k_est:  # the estimate missed the top: home in on the one found
         home = model._search(_homing_rays(phi, k, per_round))
         both = [None, home.first_detachment()]
-    r_h, status_h, _ = model._outcome(home, *both[1])
+    r_h, status_h, _ = model._outcome(home, *both[1], admissible=False)
     return _merged(phi, r_det, status, [home.phi], [r_h], [status_h])
 
 
@@ -242,13 +249,15 @@ def _merged(phi, r_det, status, extra_phi, extra_r, extra_s):
     return phi[order], r_det[order], status[order]
 
 
-def _home_in_on_top(model, phi, r_det, status, rounds: int = 1, per_round: int = 128):
+def _home_in_on_top(model, phi, r_det, status, rounds: int, per_round: int):
     """Add rays around the boundary point of largest ``f_n`` (``rounds`` zooms of ``per_round`` rays each, over
     the two ray gaps either side of it): the tongue's tip is narrower than any uniform ray spacing.
 
-    The default, one round of 128 (a spacing of 1/129 of the uniform rays' around the tip), places the tip within
-    3e-5 of ``f_n = 1`` on the default seta; two rounds of 64 (the default before) within 1.2e-6, at twice the
-    searches' fixed cost, and the same IoU against a dense sampling to 1e-6 (docs/reduced.md)."""
+    A tabulated seta's one round of :data:`HOMING_RAYS` (a spacing of 1/129 of the uniform rays' around the tip;
+    :func:`_homed_rays`) places the tip within 3e-5 of ``f_n = 1`` on the default seta; two rounds of 64 (the linear
+    coupled beam's and the padded seta's) within 1.2e-6, at twice the searches' fixed cost, and the same IoU
+    against a dense sampling to 1e-6 (docs/reduced.md). The rows between the top and ``f_n = 1``: the tip's rays
+    (:class:`_TipLadder`)."""
     extra_phi, extra_r, extra_s = [], [], []
     f_n = np.where(status == "detached", r_det * np.sin(phi), -np.inf)
     k = int(np.argmax(f_n))
@@ -423,7 +432,8 @@ def _crossings(poly: np.ndarray, f_n: np.ndarray):
     start = np.repeat(i0 - np.concatenate([[0], np.cumsum(count)[:-1]]), count)
     row = start + np.arange(edge.size)
     y = f_n[row]
-    x = x0[edge] + (y - y0[edge]) * (x1[edge] - x0[edge]) / (y1[edge] - y0[edge])
+    with np.errstate(invalid="ignore"):  # (an edge to a vertex at infinity, the linear model's open sides: NaN)
+        x = x0[edge] + (y - y0[edge]) * (x1[edge] - x0[edge]) / (y1[edge] - y0[edge])
     return row, x, edge
 
 
@@ -467,43 +477,34 @@ def _scan_rows(poly: np.ndarray, f_n: np.ndarray):
     return count, lo, hi, e_lo, e_hi, multi
 
 
-class RowIntervals(Sequence):
-    """The stuck intervals of each row of a ray polygon's region (:attr:`reduced.AdhesionRegion.intervals`): the
-    tuple, one per row, of its ``(f_t_lo, f_t_hi)`` intervals — ``((lo, hi),)`` on a row with one interval, ``()``
-    on a row with none, the sorted crossings paired on a row cut more than twice — built from the rows' arrays on
-    first use (it equals, compares and hashes as that tuple of tuples). Some 2,000 rows are ~8,000 Python objects:
-    as long to build as the rest of the rows, and only the area, the robustness and the exports read them."""
+class RowIntervals(LazyIntervals):
+    """The stuck intervals of each row of a ray polygon's region, built when :attr:`reduced.AdhesionRegion.intervals`
+    is first read (that attribute is then the tuple, one per row, of its ``(f_t_lo, f_t_hi)`` intervals: ``((lo,
+    hi),)`` on a row with one interval, ``()`` on a row with none, the sorted crossings paired on a row cut more than
+    twice). Some 2,000 rows are ~8,000 Python objects: 0.56 ms, 8.5 % of the default seta's first region (measured
+    2026-12-24), and only the area, the robustness and the exports read them. It keeps copies of the rows' edges:
+    what it builds is what the region held when it was made."""
 
-    __slots__ = ("_lo", "_hi", "_multi", "_rows")
+    __slots__ = ("_lo", "_hi", "_multi")
 
     def __init__(self, lo, hi, multi):
-        self._lo, self._hi, self._multi, self._rows = lo, hi, multi, None
+        self._lo, self._hi, self._multi = np.array(lo, dtype=float), np.array(hi, dtype=float), dict(multi)
+        for a in (self._lo, self._hi, *self._multi.values()):
+            a.setflags(write=False)
 
-    def _tuple(self) -> tuple:
-        if self._rows is None:
-            rows = [((a, b),) if a == a else () for a, b in zip(self._lo.tolist(), self._hi.tolist())]
-            for i, xs in self._multi.items():
-                rows[i] = tuple(zip(xs[0::2].tolist(), xs[1::2].tolist()))
-            self._rows = tuple(rows)
-        return self._rows
+    def build(self) -> tuple:
+        rows = list(zip(zip(self._lo.tolist(), self._hi.tolist())))  # ((lo, hi),) per row
+        for i in np.flatnonzero(np.isnan(self._lo)).tolist():
+            rows[i] = ()
+        for i, xs in self._multi.items():
+            rows[i] = tuple(zip(xs[0::2].tolist(), xs[1::2].tolist()))
+        return tuple(rows)
 
-    def __len__(self) -> int:
-        return self._lo.size
+    def __getstate__(self):
+        return self._lo, self._hi, self._multi
 
-    def __getitem__(self, i):
-        return self._tuple()[i]
-
-    def __iter__(self):
-        return iter(self._tuple())
-
-    def __eq__(self, other):
-        return self._tuple() == (tuple(other) if isinstance(other, Sequence) else other)
-
-    def __hash__(self):
-        return hash(self._tuple())
-
-    def __repr__(self) -> str:
-        return repr(self._tuple())
+    def __setstate__(self, state):
+        self._lo, self._hi, self._multi = state
 
 
 def region_from_rays(model, n: int, f_n_min: float, rays: int | str | None = None) -> AdhesionRegion:
@@ -533,7 +534,11 @@ def region_from_rays(model, n: int, f_n_min: float, rays: int | str | None = Non
     # polygon); rows left there are uncertified, not empty
     tip_note, tip_open = "", np.zeros(f_n.shape, dtype=bool)
     y = poly[:, 1]
-    top0 = np.max(np.where((status == "detached") & np.isfinite(y), y, -np.inf)) if y.size else -np.inf
+    fin = np.isfinite(y)
+    top0 = -np.inf
+    if fin.any():  # the highest detachment (the highest vertex, unless another status tops it)
+        i = int(np.argmax(np.where(fin, y, -np.inf)))
+        top0 = y[i] if status[i] == "detached" else np.max(np.where((status == "detached") & fin, y, -np.inf))
     if np.any((f_n > top0) & (f_n < 1.0)):
         ladder = model._polygons.get(("tip", key))
         if ladder is None:
@@ -552,7 +557,11 @@ def region_from_rays(model, n: int, f_n_min: float, rays: int | str | None = Non
                 tip_note += f"; uncertified: {int(tip_open.sum())} rows above them"
     # a ray that ends in a fold (the seta snaps) or lies flat ends the stuck states reached from zero: a boundary,
     # as the two-spring regions' collapse side; one that ran out of table or failed leaves the region uncertified
-    uncertified = (status == "window") | (status == "failed")
+    tally = Counter(status.tolist())  # (one pass over the object array where a comparison per status is several)
+    uncertified = np.zeros(status.shape, dtype=bool)
+    for s in ("window", "failed"):
+        if tally[s]:
+            uncertified |= status == s
     count, x_lo, x_hi, edge_lo, edge_hi, multi = _scan_rows(poly, f_n)
     ok = (count >= 2) & (f_n < 1.0)
     lo = np.where(ok, x_lo, np.nan)
@@ -564,12 +573,17 @@ def region_from_rays(model, n: int, f_n_min: float, rays: int | str | None = Non
     # a row cut into several stuck intervals: list them all (one interval elsewhere)
     intervals = RowIntervals(lo, hi, {i: multi[i] for i in np.flatnonzero(many).tolist()}) if many.any() else ()
     dth_lo, dth_hi = np.split(_rotation(model, np.concatenate([lo, hi]), np.concatenate([f_n, f_n])), 2)
-    counts = {s: int(np.sum(status == s)) for s in sorted(set(status.tolist())) if s != "detached"}
+    counts = {s: tally[s] for s in sorted(tally) if s != "detached"}
     words = {"inadmissible": "the seta lies flat before its pad lets go", "fold": "the seta snaps first",
              "window": "uncertified: beyond the table", "failed": "uncertified: the beam failed"}
     count_rays = status.size
     notes = "".join(f"; {v} of {count_rays} rays end '{k}' ({words[k]})" for k, v in counts.items()) + tip_note
     if info is None:
+        sp = getattr(model, "_splines", None)
+        if sp is not None and counts.get("inadmissible") and sp.flat_end.any():
+            notes += ("; rays beside a tabulated ray that ends 'inadmissible' end at its reach or their detachment, "
+                      "not checked for an earlier inadmissible load of the interpolated response (boundary_along "
+                      "and rays='adaptive' are; docs/reduced.md)")
         method = _METHOD.format(rays=rays, notes=notes)
     else:
         method = _ADAPTIVE.format(rays=count_rays, seeds=info["seeds"], levels=info["levels"], err=info["error"],

@@ -44,6 +44,32 @@ _CUBIC_METHOD = ("cubic roots of g(dtheta) = +-(1 - f_n)/(6 lam) and the fold lo
                  "branch from zero load; stuck intervals between them evaluated on that branch")
 
 
+class LazyIntervals:
+    """Rows' stuck intervals built on first use: :attr:`AdhesionRegion.intervals` holds one until it is first read
+    and is then the tuple that :meth:`build` returns (a tuple from then on, for every reader)."""
+
+    __slots__ = ()
+
+    def build(self) -> tuple:
+        raise NotImplementedError
+
+
+class _Intervals:
+    """The :attr:`AdhesionRegion.intervals` field: a tuple, stored as given, or a :class:`LazyIntervals` turned into
+    its tuple when first read (the region stays frozen: the field cannot be set afterwards)."""
+
+    def __get__(self, obj, objtype=None):
+        if obj is None:
+            return ()
+        value = obj.__dict__.get("_intervals", ())
+        if isinstance(value, LazyIntervals):
+            value = obj.__dict__["_intervals"] = value.build()
+        return value
+
+    def __set__(self, obj, value):
+        obj.__dict__["_intervals"] = () if isinstance(value, _Intervals) else value
+
+
 @dataclass(frozen=True)
 class AdhesionRegion:
     """The stuck set, sampled at normal loads ``f_n`` (ascending, from ``f_n_min`` to 1).
@@ -71,7 +97,7 @@ class AdhesionRegion:
     dtheta_max: np.ndarray
     method: str
     model: object = field(repr=False)
-    intervals: tuple = field(default=(), repr=False)
+    intervals: tuple = field(default=_Intervals(), repr=False)
     open_min: np.ndarray | None = field(default=None, repr=False)
     open_max: np.ndarray | None = field(default=None, repr=False)
     empty: np.ndarray | None = field(default=None, repr=False)

@@ -157,3 +157,67 @@ def test_a_top_cut_by_folds_is_not_a_tip():
     region = tabulated_linear(fold_at=0.6).adhesion_region(n=400, f_n_min=0.5)
     assert region.empty[(region.f_n > 0.6) & (region.f_n < 1)].all() and region.closed
     assert "tip refined" not in region.method
+
+
+# --- the rays beside a tabulated ray that ends 'inadmissible' ------------------------------------------------------
+def first_end(model, phi, samples=4000, steps=60):
+    """The first end of the stuck states along each ray ``phi``, through public methods only: the first of
+    ``samples`` loads uniform up to the ray's reach (``response``'s) where the criterion reaches 1, ``f_n`` reaches 1
+    or the load is not admissible (covered, chord angle in ``(0, pi)`` from ``response``'s displacements, as
+    ``equilibrium`` defines it), bisected ``steps`` times; the reach where none ends there."""
+    c, s = np.cos(phi), np.sin(phi)
+    reach = model.response(1e-9 * c, 1e-9 * s)["reach"]
+
+    def ends(r):
+        ft, fn = r * c[:, None] if r.ndim == 2 else r * c, r * s[:, None] if r.ndim == 2 else r * s
+        res = model.response(ft, fn)
+        theta = np.arctan2(math.sin(model.theta0) + res["u_n"], math.cos(model.theta0) + res["u_t"])
+        admissible = res["covered"] & (theta > 0) & (theta < math.pi)
+        return ~admissible | (model.criterion(ft, fn) >= 1.0) | (fn >= 1.0)
+
+    grid = reach[:, None] * np.linspace(0.0, 1.0, samples + 1)[1:]
+    e = ends(grid)
+    found = e.any(axis=1)
+    k = np.argmax(e, axis=1)
+    rows = np.arange(phi.size)
+    lo, hi = np.where(k > 0, grid[rows, np.maximum(k - 1, 0)], 0.0), grid[rows, k]
+    for _ in range(steps):
+        mid = 0.5 * (lo + hi)
+        out = ends(mid)
+        lo, hi = np.where(out, lo, mid), np.where(out, mid, hi)
+    return np.where(found, hi, reach), found
+
+
+def _beside_flat_rays(model, per_gap=6):
+    """Directions inside the two gaps either side of every tabulated ray that ends 'inadmissible'."""
+    t = model.table
+    phi = np.append(t.phi, t.phi[0] + 2 * math.pi)
+    frac = (np.arange(per_gap) + 0.5) / per_gap
+    out = [phi[j] + frac * (phi[j + 1] - phi[j]) for j in range(t.phi.size)
+           if "inadmissible" in (t.ends[j], t.ends[(j + 1) % t.phi.size])]
+    return np.mod(np.concatenate(out) + math.pi, 2 * math.pi) - math.pi
+
+
+def test_rays_beside_a_flat_tabulated_ray_end_where_equilibrium_says_inadmissible(default_seta):
+    """Between a tabulated ray that ends 'inadmissible' and its neighbour the interpolated response may lie flat
+    before the reach: at -2.19786 rad the region's ray had reached r = 0.10235 (the tabulated ray's end) where
+    ``equilibrium`` is inadmissible from 0.09579 on (6.8 %). Each such ray of ``boundary_along`` (and of the
+    adaptive rays) now ends at the first load that is detached or inadmissible through the public methods, to 1e-9."""
+    phi = np.concatenate([[-2.19786], _beside_flat_rays(default_seta)])
+    r, status = default_seta.boundary_along(phi)
+    ref, found = first_end(default_seta, phi)
+    reach = default_seta.response(1e-9 * np.cos(phi), 1e-9 * np.sin(phi))["reach"]
+    early = found & (ref < 0.999 * reach)
+    assert np.count_nonzero(early & (status == "inadmissible")) >= 4  # (ends inside the reach: the rays the region had run past)
+    np.testing.assert_allclose(r, ref, rtol=1e-9, atol=0)
+    assert r[0] == pytest.approx(0.09579, abs=1e-5) and status[0] == "inadmissible"
+    # the adaptive rays' region no longer holds the load it had included; the default rays' region says it is
+    # unchecked there
+    assert "not checked for an earlier inadmissible load" in default_seta.adhesion_region(n=400).method
+    region = default_seta.adhesion_region(n=2000, rays="adaptive")
+    assert "not checked" not in region.method
+    load = 0.1 * np.array([math.cos(-2.19786), math.sin(-2.19786)])
+    i = int(np.argmin(np.abs(region.f_n - load[1])))
+    assert not default_seta.equilibrium(load[0], region.f_n[i]).stuck
+    rows = region.intervals[i] if region.intervals else ((region.f_t_min[i], region.f_t_max[i]),)
+    assert not any(lo <= load[0] <= hi for lo, hi in rows)

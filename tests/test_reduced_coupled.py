@@ -186,7 +186,7 @@ def _dense_reference(model, n=5760):
 
     phi = -math.pi + (np.arange(n) + 0.5) * 2 * math.pi / n
     r, status = model.boundary_along(phi)
-    phi, r, status = _home_in_on_top(model, phi, r, status, rounds=3)
+    phi, r, status = _home_in_on_top(model, phi, r, status, rounds=3, per_round=128)
     return np.column_stack([r * np.cos(phi), r * np.sin(phi)]), status
 
 
