@@ -10,6 +10,9 @@ included) this measures, in the same run:
 * the coupled seta, the linear coupled guided beam and the thesis's two springs + extension (calibrated from the
   same beam) against it: IoU and largest boundary distance in the window ``-0.5 <= f_n <= 1``, on the reference's
   rays (the reduction's error alone) and, for the coupled seta, also on its own region;
+* the same comparisons against a reference whose rays also end where the seta lies flat
+  (``BeamPad(flat_end=True)``: the chord angle leaves ``(0, pi)``, where the reduced models' admissible loads end;
+  the beam alone has no surface and goes on through it): the reduction's error at equal ends;
 * region time (2,000 ``f_n`` rows) of the coupled seta against the two-spring region in the same run (median).
 
     python bench/bench_coupled.py [--only default] [--out DIR]
@@ -107,21 +110,22 @@ def _on_rays(model, directions):
     return np.minimum(r, exit_)[:, None] * directions
 
 
-def _reference(name, seta, contact, ref_dir):
+def _reference(name, seta, contact, ref_dir, flat_end=False):
     """The 1-D beam + pad region by adaptive rays, stored under ``ref_dir`` (reused by a rerun: it does not depend
-    on the reduced model)."""
+    on the reduced model); with ``flat_end`` its rays end where the seta lies flat, as the reduced models' do."""
     import os
     import pickle
 
     from fem.beampad import BeamPad
     from fem.rays import adaptive_rays
 
-    path = os.path.join(ref_dir, f"reference_{name.replace(' ', '_').replace('/', '')}.pickle") if ref_dir else None
+    stem = f"reference_{name.replace(' ', '_').replace('/', '')}" + ("_flat_end" if flat_end else "")
+    path = os.path.join(ref_dir, f"{stem}.pickle") if ref_dir else None
     if path and os.path.exists(path):
         with open(path, "rb") as fh:
             return pickle.load(fh)
     t0 = time.perf_counter()
-    pad = BeamPad(seta, contact)
+    pad = BeamPad(seta, contact, flat_end=flat_end)
     ref = adaptive_rays(lambda d: pad.adhesion_region(d, t_max=T_MAX), max_rays=MAX_REFERENCE_RAYS)
     out = (ref, time.perf_counter() - t0)
     if path:
@@ -162,6 +166,21 @@ def measure(name, arc, taper, slenderness, theta0, repeat=9, ref_dir=None) -> di
         reduced_polygon(gecko.adhesion_region(n=400)), pts, f_n_min=-0.5).items()}
     row["coupled own rays"] = {k: float(v) for k, v in compare_regions(
         reduced_polygon(model.adhesion_region(n=400)), pts, f_n_min=-0.5).items()}
+    # the same comparison on a reference whose rays also end where the seta lies flat (the reduced models' end of
+    # admissible loads; the beam alone has no surface and goes on through it): the reduction's error at equal ends
+    flat, t_flat = _reference(name, seta, contact, ref_dir, flat_end=True)
+    ok_f = np.all(np.isfinite(flat.points), axis=1)
+    row["flat-ended reference"] = {"reference_s": t_flat, "reference_rays": flat.n_rays,
+                                   "flat_rays": sum(s == "flat" for s in flat.statuses),
+                                   "reference_failed": int((~ok_f).sum()),
+                                   "reference_uncertainty": max(flat.area_change, flat.iou_change),
+                                   "reference_area": flat.area}
+    if ok_f.sum() >= 3:
+        pts_f = flat.points[ok_f]
+        row["flat-ended reference"]["coupled"] = {k: float(v) for k, v in compare_regions(
+            _on_rays(model, flat.directions)[ok_f], pts_f, f_n_min=-0.5).items()}
+        row["flat-ended reference"]["two springs + extension"] = {k: float(v) for k, v in compare_regions(
+            reduced_polygon(gecko.adhesion_region(n=400)), pts_f, f_n_min=-0.5).items()}
     row["region_ms"] = {"coupled": 1e3 * median_time(lambda: model.adhesion_region(n=2000), repeat),
                         "two springs": 1e3 * median_time(lambda: gecko.adhesion_region(n=2000), repeat)}
     return row
@@ -169,20 +188,33 @@ def measure(name, arc, taper, slenderness, theta0, repeat=9, ref_dir=None) -> di
 
 def markdown(rows) -> str:
     head = ("| seta | arc | taper | L/d | theta0 | eta | IoU coupled | dist coupled | IoU coupled (own rays) | "
-            "IoU linear coupled | IoU two springs | reference rays (uncert.) | calibration s (FE rays) |\n"
-            "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+            "IoU linear coupled | IoU two springs | reference rays (uncert.) | calibration s (FE rays) | "
+            "IoU coupled, flat-ended ref. | dist coupled, flat-ended ref. | IoU two springs, flat-ended ref. | "
+            "flat-ended ref. rays: flat (uncert.) |\n"
+            "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     lines = [head]
     for r in rows:
         if "coupled" not in r:
             lines.append(f"| {r['name']} | {r['arc_deg']} | {r['taper']} | {r['L_over_d']} | {r['theta0_deg']} | "
-                         f"{r['eta']:.3g} | {r.get('note', '')} | | | | | | |")
+                         f"{r['eta']:.3g} | {r.get('note', '')} | | | | | | | | | | |")
             continue
         c, lc, g, own = r["coupled"], r["linear coupled"], r["two springs + extension"], r["coupled own rays"]
         lines.append(
             f"| {r['name']} | {r['arc_deg']} | {r['taper']} | {r['L_over_d']} | {r['theta0_deg']} | {r['eta']:.3g} | "
             f"{c['iou']:.3f} | {c['max_distance']:.3f} | {own['iou']:.3f} | {lc['iou']:.3f} | {g['iou']:.3f} | "
-            f"{r['reference_rays']} ({r['reference_uncertainty']:.1%}) | {r['calibration_s']:.1f} ({r['fe_rays']}) |")
+            f"{r['reference_rays']} ({r['reference_uncertainty']:.1%}) | {r['calibration_s']:.1f} ({r['fe_rays']}) | "
+            + _flat_columns(r.get("flat-ended reference")))
     return "\n".join(lines) + "\n"
+
+
+def _flat_columns(f) -> str:
+    if not f:
+        return "| | | |"
+    if "coupled" not in f:
+        return f"fewer than 3 boundary points | | | {f['reference_rays']}: {f['flat_rays']} |"
+    c, g = f["coupled"], f["two springs + extension"]
+    return (f"{c['iou']:.3f} | {c['max_distance']:.3f} | {g['iou']:.3f} | "
+            f"{f['reference_rays']}: {f['flat_rays']} ({f['reference_uncertainty']:.1%}) |")
 
 
 def _one_by_one():

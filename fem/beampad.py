@@ -32,25 +32,28 @@ from common import validate
 
 from .errors import ConvergenceError
 from .rays import FERegion, RayResult
-from .seta import root_load_to_chord
+from .seta import chord_angle, root_load_to_chord
 
 #: statuses of a ray: the pad let go; no detachment up to ``t_max``; the path met a limit point or bifurcation
-#: (tangent determinant sign change) first; the solver could not follow the path
-STATUSES = ("detached", "open", "unstable", "failed")
+#: (tangent determinant sign change) first; the seta lay flat first (only with ``BeamPad(flat_end=True)``); the
+#: solver could not follow the path
+STATUSES = ("detached", "open", "unstable", "flat", "failed")
 
 
 @dataclass(frozen=True, eq=False)
 class Ray:
     """One ray of the beam + pad level and the converged states it passed (dimensionless, docs/model.md scales).
 
-    ``load``: ``t`` at detachment (``(f_t, f_n) = t direction``), NaN unless ``status == "detached"``;
+    ``load``: ``t`` at detachment (``(f_t, f_n) = t direction``) or where the seta lies flat (``"flat"``), else
+    NaN;
     ``loads`` (k,): ``t`` of every converged state on the path in the order they were computed (the bracketing
     and refining states last; sort by ``loads`` for a path plot); ``pad_moment`` (k,): ``m_c = M_c / (L0 F)``,
     the pad's moment on the seta tip (counter-clockwise); ``criterion`` (k,): ``f_n + 6 lam |m_c|`` (detached
     at 1); ``root_displacement`` (k, 2): root displacement relative to the pad, surface/normal axes, in units
     of ``L0``; ``det_sign`` (k,): sign of the constrained tangent's determinant (+1 stable);
     ``bracket``: ``(t_lo, t_hi)``, stuck at ``t_lo`` and detached at ``t_hi`` (``"detached"``), the loads between
-    which the determinant changed sign (``"unstable"``), ``(t_max, inf)`` (``"open"``), NaN (``"failed"``);
+    which the determinant changed sign (``"unstable"``), the chord angle left ``(0, pi)`` (``"flat"``),
+    ``(t_max, inf)`` (``"open"``), NaN (``"failed"``);
     ``iterations``: Newton iterations spent on the ray; ``load_error``: with ``error_estimate=True``, the estimated
     relative discretisation error of ``load`` (:meth:`BeamPad.load_error`), else NaN.
     """
@@ -70,15 +73,15 @@ class Ray:
 
     @property
     def point(self) -> np.ndarray:
-        """The boundary point ``(f_t, f_n)`` (2,), NaN unless detached."""
+        """The boundary point ``(f_t, f_n)`` (2,), NaN unless detached or flat."""
         return self.load * np.asarray(self.direction)
 
     def result(self) -> RayResult:
         """The ray as the FE levels' common :class:`fem.rays.RayResult` (``"unstable"`` becomes ``"failed"``, the
         reason in the message; ``t`` of a failed ray is the largest load solved)."""
         direction = tuple(float(x) for x in self.direction)
-        if self.status == "detached":
-            return RayResult(direction, self.load, self.bracket, "detached", solves=len(self.loads))
+        if self.status in ("detached", "flat"):
+            return RayResult(direction, self.load, self.bracket, self.status, self.message, solves=len(self.loads))
         if self.status == "open":
             return RayResult(direction, self.bracket[0], self.bracket, "open", solves=len(self.loads))
         reached = float(np.max(self.loads[self.det_sign == self.det_sign[0]]))
@@ -100,6 +103,7 @@ class _State:
     m_c: float
     det: int
     fac: object = field(repr=False, default=None)
+    flat: bool = False  # the chord angle is outside (0, pi) (computed with BeamPad(flat_end=True) only)
 
 
 @dataclass(frozen=True)
@@ -116,6 +120,11 @@ class BeamPad:
     order, n_elements : int
         Discretisation of the beam along the rays.  P3 x 12 holds the criterion to ~1e-7 of its value at the
         detachment loads of the default seta against P2 x 128 (:meth:`criterion`'s; measured).
+    flat_end : bool
+        End a ray where the seta lies flat before the pad lets go: the chord angle (tip -> root,
+        :func:`fem.seta.chord_angle`) leaves ``(0, pi)``, status ``"flat"``, its load located to ``rtol``. The
+        reduced models end their admissible loads there (docs/reduced.md); the beam has no surface to stop it,
+        so without this (the default) it goes on through the surface to a detachment further out.
     """
 
     seta: object
@@ -123,12 +132,14 @@ class BeamPad:
     steps: int = 1
     order: int = 3
     n_elements: int = 12
+    flat_end: bool = False
 
     def __post_init__(self):
         if isinstance(self.order, bool) or not isinstance(self.order, (int, np.integer)) or not 1 <= self.order <= 8:
             raise ValueError(f"order = {self.order!r}: expected an integer in [1, 8]")
         validate.count("n_elements", self.n_elements, 1)
         validate.count("steps", self.steps, 1)
+        validate.flag("flat_end", self.flat_end)
 
     # ---- a single state, from zero (the reference evaluation) ------------------------------------------------
     def criterion(self, f_t: float, f_n: float) -> float:
@@ -305,7 +316,11 @@ class _RayEngine:
         dm = band_row_dot(self.model, ab, self.i_mc, v) * self.mc_scale  # reaction row of K times dU/dt
         c = t * d[1] + 6.0 * self.lam * abs(m_c) - 1.0
         dc = d[1] + 6.0 * self.lam * math.copysign(1.0, m_c) * dm
-        return _State(t, U, v, c, dc, m_c, int(fac.det_sign), fac)
+        flat = False
+        if self.pad.flat_end:
+            theta = float(chord_angle(self.pad.seta, U[self.tip[:2]] * self.model.L))
+            flat = not 0.0 < theta < math.pi
+        return _State(t, U, v, c, dc, m_c, int(fac.det_sign), fac, flat)
 
     def _solve(self, problem, t, Up, ref: _State, d, relax=True) -> tuple[_State, int]:
         """Newton-corrected state at load ``t`` from the predictor ``Up``; ``ref`` is the converged state the
@@ -368,6 +383,9 @@ class _RayEngine:
         elif status == "unstable":
             message = (f"tangent determinant changed sign between t = {bracket[0]:.6g} and {bracket[1]:.6g} "
                        "(limit point or bifurcation) before the pad let go")
+        elif status == "flat":
+            message = (f"the seta lay flat (chord angle out of (0, pi)) between t = {bracket[0]:.6g} and "
+                       f"{bracket[1]:.6g} before the pad let go")
         if status == "detached":
             self._known[0].append(math.atan2(d[1], d[0]))
             self._known[1].append(float(load))
@@ -408,6 +426,8 @@ class _RayEngine:
             states.append(b)
             if b.det != a.det:
                 return self._instability(problem, d, a, b, rtol, states, work)
+            if b.flat:
+                return self._flattening(problem, d, a, b, rtol, states, work)
             if b.c < 0.0:
                 # the criterion may have crossed and come back inside the step: look where the cubic through
                 # (c, dc/dt) at both ends peaks, and solve there if it reaches 0
@@ -467,6 +487,24 @@ class _RayEngine:
                 return "detached", x, (a.t, b.t)
         x = b.t - b.c / b.dc if b.dc > 0 else b.t
         return "detached", (x if a.t < x <= b.t else b.t), (a.t, b.t)
+
+    def _flattening(self, problem, d, a: _State, b: _State, rtol, states, work):
+        """Locate where the chord angle leaves ``(0, pi)`` between ``a`` (upright, stuck) and ``b`` (flat) by
+        bisection to ``rtol``; a detachment or a change of stability found before it ends the ray instead."""
+        while b.t - a.t > rtol * b.t:
+            t = 0.5 * (a.t + b.t)
+            s, its = self._solve(problem, t, self._hermite(a, b, t), a, d, relax=False)
+            work["iterations"] += its
+            states.append(s)
+            if s.det != a.det:
+                return self._instability(problem, d, a, s, rtol, states, work)
+            if s.flat:
+                b = s
+            elif s.c >= 0.0:
+                return self._refine(problem, d, a, s, rtol, states, work)
+            else:
+                a = s
+        return "flat", 0.5 * (a.t + b.t), (float(a.t), float(b.t))
 
     def _instability(self, problem, d, a: _State, b: _State, rtol, states, work):
         """Locate a determinant sign change between ``a`` (stable side) and ``b`` by bisection; if the criterion

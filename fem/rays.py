@@ -17,8 +17,8 @@ The level is given as a callable, so that any level can use the driver::
     detach(directions: (k, 2) array) -> FERegion, or (points: (k, 2) array, statuses: sequence of k str)
 
 ``points`` are the boundary points ``t d`` (NaN where the ray did not detach), ``statuses`` one word per ray,
-``"detached"`` for a boundary point (the others are the level's own: ``"open"``, ``"unstable"``, ``"failed"``, ...).
-The region's polygon joins the detached points in angular order (the region is star-shaped about zero load along
+``"detached"`` or ``"flat"`` (:data:`BOUNDARY`) for a boundary point (the others are the level's own: ``"open"``,
+``"unstable"``, ``"failed"``, ...). The region's polygon joins the boundary points in angular order (the region is star-shaped about zero load along
 the rays, so its area and IoU follow from the radius ``r(angle)`` of each polygon).
 """
 from __future__ import annotations
@@ -30,6 +30,10 @@ import numpy as np
 
 from common import validate
 
+#: the statuses of a ray that end it on the region's boundary: the pad let go, or the seta lay flat before it did
+#: (``fem.beampad.BeamPad(flat_end=True)``: where the reduced models' admissible loads end)
+BOUNDARY = ("detached", "flat")
+
 
 @dataclass(frozen=True)
 class RayResult:
@@ -40,12 +44,13 @@ class RayResult:
     direction : tuple of float
         Unit direction ``(d_t, d_n)``.
     t : float
-        Load magnitude at detachment (``"detached"``), the cap ``t_max`` (``"open"``: still stuck
+        Load magnitude at detachment (``"detached"``) or where the seta lay flat (``"flat"``), the cap ``t_max``
+        (``"open"``: still stuck
         there) or the last converged magnitude (``"failed"``).
     bracket : tuple of float
-        Final ``(t_lo, t_hi)``: stuck at ``t_lo``, detached at ``t_hi`` (``"detached"`` only).
+        Final ``(t_lo, t_hi)``: stuck at ``t_lo``, detached (flat) at ``t_hi`` (``"detached"``, ``"flat"`` only).
     status : str
-        ``"detached"``, ``"open"`` or ``"failed"``.
+        ``"detached"``, ``"flat"``, ``"open"`` or ``"failed"``.
     message : str
         Why a ray failed (the solver's message with the load reached), else empty.
     solves : int
@@ -74,7 +79,7 @@ class FERegion:
     rays : tuple of RayResult
         In order of direction angle.
     f_t, f_n : ndarray, shape (n_rays,)
-        Per ray: the boundary point of a ``"detached"`` ray; the cap of an ``"open"`` one and the load
+        Per ray: the boundary point of a ``"detached"`` or ``"flat"`` ray; the cap of an ``"open"`` one and the load
         reached by a ``"failed"`` one (a solver stop, e.g. buckling) — neither is a boundary point, so
         :meth:`polygon` leaves them out.
     """
@@ -96,12 +101,12 @@ class FERegion:
 
     @property
     def complete(self) -> bool:
-        """True if every ray detached (the polygon then has a vertex on every ray)."""
-        return all(r.status == "detached" for r in self.rays)
+        """True if every ray ends on the boundary (the polygon then has a vertex on every ray)."""
+        return all(r.status in BOUNDARY for r in self.rays)
 
     def polygon(self) -> np.ndarray:
-        """Boundary polygon through the detached rays' points, shape (n_detached, 2) as ``(f_t, f_n)``."""
-        keep = np.array([r.status == "detached" for r in self.rays], dtype=bool)
+        """Boundary polygon through the boundary rays' points (:data:`BOUNDARY`), shape (m, 2) as ``(f_t, f_n)``."""
+        keep = np.array([r.status in BOUNDARY for r in self.rays], dtype=bool)
         return np.column_stack([self.f_t[keep], self.f_n[keep]])
 
 
@@ -135,8 +140,8 @@ class AdaptiveRays:
         return len(self.statuses)
 
     def polygon(self) -> np.ndarray:
-        """The detached boundary points in angular order, (m, 2), not closed."""
-        ok = np.array([s == "detached" for s in self.statuses], dtype=bool)
+        """The boundary points (:data:`BOUNDARY`) in angular order, (m, 2), not closed."""
+        ok = np.array([s in BOUNDARY for s in self.statuses], dtype=bool)
         return self.points[ok]
 
     def as_dict(self) -> dict:
@@ -194,7 +199,7 @@ def star_metrics(poly_a: np.ndarray, poly_b: np.ndarray, n: int = N_ANGLES) -> t
 def _disagree(r0: float, r1: float, s0: str, s1: str, load_tol: float) -> bool:
     if s0 != s1:
         return True
-    if s0 != "detached":
+    if s0 not in BOUNDARY:
         return False
     return abs(r0 - r1) > load_tol * max(r0, r1)
 
@@ -240,7 +245,7 @@ def adaptive_rays(detach, directions=None, *, n_initial: int = 24, load_tol: flo
     while True:
         order = np.argsort(_angles(d))
         d, pts, st = d[order], pts[order], [st[i] for i in order]
-        poly = pts[np.array([s == "detached" for s in st], dtype=bool)]
+        poly = pts[np.array([s in BOUNDARY for s in st], dtype=bool)]
         area = star_metrics(poly, poly[:0])[0]
         if levels:
             levels.append((len(st), area, area_change, iou_change))
@@ -258,7 +263,7 @@ def adaptive_rays(detach, directions=None, *, n_initial: int = 24, load_tol: flo
         nd = np.array(new)
         npts, nst = _evaluate(detach, nd)
         d, pts, st = np.vstack([d, nd]), np.vstack([pts, npts]), st + nst
-        ok = np.array([s == "detached" for s in st], dtype=bool)
+        ok = np.array([s in BOUNDARY for s in st], dtype=bool)
         a_new, a_old, iou = star_metrics(pts[ok], poly)
         area_change = abs(a_new - a_old) / a_new if a_new > 0 else (0.0 if a_old == 0 else math.inf)
         iou_change = 1.0 - iou if math.isfinite(iou) else (0.0 if a_new == a_old == 0 else math.inf)
@@ -292,7 +297,7 @@ def _evaluate(detach, d: np.ndarray):
     out = detach(d)
     if isinstance(out, FERegion):
         pts, st = np.column_stack([out.f_t, out.f_n]), list(out.statuses)
-        pts[np.array([s != "detached" for s in st], dtype=bool)] = np.nan
+        pts[np.array([s not in BOUNDARY for s in st], dtype=bool)] = np.nan
     else:
         pts, st = out
     pts = np.asarray(pts, dtype=float).reshape(-1, 2)

@@ -238,6 +238,16 @@ def chord_frame(seta) -> tuple[np.ndarray, np.ndarray]:
     return np.array([math.cos(th), -math.sin(th)]), np.array([-math.sin(th), -math.cos(th)])
 
 
+def chord_angle(seta, tip_displacement) -> np.ndarray:
+    """Chord angle (tip -> root, from the surface, rad) of the root-held seta whose tip has moved by
+    ``tip_displacement`` (..., 2) m in the surface/normal axes: the root stays at ``L0 (-cos theta0, sin theta0)``
+    from the undeformed tip, so ``atan2(sin theta0 - u_y / L0, cos theta0 + u_x / L0)``. Outside ``(0, pi)``
+    the seta lies flat on the surface (or past it) — the end of the reduced models' admissible loads."""
+    u = np.asarray(tip_displacement, dtype=float)
+    L0 = seta.chord_length
+    return np.arctan2(math.sin(seta.theta0) - u[..., 1] / L0, math.cos(seta.theta0) + u[..., 0] / L0)
+
+
 def root_load_to_chord(seta, F_t, F_n) -> tuple[float, float]:
     """Chord-frame tip loads ``(T, P)`` (N) of the root-clamped FE seta equivalent to the root load ``(F_t, F_n)`` (N).
 
