@@ -197,11 +197,12 @@ def star_metrics(poly_a: np.ndarray, poly_b: np.ndarray, n: int = N_ANGLES) -> t
 
 
 def _disagree(r0: float, r1: float, s0: str, s1: str, load_tol: float) -> bool:
-    if s0 != s1:
-        return True
-    if s0 not in BOUNDARY:
-        return False
-    return abs(r0 - r1) > load_tol * max(r0, r1)
+    """Whether two neighbouring rays need a ray between them: their loads differ by more than ``load_tol`` where
+    both are on the boundary (a detached ray beside a flat one is not a jump: the boundary is continuous where the
+    seta lies flat as it lets go), else their statuses differ."""
+    if s0 in BOUNDARY and s1 in BOUNDARY:
+        return abs(r0 - r1) > load_tol * max(r0, r1)
+    return s0 != s1
 
 
 def adaptive_rays(detach, directions=None, *, n_initial: int = 24, load_tol: float = 0.05, tol: float = 0.01,
