@@ -66,8 +66,15 @@ def test_flat_rays_are_boundary_points():
     region = FERegion.from_rays(rays)
     assert region.polygon().tolist() == [[2.0, 0.0], [0.0, 1.0], [0.0, -0.5]]
     assert not region.complete
-    out = adaptive_rays(lambda d: (2.0 * d, ["flat"] * len(d)), n_initial=8)
+    # a circle of radius 2, flat on its lower half: a flat ray beside a detached one at the same load is no jump
+    # to refine (it would be bisected down to min_angle as a change of status)
+    out = adaptive_rays(lambda d: (2.0 * d, ["flat" if y < 0 else "detached" for y in d[:, 1]]), n_initial=8)
+    assert out.n_rays == 8 and out.converged
     assert out.polygon().shape == (8, 2) and out.area == pytest.approx(4.0 * 4 * math.sin(math.pi / 4), rel=1e-4)
+    # a flat ray beside a failed one is still a change of status
+    out = adaptive_rays(lambda d: (2.0 * d, ["flat" if y < 0 else "failed" for y in d[:, 1]]), n_initial=8,
+                        max_rays=40)
+    assert out.n_rays > 8
 
 
 def test_flat_end_is_a_flag(slender):
