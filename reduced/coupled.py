@@ -554,7 +554,7 @@ class CoupledSeta:
 
         A tabulated ray that ends 'inadmissible' lies flat at its own end, but between it and its neighbour the
         interpolated response may lie flat earlier, before the reach or the detachment (on the default seta up to
-        6.8 % of the reach before). On the rays beside such a ray whose boundary load is inadmissible, the first
+        7.1 % of the reach before, over 361 rays). On the rays beside such a ray whose boundary load is inadmissible, the first
         inadmissible load is found on :data:`ADMISSIBLE_NODES` loads uniform in ``s`` from :data:`ADMISSIBLE_FROM`
         ``r`` (from zero load where the seta lies flat there already) to ``r`` and refined inside its bracket by
         Illinois false position to :data:`ADMISSIBLE_RTOL` (a load at or just beyond it): the ray ends there, 'inadmissible', sign 0. Not checked: rays between two tabulated rays that

@@ -20,7 +20,8 @@ _METHOD = ("first detachment along {rays} load rays on the tabulated guided-beam
 _ADAPTIVE = ("first detachment along {rays} load rays placed adaptively on the tabulated guided-beam response ({seeds} "
              "either side of and between its tabulated rays, {levels} refinement levels; Newton to 1e-11); boundary "
              "sampling error <= {err:.1e} (estimated chord error of the polygon; its last level moved the boundary by "
-             "{moved:.1e} and the area by {darea:.1e} relative); rows are scan lines of that polygon{notes}")
+             "{moved:.1e} and the area by {darea:.1e} relative); each ray beside a tabulated ray that ends 'inadmissible' "
+             "ends at its first inadmissible load; rows are scan lines of that polygon{notes}")
 
 #: the boundary's sampling tolerance in load units (``sigma_ad w b``): a gap between two rays is cut while the
 #: polygon's estimated chord error across it exceeds this
@@ -505,6 +506,8 @@ class RowIntervals(LazyIntervals):
 
     def __setstate__(self, state):
         self._lo, self._hi, self._multi = state
+        for a in (self._lo, self._hi, *self._multi.values()):
+            a.setflags(write=False)
 
 
 def region_from_rays(model, n: int, f_n_min: float, rays: int | str | None = None) -> AdhesionRegion:

@@ -38,6 +38,18 @@ def sliding_csv(region) -> str:
     return "\n".join(rows) + "\n"
 
 
+def _span(f_n) -> str:
+    """``[lo, hi]`` of the normal loads ``f_n`` with the fewest digits (4 to 12) that keep two different ends apart
+    and an end below 1 below 1 (rows just below ``f_n = 1`` are 0.99999...)."""
+    lo, hi = float(np.min(f_n)), float(np.max(f_n))
+
+    def fits(d):
+        a, b = f"{lo:.{d}g}", f"{hi:.{d}g}"
+        return (a != b or lo == hi) and all(float(t) < 1.0 for t, v in ((a, lo), (b, hi)) if v < 1.0)
+    digits = next((d for d in range(4, 13) if fits(d)), 12)
+    return f"[{lo:.{digits}g}, {hi:.{digits}g}]"
+
+
 def region_warnings(region) -> list:
     """Where the region's numbers are not what they seem, in words (one string each): an open side (the pad never
     reaches its limit: area infinite, robustness undefined) or missing boundary points, with the normal loads
@@ -48,15 +60,15 @@ def region_warnings(region) -> list:
                              ("max", region.open_max, "lies flat (f_t -> +inf)")):
         m = mask & below
         if m.any():
-            out.append(f"open on the f_t_{side} side for f_n in [{region.f_n[m].min():.4g}, {region.f_n[m].max():.4g}]: "
+            out.append(f"open on the f_t_{side} side for f_n in {_span(region.f_n[m])}: "
                        f"the seta {what} before the pad lets go; the area is infinite and the robustness undefined")
     part = (region.f_n >= 0) & below
     missing = (part & ~(np.isfinite(region.f_t_min) & np.isfinite(region.f_t_max)) & ~region.open_min & ~region.open_max
                & ~region.empty)
     if missing.any():
-        out.append(f"no boundary point for f_n in [{region.f_n[missing].min():.4g}, {region.f_n[missing].max():.4g}] "
-                   "(the chord would leave (0, pi) or collapse, or the branch from zero load snaps first): the region "
-                   "is not closed there, its area infinite and its robustness undefined")
+        out.append(f"no boundary point for f_n in {_span(region.f_n[missing])} (the chord would leave (0, pi) or "
+                   "collapse, the branch from zero load snaps first, or the rows are uncertified: the region's method "
+                   "says which): the region is not closed there, its area infinite and its robustness undefined")
     return out
 
 
