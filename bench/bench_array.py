@@ -12,7 +12,6 @@ Memory: the peak of ``tracemalloc`` during ``drive`` (no snapshots) over N.
 """
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import json
 import platform
@@ -26,7 +25,7 @@ from calibration.array import array_spec, build_array, main_vertices, make_surfa
 from calibration.scene import default_array_scene
 from common.io import write_text
 from reduced.array import SetalArray, TwoSpringSetae, drive
-from timing import at_least, median_time
+from timing import Parser, at_least, median_time
 
 
 def setup(n: int, steps: int):
@@ -43,7 +42,7 @@ def one(arr: SetalArray, i: int) -> SetalArray:
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = Parser(description=__doc__.splitlines()[0])
     p.add_argument("--setae", type=at_least(1), default=10_000)
     p.add_argument("--steps", type=at_least(1), default=1000)
     p.add_argument("--repeat", type=at_least(1), default=3)

@@ -17,14 +17,13 @@ with the raw numbers to ``docs/bench/beampad.{md,json}``.
 """
 from __future__ import annotations
 
-import argparse
 import statistics
 import sys
 import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from timing import at_least  # noqa: E402
+from timing import Parser, at_least  # noqa: E402
 
 OUT = Path(__file__).resolve().parents[1] / "docs" / "bench"
 
@@ -57,7 +56,7 @@ def main(argv=None) -> dict:
     from fem.beampad import BeamPad
     from reduced.metrics import ray_targets, reduced_polygon
 
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p = Parser(description=__doc__.split("\n")[0])
     p.add_argument("--repeats", type=at_least(1), default=7)
     p.add_argument("--baseline-rays", type=at_least(1), default=6)
     args = p.parse_args(argv)

@@ -8,7 +8,6 @@ The figure to compare between runs is the ratio of one along-chord load's time t
 """
 from __future__ import annotations
 
-import argparse
 import math
 import platform
 
@@ -17,7 +16,7 @@ from scipy.optimize import brentq
 
 from reduced import GeckoSeta
 from reduced.branch import radial_branch, residual
-from timing import at_least, median_time
+from timing import Parser, at_least, median_time
 
 SETA = GeckoSeta(math.pi / 4, 10, 0.0375, eta=0.1, k_t=5)  # Fig. 3.7b parameters
 RELS = (1e-10, 1e-8, 1e-6, 1e-4)
@@ -31,7 +30,7 @@ def buckling_load(seta) -> float:
 
 
 def main(argv=None) -> None:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap = Parser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--repeat", type=at_least(1), default=9, help="timed repeats per case (median)")
     args = ap.parse_args(argv)
     sp, th0, kt = SETA.spring_law, SETA.theta0, SETA.k_t

@@ -5,16 +5,15 @@
 
 ``python bench/bench_calibration.py [--repeat N]``; prints a Markdown table.
 """
-import argparse
 import dataclasses
 import os
 import tempfile
 
-from timing import at_least, median_time
+from timing import Parser, at_least, median_time
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser()
+    ap = Parser()
     ap.add_argument("--repeat", type=at_least(1), default=5)
     args = ap.parse_args()
     from calibration.cache import Cache

@@ -23,7 +23,6 @@ Prints markdown tables and writes them to ``docs/bench/detachment_bench.md`` (pl
 """
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import statistics
@@ -33,7 +32,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from timing import at_least, median_time
+from timing import Parser, at_least, median_time
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -281,7 +280,7 @@ def _plot(scaling: dict, path: Path) -> None:
 
 
 def main(argv=None) -> str:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = Parser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=at_least(1), default=3)
     ap.add_argument("--baseline", default="e465b1d", help="commit of the previous solver ('' to skip)")
     ap.add_argument("--no-scaling", action="store_true")

@@ -39,7 +39,6 @@ references timed between the members (medians), and the same estimates per seta.
 """
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import json
 import os
@@ -50,7 +49,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from timing import at_least  # noqa: E402
+from timing import Parser, at_least  # noqa: E402
 
 #: reference times on the 2026-12-15 machine (s of wall time, ``perf_counter``: no CPU time was recorded), with
 #: where they are recorded
@@ -286,7 +285,7 @@ def family_markdown(data: dict) -> str:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = Parser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=at_least(1), default=5, help="timed repeats (medians)")
     ap.add_argument("--family", action="store_true", help="every family seta's calibration once")
     ap.add_argument("--json", default=None, help="also write the figures to this JSON file")

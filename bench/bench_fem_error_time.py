@@ -16,7 +16,6 @@ Run: ``/tmp/venv/bin/python bench/bench_fem_error_time.py`` (OpenSeesPy is a ben
 """
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import os
@@ -24,7 +23,7 @@ import sys
 
 import numpy as np
 from peers import ALPHA, EA_RATIO, load_opensees, opensees_elastica
-from timing import at_least, timed
+from timing import Parser, at_least, timed
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 OUT = os.path.join(os.path.dirname(HERE), "docs", "bench")
@@ -184,7 +183,7 @@ def plot(rows):
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p = Parser(description=__doc__.split("\n")[0])
     p.add_argument("--repeats", type=at_least(1), default=7)
     args = p.parse_args(argv)
     # warm-up: imports and first-call costs are not part of any timing

@@ -15,7 +15,6 @@ Run: ``python bench/bench_fem_speed.py [--repeats 21] [--scan]``. Writes ``docs/
 """
 from __future__ import annotations
 
-import argparse
 import itertools
 import statistics
 import sys
@@ -24,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 from peers import ALPHA, EA_RATIO, load_opensees, opensees_elastica
-from timing import at_least, timed
+from timing import Parser, at_least, timed
 
 OUT = Path(__file__).resolve().parents[1] / "docs" / "bench"
 
@@ -265,7 +264,7 @@ def bench_scaling(repeats):
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p = Parser(description=__doc__.split("\n")[0])
     p.add_argument("--repeats", type=at_least(1), default=21)
     p.add_argument("--scan", action="store_true", help="scan OpenSeesPy's settings (slow: ~5 minutes)")
     args = p.parse_args(argv)

@@ -17,7 +17,6 @@ writes ``DIR/pad_speed.json`` (default ``docs/bench``).
 """
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import sys
@@ -27,11 +26,11 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
-from timing import at_least, median_time  # noqa: E402
+from timing import Parser, at_least, median_time  # noqa: E402
 
 
 def main(argv=None) -> dict:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = Parser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=at_least(1), default=7)
     ap.add_argument("--n", type=at_least(2), default=2000)
     ap.add_argument("--mesh", type=at_least(1), nargs=3, default=(60, 6, 6))

@@ -20,7 +20,7 @@ from scipy.optimize import brentq
 
 from reduced import GeckoSeta
 from common.io import write_text
-from timing import at_least, median_time
+from timing import Parser, at_least, median_time
 
 MODEL = GeckoSeta(math.pi / 4, 10, 0.0375, eta=0.1, k_t=5)   # Fig. 3.7b parameters
 INEXTENSIBLE = GeckoSeta(math.pi / 4, 10, 0.0375, eta=0.1)  # the same, k_t = inf
@@ -106,7 +106,7 @@ def _robustness_only():
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = Parser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--repeat", type=at_least(1), default=15)
     ap.add_argument("--json", default=None, help="also write the results to this JSON file")
     args = ap.parse_args(argv)

@@ -12,7 +12,6 @@ slope is lower.
 """
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import os
@@ -21,7 +20,7 @@ import sys
 import numpy as np
 
 from common.io import write_text
-from timing import at_least, median_time
+from timing import Parser, at_least, median_time
 
 ROWS = (100, 1000, 10_000, 100_000)
 MAPS = (64, 128, 256, 512, 1024, 2048)
@@ -89,7 +88,7 @@ def markdown(res: dict) -> str:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = Parser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=at_least(1), default=5, help="timed calls per size (fewer for the largest)")
     ap.add_argument("--out", default="seta-out/bench", help="folder for scaling.json and scaling.md")
     args = ap.parse_args(argv)

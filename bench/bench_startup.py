@@ -32,7 +32,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from timing import at_least  # noqa: E402
+from timing import Parser, at_least  # noqa: E402
 
 FLOOR = "import numpy, scipy.linalg, scipy.optimize, matplotlib.pyplot"
 
@@ -88,7 +88,7 @@ def run(repeats: int, uncached: int, as_environment: bool = False, cache: str | 
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = Parser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--repeats", type=at_least(1), default=7)
     ap.add_argument("--uncached", type=at_least(0), default=1, help="uncached runs to time (0: one, untimed, to fill the cache)")
     ap.add_argument("--json", default=None, help="also write the results to this JSON file")

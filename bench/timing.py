@@ -1,5 +1,6 @@
 """Timing shared by the benchmarks: the median of repeated runs after a warm-up (the machine is noisy; compare
 ratios against a baseline measured in the same run)."""
+import argparse
 import statistics
 import time
 
@@ -28,11 +29,17 @@ def timed(fn, repeats: int):
     return statistics.median(times), out
 
 
+class Parser(argparse.ArgumentParser):
+    """A benchmark's command line: a bad argument is one line on stderr (``bench_NAME.py: error: ...``) and exit
+    code 2, without the usage block (``--help`` shows it), as the examples' (examples/_output.py)."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
 def at_least(minimum: int):
     """An ``argparse`` ``type``: an integer ``>= minimum``; anything else is refused by argparse in one line naming
     the option (``argument --repeat: expected an integer >= 1, got '0'``), before any work starts."""
-    import argparse
-
     def integer(text: str) -> int:
         try:
             value = int(text)

@@ -1,5 +1,6 @@
-"""The benchmarks' integer options are refused by argparse in one line when out of range (``--repeat -1`` ended in a
-traceback, ``--repeat 0`` in a table of NaN), before any work starts."""
+"""The benchmarks' integer options are refused in one line when out of range (``--repeat -1`` ended in a traceback,
+``--repeat 0`` in a table of NaN), before any work starts: ``timing.at_least`` as the options' type, ``timing.Parser``
+(argparse without the usage block) as their parser."""
 import ast
 import subprocess
 import sys
@@ -40,6 +41,10 @@ def test_no_benchmark_takes_a_bare_int():
     assert len(options) >= 20, options  # the scan finds them
     bare = [o for o in options if o[2] == "int"]
     assert not bare, f"integer options without a range (use timing.at_least): {bare}"
+    # and each script with one parses with timing.Parser (one line, no usage block)
+    for script in sorted({o[0] for o in options}):
+        text = (BENCH / script).read_text(encoding="utf-8")
+        assert "Parser(" in text and "argparse.ArgumentParser(" not in text, script
 
 
 @pytest.mark.parametrize("script, args", [
@@ -51,6 +56,6 @@ def test_no_benchmark_takes_a_bare_int():
 def test_an_out_of_range_count_is_one_line_and_no_work(script, args):
     run = subprocess.run([sys.executable, str(BENCH / script), *args], capture_output=True, text=True, timeout=120)
     assert run.returncode == 2, (run.stdout, run.stderr)
-    errors = [line for line in run.stderr.splitlines() if "error:" in line]
-    assert len(errors) == 1 and "expected an integer >=" in errors[0] and args[0] in errors[0], run.stderr
-    assert "Traceback" not in run.stderr and not run.stdout, run.stderr
+    lines = run.stderr.strip().splitlines()  # one line: no traceback, no usage block
+    assert len(lines) == 1 and lines[0].startswith(f"{script}: error: argument {args[0]}: expected an integer >= "), lines
+    assert not run.stdout, run.stdout
