@@ -69,7 +69,8 @@ def main(argv=None) -> dict:
     times = {
         "coupled region (baseline)": median_time(lambda: fresh(plain).adhesion_region(n=args.n), args.repeats),
         "padded region, 2-D junction + tip spring": median_time(
-            lambda: matched_padded_seta(fresh(sprung), geo, lp, soft_tip=True).adhesion_region(n=args.n), args.repeats),
+            lambda: matched_padded_seta(fresh(sprung), geo, lp, carries_junction=True).adhesion_region(n=args.n),
+            args.repeats),
         "padded region, closed-form Winkler pad": median_time(
             lambda: padded_seta(fresh(plain), geo).adhesion_region(n=args.n), args.repeats),
         "linear junction: build + 3 solves": median_time(lambda: linear_pad(setup), max(3, args.repeats // 2),

@@ -154,7 +154,7 @@ def linear_pad_response(seta, contact, mesh=(60, 6, 6), interface=None, pad_thic
 RETIRED_SOFT_TIP = ("the soft tip was retired: the junction is a concentrated rotational spring at the guided tip, "
                     "exact on every beam mesh (calibration.pad.junction_settings(seta, contact, linear, settings), "
                     "then calibration.coupled.calibrate_coupled(seta, contact, those settings) and "
-                    "matched_padded_seta(..., soft_tip=True); docs/reduced.md, 'The pad correction')")
+                    "matched_padded_seta(..., carries_junction=True); docs/reduced.md, 'The pad correction')")
 
 
 class RetiredError(ValueError):
@@ -191,7 +191,7 @@ def junction_settings(seta, contact, linear, settings=None):
     that the table's linear tip compliance is ``c_r`` and the large-rotation response
     carries the junction with no length to resolve (docs/reduced.md, "The pad correction"). The coupled seta
     calibrated with them (:func:`calibration.coupled.calibrate_coupled` on ``seta`` itself) goes to
-    :func:`matched_padded_seta` with ``soft_tip=True``."""
+    :func:`matched_padded_seta` with ``carries_junction=True``."""
     import dataclasses
 
     from common import validate
@@ -251,7 +251,7 @@ def _check_own_junction(seta, contact, linear, S, extra: float) -> None:
 
 
 def matched_padded_seta(coupled, geometry: PadGeometry, linear, measure: str = "averaged",
-                        scale_remainder: bool = True, soft_tip: bool = False, tol: float = 1e-5):
+                        scale_remainder: bool = True, carries_junction: bool = False, tol: float = 1e-5, **retired):
     """The :class:`reduced.padded.PaddedSeta` whose junction is the 2-D level's own linear response.
 
     Parameters
@@ -261,11 +261,11 @@ def matched_padded_seta(coupled, geometry: PadGeometry, linear, measure: str = "
     linear : fem.continuum.influence.LinearPad (:func:`linear_pad_response`)
     measure : "averaged" (the 2-D level's default), "peak", or "eq2" (Eq. 2 about the tip of the pad moment)
     scale_remainder : see :class:`reduced.padded.PaddedSeta`
-    soft_tip : ``coupled``'s table already carries this ``linear``'s junction in series with the seta's tip — with
-        the concentrated spring of :func:`junction_settings` (or, for a table stored before it was retired, on a soft
-        tip of the seta): ``rho = 1``, the remainder is the table's. The table records the rotational compliance it
-        carries (``coupled.source["tip_spring"]``, or ``["soft_tip"]``); a flag that does not match the table
-        (another junction's, or none) is refused
+    carries_junction : ``coupled``'s table already carries this ``linear``'s junction in series with the seta's tip
+        (calibrated with the concentrated spring of :func:`junction_settings`): ``rho = 1``, the remainder is the
+        table's. The table records the rotational compliance it carries (``coupled.source["tip_spring"]``); a flag
+        that does not match the table (another junction's, or none) is refused. It was called ``soft_tip``, after
+        the retired soft tip; that keyword is refused in one line naming this one
     tol : the criterion's forms kept to this relative error (:class:`reduced.pad.InfluenceCriterion`; 0: exact)
 
     In the linear limit its pad moment, root compliance and criterion are the 2-D model's (to round-off, and ``tol``
@@ -278,20 +278,22 @@ def matched_padded_seta(coupled, geometry: PadGeometry, linear, measure: str = "
 
     from fem.continuum.influence import LinearPad
 
+    if retired:
+        _retired_keywords(retired)
     validate.one_of("measure", measure, MEASURES)
-    validate.flag("soft_tip", soft_tip)
+    validate.flag("carries_junction", carries_junction)
     if not isinstance(linear, LinearPad):
         raise validate.expected("linear", "a fem.continuum.influence.LinearPad (linear_pad_response)",
                                 type(linear).__name__)
     if not isinstance(coupled, CoupledSeta):
         raise validate.expected("coupled", "a reduced.CoupledSeta", type(coupled).__name__)
     tip = carried_junction(coupled.source)  # a number > 0, or None (one line for a record without one)
-    if soft_tip and tip is None:
-        raise validate.expected("soft_tip", "False for a coupled seta calibrated without the junction (True needs "
-                                "one calibrated with junction_settings)", soft_tip)
-    if not soft_tip and tip is not None:
-        raise validate.expected("soft_tip", "True for a coupled seta calibrated with the junction (its tip already "
-                                "carries it)", soft_tip)
+    if carries_junction and tip is None:
+        raise validate.expected("carries_junction", "False for a coupled seta calibrated without the junction (True "
+                                "needs one calibrated with junction_settings)", carries_junction)
+    if not carries_junction and tip is not None:
+        raise validate.expected("carries_junction", "True for a coupled seta calibrated with the junction (its tip "
+                                "already carries it)", carries_junction)
     if tip is not None and not math.isclose(tip, linear.rotational_compliance, rel_tol=1e-9):
         raise validate.expected("linear.rotational_compliance", f"the {tip:.10g} the "
                                 "coupled seta's table carries (a junction of the same seta, mesh and pad)",
@@ -299,5 +301,15 @@ def matched_padded_seta(coupled, geometry: PadGeometry, linear, measure: str = "
     law = None if measure == "eq2" else InfluenceCriterion(
         linear.means if measure == "averaged" else linear.peaks, tol)
     junction = Junction(linear.moment_gain, linear.compliance, linear.rotational_compliance)
-    s_aa = linear.rotational_compliance if soft_tip else geometry.tip_compliance
+    s_aa = linear.rotational_compliance if carries_junction else geometry.tip_compliance
     return PaddedSeta(coupled, law, tip_compliance=s_aa, scale_remainder=scale_remainder, junction=junction)
+
+
+def _retired_keywords(given: dict) -> None:
+    """Refuse keywords :func:`matched_padded_seta` does not take, in one line; a renamed one names its new name."""
+    renamed = {"soft_tip": "carries_junction"}
+    name = next(iter(given))
+    if name in renamed:
+        raise TypeError(f"matched_padded_seta: the keyword {name!r} is now {renamed[name]!r} (the same flag: the "
+                        f"coupled table already carries the junction; {name!r} was named after the retired soft tip)")
+    raise TypeError(f"matched_padded_seta() got an unexpected keyword argument {name!r}")

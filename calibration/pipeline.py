@@ -322,7 +322,7 @@ def fe_padded(scene, cache: Cache, counter: dict | None = None) -> Padded:
             sprung = junction_settings(scene.seta, scene.contact, linear, settings)
             coupled = calibrate_coupled(scene.seta, scene.contact, sprung)
             model = matched_padded_seta(coupled, pad_geometry(scene.seta, scene.contact), linear, "averaged",
-                                        soft_tip=True)
+                                        carries_junction=True)
         except ValueError as exc:
             raise ValueError(f"{scene.source}: [models] calibrated = 'padded': cannot build the padded seta on "
                              f"this seta with its junction on the 2-D mesh {mesh[0]} x {mesh[1]} + {mesh[2]} (the "

@@ -214,7 +214,8 @@ def compare(seta_name: str, cache: Path, mesh=(60, 6, 6), joint_height: float = 
     k_j = junction_settings(seta, contact, lin_pad, CoupledSettings(margin=1.6)).tip_spring
     cs_spring = coupled(seta, contact, cache, tip_spring=k_j)
     spring_seconds = time.perf_counter() - t0
-    junction_models = {m: matched_padded_seta(cs_spring, geo, lin_pad, m, soft_tip=True) for m in ("averaged", "eq2")}
+    junction_models = {m: matched_padded_seta(cs_spring, geo, lin_pad, m, carries_junction=True)
+                       for m in ("averaged", "eq2")}
     scaled = {m: matched_padded_seta(cs, geo, lin_pad, m) for m in ("averaged", "eq2")}
     t0 = time.perf_counter()
     matched_region = junction_models["averaged"].adhesion_region(n=2000)

@@ -188,7 +188,7 @@ def _tip_compliance_closed_form(seta):
 
 
 def test_a_table_flag_that_does_not_match_is_refused_in_one_line(linear_setae):
-    """matched_padded_seta's soft_tip flag (the table carries the junction) against what the coupled seta's table
+    """matched_padded_seta's carries_junction flag (the table carries the junction) against what the coupled seta's table
     records (``source["tip_spring"]``), and its inputs."""
     from calibration.coupled import CoupledSettings
     from calibration.pad import junction_settings, matched_padded_seta
@@ -198,14 +198,15 @@ def test_a_table_flag_that_does_not_match_is_refused_in_one_line(linear_setae):
     k = junction_settings(seta, contact, lp).tip_spring
     tipped = CoupledSeta(lin.theta0, lin.lam, lin.compliance, lin.moment_gain,
                          source={"tip_spring": {"stiffness": k, "rotational_compliance": lp.rotational_compliance}})
-    with pytest.raises(ValueError, match=r"^soft_tip: expected False for a coupled seta calibrated without the "
-                                         r"junction .*, got True$"):
-        matched_padded_seta(lin, geo, lp, soft_tip=True)
-    with pytest.raises(ValueError, match=r"^soft_tip: expected True for a coupled seta calibrated with the junction"):
+    with pytest.raises(ValueError, match=r"^carries_junction: expected False for a coupled seta calibrated without "
+                                         r"the junction .*, got True$"):
+        matched_padded_seta(lin, geo, lp, carries_junction=True)
+    with pytest.raises(ValueError, match=r"^carries_junction: expected True for a coupled seta calibrated with the "
+                                         r"junction"):
         matched_padded_seta(tipped, geo, lp)
     with pytest.raises(ValueError, match=r"^linear.rotational_compliance: expected the .* the coupled seta's table "
                                          r"carries"):
-        matched_padded_seta(tipped, geo, other, soft_tip=True)
+        matched_padded_seta(tipped, geo, other, carries_junction=True)
     with pytest.raises(ValueError, match=r"^tip_spring: expected a number > 0, got -1"):
         CoupledSettings(tip_spring=-1.0)
     with pytest.raises(ValueError, match=r"^settings: expected a calibration.coupled.CoupledSettings, got 'dict'$"):
@@ -289,7 +290,7 @@ def test_another_setas_junction_is_refused_in_one_line(linear_setae):
     table = CoupledSeta(seta.theta0, L0 / contact.pad_width, C, a,
                         source={"tip_spring": {"stiffness": k, "rotational_compliance": S[2, 2] * L0 * Fu}})
     with pytest.raises(ValueError, match=r"^junction: expected the linear response of this seta on its pad"):
-        matched_padded_seta(table, geo, slender, soft_tip=True)
+        matched_padded_seta(table, geo, slender, carries_junction=True)
 
 
 def test_a_junction_on_the_coarsest_2d_mesh_is_told_from_the_setas_own():

@@ -55,3 +55,16 @@ def test_a_retired_name_is_bad_input_through_the_command_lines_error_path(capsys
                                                "the soft tip was retired"), err
     assert "internal error" not in err[0]
 
+
+def test_the_soft_tip_keyword_of_matched_padded_seta_names_its_new_name():
+    # matched_padded_seta(..., soft_tip=True) meant "the coupled table already carries the junction": the flag is
+    # carries_junction now, and the old keyword says so in one line before any check of the other arguments
+    from calibration.pad import matched_padded_seta
+
+    for value in (True, False):
+        with pytest.raises(TypeError, match=r"^matched_padded_seta: the keyword 'soft_tip' is now 'carries_junction' "
+                                            r"\(the same flag: the coupled table already carries the junction; "
+                                            r"'soft_tip' was named after the retired soft tip\)$"):
+            matched_padded_seta(None, None, None, soft_tip=value)
+    with pytest.raises(TypeError, match=r"unexpected keyword argument 'carry'"):
+        matched_padded_seta(None, None, None, carry=True)

@@ -224,7 +224,7 @@ def test_padded_region_against_a_coarse_2d_region():
     # beam resolves it (the spring has no length): its discretisation error, 8 against 16 elements, 1.5e-6 measured
     assert sprung.source["tip_spring"]["rotational_compliance"] == pytest.approx(lp.rotational_compliance, rel=1e-12)
     assert sprung.table.error["fe_criterion"] < 1e-5
-    padded = matched_padded_seta(sprung, geo, lp, "averaged", soft_tip=True)
+    padded = matched_padded_seta(sprung, geo, lp, "averaged", carries_junction=True)
     assert padded.rho == pytest.approx(1.0, rel=1e-12)
     err = error(padded)
     assert err.max() < 0.012 and err.mean() < 0.005, err
