@@ -424,10 +424,10 @@ class _RayEngine:
                 continue
             work["iterations"] += its
             states.append(b)
+            if b.flat:  # first: a step past the flat load may also pass a change of stability (_flattening sorts)
+                return self._flattening(problem, d, a, b, rtol, states, work)
             if b.det != a.det:
                 return self._instability(problem, d, a, b, rtol, states, work)
-            if b.flat:
-                return self._flattening(problem, d, a, b, rtol, states, work)
             if b.c < 0.0:
                 # the criterion may have crossed and come back inside the step: look where the cubic through
                 # (c, dc/dt) at both ends peaks, and solve there if it reaches 0
@@ -515,6 +515,8 @@ class _RayEngine:
             work["iterations"] += its
             states.append(s)
             if s.det == a.det:
+                if s.flat:  # the seta lies flat before the change of stability
+                    return self._flattening(problem, d, a, s, rtol, states, work)
                 if s.c >= 0.0:
                     return self._refine(problem, d, a, s, rtol, states, work)
                 a = s

@@ -198,8 +198,9 @@ def star_metrics(poly_a: np.ndarray, poly_b: np.ndarray, n: int = N_ANGLES) -> t
 
 def _disagree(r0: float, r1: float, s0: str, s1: str, load_tol: float) -> bool:
     """Whether two neighbouring rays need a ray between them: their loads differ by more than ``load_tol`` where
-    both are on the boundary (a detached ray beside a flat one is not a jump: the boundary is continuous where the
-    seta lies flat as it lets go), else their statuses differ."""
+    both are on the boundary (a detached ray beside a flat one is compared by load like two detached ones: the
+    boundary is continuous where the seta lies flat as it lets go, and a jump between them shows in the loads),
+    else their statuses differ."""
     if s0 in BOUNDARY and s1 in BOUNDARY:
         return abs(r0 - r1) > load_tol * max(r0, r1)
     return s0 != s1
@@ -217,7 +218,8 @@ def adaptive_rays(detach, directions=None, *, n_initial: int = 24, load_tol: flo
     directions : (n, 2) array or None
         First level; None: ``n_initial`` directions evenly spaced in angle.
     load_tol : float
-        Neighbouring detached rays whose loads ``|t|`` differ by more than this (relative) are bisected.
+        Neighbouring boundary rays (:data:`BOUNDARY`: detached or flat) whose loads ``|t|`` differ by more than this
+        (relative) are bisected; so are neighbours of which only one is on the boundary, or of two other statuses.
     tol : float
         Stop when the sampling uncertainty of area and IoU (see :class:`AdaptiveRays`) is below it.
     max_rays : int

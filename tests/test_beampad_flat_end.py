@@ -81,3 +81,15 @@ def test_flat_end_is_a_flag(slender):
     seta, contact = slender
     with pytest.raises(ValueError, match="flat_end"):
         BeamPad(seta, contact, flat_end="yes")
+
+
+def test_flat_rays_reach_the_region_polygon(slender):
+    """The bench's path: ``adhesion_region`` -> :class:`FERegion` keeps a flat ray as a boundary point."""
+    seta, contact = slender
+    d = np.array([_direction(-97.5), _direction(37.5)])
+    region = BeamPad(seta, contact, flat_end=True).adhesion_region(d, t_max=5.0)
+    assert region.statuses == ("flat", "detached")
+    assert region.rays[0].message.startswith("the seta lay flat")
+    poly = region.polygon()
+    assert poly.shape == (2, 2) and np.all(np.isfinite(poly))
+    assert np.hypot(*poly[0]) == pytest.approx(region.rays[0].t) and region.rays[0].t < 0.1
