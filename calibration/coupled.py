@@ -613,10 +613,12 @@ def _follow_many(seta, contact, phis, settings, lam, a, keep_to=None, memo=None,
 
 
 def _flat(seta, disp: np.ndarray) -> np.ndarray:
-    """Whether the chord angle at tip displacements ``disp`` (SI) is outside ``(0, pi)``: the seta lies flat."""
-    L0 = seta.chord_length
-    th = np.arctan2(math.sin(seta.theta0) - disp[:, 1] / L0, math.cos(seta.theta0) + disp[:, 0] / L0)
-    return (th <= 0) | (th >= math.pi)
+    """Whether the chord angle at tip displacements ``disp`` (SI) is outside ``(0, pi)``: the seta lies flat
+    (:func:`fem.seta.chord_angle`, the beam level's definition)."""
+    from fem.seta import chord_angle
+
+    th = chord_angle(seta, disp)
+    return ~((0 < th) & (th < math.pi))
 
 
 def _trim(ray: RayStates, lam: float, margin: float, keep_to: float = 0.0) -> RayStates:
