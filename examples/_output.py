@@ -10,13 +10,7 @@ import sys
 import time
 from pathlib import Path
 
-
-class Parser(argparse.ArgumentParser):
-    """An example's command line: a bad argument is one line on stderr (``examples/NAME.py: error: ...``) and exit
-    code 2, without the usage block."""
-
-    def error(self, message):
-        self.exit(2, f"{self.prog}: error: {message}\n")
+from common.options import Parser, at_least  # noqa: F401 (the examples' command lines: one-line errors)
 
 
 def run(prog: str, work, *args, **kwargs):
@@ -35,21 +29,6 @@ def run(prog: str, work, *args, **kwargs):
         message = message.replace("`seta --debug ...`", "SETA_DEBUG=1")
         print(f"{prog}: error: {' '.join(message.split())}", file=sys.stderr)
         sys.exit(EXIT_CODES[kind])
-
-
-def count(minimum: int = 1):
-    """An argparse ``type``: an integer >= ``minimum`` (the message names what is allowed and what was given)."""
-
-    def convert(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            value = None
-        if value is None or value < minimum:
-            raise argparse.ArgumentTypeError(f"expected an integer >= {minimum}, got {text!r}")
-        return value
-
-    return convert
 
 
 def parser(name: str, description: str) -> argparse.ArgumentParser:

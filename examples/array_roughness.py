@@ -53,12 +53,12 @@ def table(rows) -> str:
 
 
 if __name__ == "__main__":
-    from _output import count, parser, run
+    from _output import at_least, parser, run
 
     from common.io import write_text
 
     p = parser("array_roughness", __doc__.splitlines()[0])
-    p.add_argument("--setae", type=count(1), default=400)
+    p.add_argument("--setae", type=at_least(1), default=400)
     args = p.parse_args()
     text = run("examples/array_roughness.py", lambda: table(study(setae=args.setae)))
     print(text, end="")

@@ -147,10 +147,10 @@ def traction_figure(path: Path, contact) -> None:
 
 
 if __name__ == "__main__":
-    from _output import count, parser, run
+    from _output import at_least, parser, run
 
     p = parser("detachment_comparison", __doc__.splitlines()[0])
-    p.add_argument("--rays", type=count(1), default=48, help="boundary points per region (default 48)")
+    p.add_argument("--rays", type=at_least(1), default=48, help="boundary points per region (default 48)")
     args = p.parse_args()
     run("examples/detachment_comparison.py", main, args.out, n_rays=args.rays)
     print(f"wrote {args.out}")

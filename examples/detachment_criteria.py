@@ -80,14 +80,14 @@ def table(results: dict) -> list[str]:
 
 
 def main(argv=None) -> str:
-    from _output import count, parser
+    from _output import at_least, parser
 
     from common.io import write_text
     from fem.continuum import MeshSpec
 
     ap = parser("detachment_criteria", __doc__.splitlines()[0])
-    ap.add_argument("--rays", type=count(3), default=48, help="rays per region (default 48)")
-    ap.add_argument("--mesh", type=count(1), nargs=3, default=(60, 6, 6), metavar=("ALONG", "ACROSS", "PAD"),
+    ap.add_argument("--rays", type=at_least(3), default=48, help="rays per region (default 48)")
+    ap.add_argument("--mesh", type=at_least(1), nargs=3, default=(60, 6, 6), metavar=("ALONG", "ACROSS", "PAD"),
                     help="2-D mesh: elements along and across the strip, layers through the pad (default 60 6 6)")
     args = ap.parse_args(argv)
     MeshSpec(*args.mesh)  # a mesh it cannot build is refused before any work

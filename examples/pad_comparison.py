@@ -544,12 +544,12 @@ def _parser(name: str, description: str):
     import sys
 
     sys.path.insert(0, str(Path(__file__).resolve().parent))
-    from _output import Parser, count, parser
+    from _output import Parser, at_least, parser
 
     ap = parser("pad_comparison", description) if not name else Parser(prog=f"examples/pad_comparison.py{name}",
                                                                        description=description)
     ap.add_argument("--cache", type=Path, default=Path("/tmp/seta-pad-cache"))
-    ap.add_argument("--mesh", type=count(1), nargs=3, default=(60, 6, 6), metavar=("N_ALONG", "N_ACROSS", "N_PAD"),
+    ap.add_argument("--mesh", type=at_least(1), nargs=3, default=(60, 6, 6), metavar=("N_ALONG", "N_ACROSS", "N_PAD"),
                     help="the 2-D mesh (fem.continuum.MeshSpec: N_ALONG >= 4, N_ACROSS >= 1, N_PAD >= 1)")
     ap.add_argument("--setae", nargs="+", default=list(SETAE), choices=SETAE, metavar="NAME",
                     help="setae to compare (default all): " + "; ".join(f"'{n}'" for n in SETAE))
@@ -589,9 +589,9 @@ def main(argv=None) -> list:
     from common.io import json_text, write_text
 
     ap = _parser("", __doc__.splitlines()[0])
-    from _output import count  # on the path through _parser
+    from _output import at_least  # on the path through _parser
 
-    ap.add_argument("--fine-mesh", type=count(1), nargs=3, default=None,
+    ap.add_argument("--fine-mesh", type=at_least(1), nargs=3, default=None,
                     help="compare the 2-D regions with those on this mesh where they are in the cache")
     ap.add_argument("--compute-fine", action="store_true", help="compute the --fine-mesh regions that are not cached")
     ap.add_argument("--joint-height", type=_non_negative, default=0.5)
