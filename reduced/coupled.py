@@ -554,10 +554,11 @@ class CoupledSeta:
 
         A tabulated ray that ends 'inadmissible' lies flat at its own end, but between it and its neighbour the
         interpolated response may lie flat earlier, before the reach or the detachment (on the default seta up to
-        7.1 % of the reach before, over 361 rays). On the rays beside such a ray whose boundary load is inadmissible, the first
-        inadmissible load is found on :data:`ADMISSIBLE_NODES` loads uniform in ``s`` from :data:`ADMISSIBLE_FROM`
-        ``r`` (from zero load where the seta lies flat there already) to ``r`` and refined inside its bracket by
-        Illinois false position to :data:`ADMISSIBLE_RTOL` (a load at or just beyond it): the ray ends there, 'inadmissible', sign 0. Not checked: rays between two tabulated rays that
+        7.1 % of the reach before, over 361 rays). On the rays beside such a ray whose boundary load is
+        inadmissible, the first inadmissible load is found on :data:`ADMISSIBLE_NODES` loads uniform in ``s`` from
+        :data:`ADMISSIBLE_FROM` ``r`` (from zero load where the seta lies flat there already) to ``r`` and refined
+        inside its bracket by Illinois false position to :data:`ADMISSIBLE_RTOL` (a load at or just beyond it): the
+        ray ends there, 'inadmissible', sign 0. Not checked: rays between two tabulated rays that
         ended elsewhere (the beam was admissible up to both ends), and a ray whose boundary load is admissible (an
         inadmissible stretch that closes again before it)."""
         sp = self._splines
@@ -576,7 +577,6 @@ class CoupledSeta:
         # the scan over the outer part of the ray (where a flat neighbour's end lies); if the seta lies flat already
         # at its start, again from zero load
         start = np.arcsinh(ADMISSIBLE_FROM * r[bad] / r_s)
-        rows = np.arange(bad.size)
         for _ in range(2):
             h = (s_end - start) / (ADMISSIBLE_NODES - 1)
             nodes = start[:, None] + h[:, None] * np.arange(ADMISSIBLE_NODES)
@@ -616,12 +616,7 @@ class CoupledSeta:
         """``sin theta0 + u_n`` at loads (any shape; a model with a table): the chord's height over the surface in
         units of ``L0`` (the chord angle lies in ``(0, pi)`` where it is positive)."""
         shape = np.shape(ft)
-        ft, fn = np.ravel(ft), np.ravel(fn)
-        r = np.sqrt(ft * ft + fn * fn)
-        dw_r, d_t, _ = self._splines.gradient(r, np.arctan2(fn, ft))
-        with np.errstate(invalid="ignore", divide="ignore"):
-            inv_r = np.where(r > 0, 1.0 / r, 0.0)  # (the remainder vanishes at zero load)
-        u_n = self.compliance[1, 0] * ft + self.compliance[1, 1] * fn + (dw_r * fn + d_t * ft) * inv_r
+        _, u_n, _ = self._displacement(np.ravel(ft), np.ravel(fn))  # (flat: the interpolant's gradient takes 1-D)
         return (math.sin(self.theta0) + u_n).reshape(shape)
 
     def _linear_detachment(self, c, s, r_max, shape):
